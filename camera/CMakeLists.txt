@@ -1,0 +1,19 @@
+# vfgrasp_camera: scene -> image -> tag detections -> object pose. Depends on src/core only
+# (never on the simulation, the model or the controller).
+add_library(vfgrasp_camera
+  camera_model.cc
+  tag_layout.cc
+  tag_family.cc
+)
+target_include_directories(vfgrasp_camera PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vfgrasp_camera
+  PUBLIC vfgrasp_core Eigen3::Eigen opencv_core opencv_imgproc
+  PRIVATE apriltag::apriltag)
+vfgrasp_target_flags(vfgrasp_camera)
+
+# Renderer (OSMesa) and vision (AprilTag + PnP) add their sources to the same library.
+foreach(part render vision)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -1,0 +1,95 @@
+#pragma once
+// The virtual camera's description: intrinsics and distortion in OpenCV's convention, clip planes,
+// mounting, timing and optional image realism. Loaded from a camera YAML file and validated.
+//
+// Frames: the camera frame C is OpenCV's (x right, y down, z forward, pixel centres at integer
+// coordinates). X_WC is the camera's pose in the world; X_LC its pose in a mounting link frame.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "core/config_node.h"
+#include "core/time.h"
+
+namespace vfg::cam {
+
+/// Pinhole intrinsics in pixels (OpenCV convention: u = fx x/z + cx, pixel centres at integers).
+struct Intrinsics {
+  int width = 640;
+  int height = 480;
+  double fx = 600.0;
+  double fy = 600.0;
+  double cx = 319.5;
+  double cy = 239.5;
+
+  /// 3x3 camera matrix K.
+  Eigen::Matrix3d K() const;
+};
+
+/// OpenCV radial-tangential distortion (k1, k2, p1, p2, k3). Non-zero coefficients are applied to
+/// the rendered image by a remap, so images are distorted exactly as this model says.
+struct Distortion {
+  double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
+
+  bool IsZero() const { return k1 == 0.0 && k2 == 0.0 && p1 == 0.0 && p2 == 0.0 && k3 == 0.0; }
+  /// The five coefficients in OpenCV's order.
+  Eigen::Matrix<double, 5, 1> Coefficients() const;
+};
+
+/// Where the camera is: fixed in the world, or riding on a named link with an offset.
+struct CameraMount {
+  /// Empty: fixed in the world and `pose` is X_WC. Otherwise the link's name and `pose` is X_LC.
+  std::string link;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+};
+
+/// When images are taken and delivered. Capture i happens at offset + i / fps (integer us).
+struct CameraTiming {
+  double fps = 30.0;
+  TimeUs capture_offset_us = 0;
+  /// Delay from capture to the measurement being available to the controller.
+  TimeUs latency_us = 0;
+  /// Exposure time; > 0 with motion blur enabled renders sub-frames across it.
+  TimeUs exposure_us = 0;
+
+  /// Time of capture index i.
+  TimeUs CaptureTime(std::int64_t i) const;
+};
+
+/// Optional image degradations, each seeded from `seed` so runs are reproducible.
+struct ImageRealism {
+  /// Gaussian pixel noise standard deviation in 8-bit grey levels (0 = off).
+  double noise_sigma = 0.0;
+  /// Number of sub-frames averaged over the exposure (1 = no motion blur).
+  int blur_subframes = 1;
+  std::uint64_t seed = 1;
+};
+
+/// A complete camera description.
+struct CameraConfig {
+  std::string name = "camera";
+  Intrinsics intrinsics;
+  Distortion distortion;
+  double near_m = 0.05;
+  double far_m = 10.0;
+  CameraMount mount;
+  CameraTiming timing;
+  ImageRealism realism;
+};
+
+/// Reads and validates a camera from a YAML mapping (fields documented in camera/README.md).
+CameraConfig ParseCameraConfig(const vfg::ConfigNode& node);
+
+/// Loads and validates a camera YAML file.
+CameraConfig LoadCameraConfig(const std::filesystem::path& file);
+
+/// Camera orientation looking from `eye` at `target` with image "up" as close to `up` as possible.
+/// Returns X_WC in OpenCV's camera frame (z toward the target, y down in the image).
+Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                         const Eigen::Vector3d& up);
+
+}  // namespace vfg::cam

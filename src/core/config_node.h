@@ -1,0 +1,113 @@
+#pragma once
+// Strict reading of YAML configuration files into structs.
+//
+// A ConfigNode wraps one YAML mapping together with the file it came from and its key path.
+// Every Get() marks a key as used; Finish() then rejects any key that was not used, so that a
+// typo is an error instead of a silent default. All errors are ConfigError with file and line.
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/error.h"
+
+namespace vfg {
+
+class ConfigNode {
+ public:
+  /// Parses `file`; throws ConfigError if it is missing, unreadable, not YAML or not a mapping.
+  static ConfigNode LoadFile(const std::filesystem::path& file);
+
+  /// Parses YAML text (tests and embedded defaults); `origin` names it in error messages.
+  static ConfigNode LoadString(const std::string& text, const std::string& origin);
+
+  /// The file this node came from, and its directory (for resolving relative paths).
+  const std::string& file() const { return *file_; }
+  std::filesystem::path Directory() const;
+  /// Key path of this node ("" for the root), e.g. "controller.gains".
+  const std::string& path() const { return path_; }
+  /// 1-based line of this node in its file (0 if unknown).
+  int line() const;
+
+  bool Has(std::string_view key) const;
+
+  /// Required value; throws ConfigError if missing or of the wrong type.
+  template <typename T>
+  T Get(std::string_view key) const;
+  /// Optional value with a default.
+  template <typename T>
+  T Get(std::string_view key, const T& fallback) const {
+    return Has(key) ? Get<T>(key) : fallback;
+  }
+  /// Optional value without a default.
+  template <typename T>
+  std::optional<T> Maybe(std::string_view key) const {
+    if (!Has(key)) return std::nullopt;
+    return Get<T>(key);
+  }
+
+  /// Required nested mapping.
+  ConfigNode Child(std::string_view key) const;
+  /// Optional nested mapping.
+  std::optional<ConfigNode> MaybeChild(std::string_view key) const;
+  /// Required sequence of mappings.
+  std::vector<ConfigNode> Children(std::string_view key) const;
+
+  /// A path value resolved relative to this file's directory; must exist.
+  std::filesystem::path GetExistingPath(std::string_view key) const;
+
+  /// Throws ConfigError for the first key that no Get/Child call has used.
+  void Finish() const;
+
+  /// Throws ConfigError naming `key` (with its line if present) and `reason`.
+  [[noreturn]] void Fail(std::string_view key, const std::string& reason) const;
+  /// Fail(key, reason) unless `condition` holds.
+  void Require(bool condition, std::string_view key, const std::string& reason) const {
+    if (!condition) Fail(key, reason);
+  }
+
+  /// The raw YAML node (for copying the resolved config into a manifest).
+  const YAML::Node& yaml() const { return node_; }
+
+ private:
+  ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);
+  YAML::Node Raw(std::string_view key) const;
+  std::string KeyPath(std::string_view key) const;
+  int LineOf(std::string_view key) const;
+
+  YAML::Node node_;
+  std::shared_ptr<const std::string> file_;
+  std::string path_;
+  std::shared_ptr<std::set<std::string>> used_;
+};
+
+template <>
+double ConfigNode::Get<double>(std::string_view key) const;
+template <>
+int ConfigNode::Get<int>(std::string_view key) const;
+template <>
+std::int64_t ConfigNode::Get<std::int64_t>(std::string_view key) const;
+template <>
+bool ConfigNode::Get<bool>(std::string_view key) const;
+template <>
+std::string ConfigNode::Get<std::string>(std::string_view key) const;
+template <>
+std::vector<double> ConfigNode::Get<std::vector<double>>(std::string_view key) const;
+template <>
+std::vector<std::string> ConfigNode::Get<std::vector<std::string>>(std::string_view key) const;
+template <>
+Eigen::Vector3d ConfigNode::Get<Eigen::Vector3d>(std::string_view key) const;
+template <>
+Eigen::Matrix3d ConfigNode::Get<Eigen::Matrix3d>(std::string_view key) const;
+
+/// "value" formatted for error messages: numbers with enough digits to be recognisable.
+std::string FormatNumber(double value);
+
+}  // namespace vfg

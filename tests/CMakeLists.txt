@@ -1,0 +1,19 @@
+# GoogleTest suites mirroring src/ and camera/. Each suite is one executable registered with
+# ctest through gtest_discover_tests, so `ctest -j2` runs test cases in parallel.
+include(GoogleTest)
+
+# vfgrasp_add_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2)
+function(vfgrasp_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE VFGRASP_SOURCE_ROOT="${VFGRASP_SOURCE_ROOT}")
+  vfgrasp_target_flags(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(dir core model sim control cosim app camera)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
