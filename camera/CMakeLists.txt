@@ -11,7 +11,7 @@ target_link_libraries(vfgrasp_camera
   PRIVATE apriltag::apriltag)
 vfgrasp_target_flags(vfgrasp_camera)
 
-# Renderer (OSMesa) and vision (AprilTag + PnP) add their sources to the same library.
+# vfgrasp_camera_render (OSMesa renderer) and vfgrasp_camera_vision (AprilTag + PnP) build on it.
 foreach(part render vision)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
