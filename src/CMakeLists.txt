@@ -1,1 +1,6 @@
 add_subdirectory(core)
+add_subdirectory(model)
+add_subdirectory(sim)
+add_subdirectory(control)
+add_subdirectory(cosim)
+add_subdirectory(app)

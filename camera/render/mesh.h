@@ -1,0 +1,50 @@
+#pragma once
+// Triangle meshes for the renderer: the mesh type, flat shading, a small OBJ reader and the unit
+// primitives (box, sphere, cylinder) that scene shapes are scaled from.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace vfg::cam {
+
+/// An indexed triangle mesh in its own frame (the shape frame S). Immutable once shared with a
+/// scene: the renderer uploads it once and recognises it by identity afterwards.
+struct Mesh {
+  /// Vertex positions in the shape frame [m].
+  std::vector<Eigen::Vector3f> positions;
+  /// Unit vertex normals in the shape frame, one per position.
+  std::vector<Eigen::Vector3f> normals;
+  /// Three indices per triangle, counter-clockwise seen from outside (outward normal).
+  std::vector<std::uint32_t> indices;
+
+  int TriangleCount() const { return static_cast<int>(indices.size() / 3); }
+  /// Throws vfg::Error if sizes disagree, an index is out of range or a value is not finite.
+  void Validate() const;
+};
+
+/// Flat-shaded mesh from shared positions and triangles (CCW from outside): vertices are
+/// duplicated per triangle so that each face gets its own normal. Degenerate triangles are dropped.
+Mesh FlatShadedMesh(const std::vector<Eigen::Vector3f>& positions,
+                    const std::vector<std::array<std::uint32_t, 3>>& triangles);
+
+/// Reads the vertices ("v") and faces ("f", polygons fanned into triangles) of a Wavefront OBJ
+/// file and returns it flat-shaded, in the file's units. Other statements are ignored. Throws
+/// vfg::Error naming the file and line for anything it cannot use.
+Mesh LoadObjMesh(const std::filesystem::path& file);
+
+/// Box with half-extents 1 (from -1 to +1 on each axis), flat faces.
+Mesh UnitBoxMesh();
+
+/// Sphere of radius 1 centred on the origin with `slices` around z and `stacks` from pole to pole.
+/// Vertices lie on the sphere; facets are inside it by up to about
+/// 1 - cos(hypot(pi / slices, pi / (2 stacks))) (0.0043 for 48 x 24).
+Mesh UnitSphereMesh(int slices, int stacks);
+
+/// Cylinder of radius 1 along z from -0.5 to +0.5 with flat caps and `slices` side facets
+/// (smooth side normals). Side facets are inside the cylinder by up to 1 - cos(pi / slices).
+Mesh UnitCylinderMesh(int slices);
+
+}  // namespace vfg::cam

@@ -1,0 +1,571 @@
+#include "camera/render/renderer.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <optional>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "camera/render/gl_resources.h"
+#include "camera/render/lens_distortion.h"
+#include "camera/render/mesh.h"
+#include "camera/render/projection.h"
+#include "camera/render/shaders.h"
+#include "camera/tag_family.h"
+#include "core/error.h"
+
+namespace vfg::cam {
+namespace {
+
+// Vertex attribute locations shared with shaders.cc.
+constexpr GLuint kPositionAttribute = 0;
+constexpr GLuint kNormalAttribute = 1;
+constexpr GLuint kUvAttribute = 2;
+
+// Framebuffer colour attachments: colour, camera-frame z, instance id.
+constexpr std::array<GLenum, 3> kDrawBuffers = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1,
+                                                GL_COLOR_ATTACHMENT2};
+
+// A mesh in GPU memory: one vertex buffer (positions, normals, optional uvs, one after another),
+// one index buffer, and the vertex array that binds them.
+struct GpuGeometry {
+  gl::Object vertex_array;
+  gl::Object vertices;
+  gl::Object indices;
+  GLsizei index_count = 0;
+};
+
+GpuGeometry Upload(const Mesh& mesh, const std::vector<Eigen::Vector2f>* uvs) {
+  mesh.Validate();
+  const std::size_t n = mesh.positions.size();
+  const std::size_t position_bytes = n * sizeof(Eigen::Vector3f);
+  const std::size_t uv_bytes = uvs ? n * sizeof(Eigen::Vector2f) : 0;
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float) &&
+                sizeof(Eigen::Vector2f) == 2 * sizeof(float));
+
+  GpuGeometry g;
+  g.vertex_array = gl::Object::NewVertexArray();
+  g.vertices = gl::Object::NewBuffer();
+  g.indices = gl::Object::NewBuffer();
+  glBindVertexArray(g.vertex_array.get());
+  // Vertex data: positions, then normals, then uvs.
+  glBindBuffer(GL_ARRAY_BUFFER, g.vertices.get());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(2 * position_bytes + uv_bytes), nullptr,
+               GL_STATIC_DRAW);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(position_bytes),
+                  mesh.positions.data());
+  glBufferSubData(GL_ARRAY_BUFFER, static_cast<GLintptr>(position_bytes),
+                  static_cast<GLsizeiptr>(position_bytes), mesh.normals.data());
+  glVertexAttribPointer(kPositionAttribute, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(kPositionAttribute);
+  glVertexAttribPointer(kNormalAttribute, 3, GL_FLOAT, GL_FALSE, 0,
+                        reinterpret_cast<const void*>(position_bytes));
+  glEnableVertexAttribArray(kNormalAttribute);
+  if (uvs) {
+    glBufferSubData(GL_ARRAY_BUFFER, static_cast<GLintptr>(2 * position_bytes),
+                    static_cast<GLsizeiptr>(uv_bytes), uvs->data());
+    glVertexAttribPointer(kUvAttribute, 2, GL_FLOAT, GL_FALSE, 0,
+                          reinterpret_cast<const void*>(2 * position_bytes));
+    glEnableVertexAttribArray(kUvAttribute);
+  }
+  // Triangle indices (recorded in the vertex array).
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.indices.get());
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
+               mesh.indices.data(), GL_STATIC_DRAW);
+  g.index_count = static_cast<GLsizei>(mesh.indices.size());
+  glBindVertexArray(0);
+  gl::CheckGlError("uploading a mesh");
+  return g;
+}
+
+// The tag square: edge 1 in z = 0, facing -z, with uv = (x + 1/2, y + 1/2) so that texture
+// column s follows x_T (printed columns) and row t follows y_T (printed rows, top first).
+GpuGeometry UploadTagQuad() {
+  Mesh quad;
+  quad.positions = {{-0.5f, -0.5f, 0.0f}, {-0.5f, 0.5f, 0.0f}, {0.5f, 0.5f, 0.0f},
+                    {0.5f, -0.5f, 0.0f}};
+  quad.normals.assign(4, Eigen::Vector3f(0.0f, 0.0f, -1.0f));
+  quad.indices = {0, 1, 2, 0, 2, 3};  // counter-clockwise seen from -z
+  std::vector<Eigen::Vector2f> uvs;
+  for (const Eigen::Vector3f& p : quad.positions) uvs.emplace_back(p.x() + 0.5f, p.y() + 0.5f);
+  return Upload(quad, &uvs);
+}
+
+bool IsRigid(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d R = X.linear();
+  return X.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
+         R.determinant() > 0.0;
+}
+
+void ValidateCamera(const CameraConfig& c) {
+  const Intrinsics& k = c.intrinsics;
+  const auto fail = [&](const std::string& why) {
+    throw vfg::Error(fmt::format("camera '{}': {}", c.name, why));
+  };
+  if (k.width < 1 || k.height < 1) fail(fmt::format("image size {}x{} is empty", k.width, k.height));
+  if (!(std::isfinite(k.fx) && k.fx > 0.0 && std::isfinite(k.fy) && k.fy > 0.0))
+    fail("fx and fy must be finite and > 0");
+  if (!std::isfinite(k.cx) || !std::isfinite(k.cy)) fail("cx and cy must be finite");
+  if (!(std::isfinite(c.near_m) && c.near_m > 0.0 && std::isfinite(c.far_m) && c.far_m > c.near_m))
+    fail(fmt::format("clip planes must satisfy 0 < near < far, got near {} far {}", c.near_m,
+                     c.far_m));
+  if (!c.distortion.Coefficients().allFinite()) fail("distortion coefficients must be finite");
+}
+
+// Makes `image` a continuous rows x cols matrix of `type`, reusing its buffer when it can.
+void Prepare(int rows, int cols, int type, cv::Mat* image) {
+  if (!image->isContinuous()) image->release();
+  image->create(rows, cols, type);
+}
+
+}  // namespace
+
+void RendererOptions::Validate() const {
+  const auto check = [](bool ok, const std::string& what) {
+    if (!ok) throw vfg::Error("renderer options: " + what);
+  };
+  check(lp_num_threads >= -1 && lp_num_threads <= 32, "lp_num_threads must be in [-1, 32]");
+  check(sphere_slices >= 8 && sphere_slices <= 512, "sphere_slices must be in [8, 512]");
+  check(sphere_stacks >= 4 && sphere_stacks <= 256, "sphere_stacks must be in [4, 256]");
+  check(cylinder_slices >= 8 && cylinder_slices <= 1024, "cylinder_slices must be in [8, 1024]");
+  check(tag_texels_per_cell >= 1 && tag_texels_per_cell <= 64,
+        "tag_texels_per_cell must be in [1, 64]");
+  check(std::isfinite(tag_max_anisotropy) && tag_max_anisotropy >= 1.0f &&
+            tag_max_anisotropy <= 16.0f,
+        "tag_max_anisotropy must be in [1, 16]");
+  check(gl_major > 3 || (gl_major == 3 && gl_minor >= 3),
+        "gl_major.gl_minor must be at least 3.3 (the shaders are GLSL 330)");
+}
+
+struct Renderer::Impl {
+  Impl(const CameraConfig& camera_config, const RendererOptions& renderer_options);
+  ~Impl();
+
+  void Render(const Scene& scene, const Eigen::Isometry3d& X_WC, RenderOutputs outputs,
+              RenderedFrame* frame);
+  void RenderExposure(std::span<const Scene> scenes, std::span<const Eigen::Isometry3d> X_WC,
+                      RenderOutputs outputs, RenderedFrame* frame);
+
+  // Rasterises one scene into the framebuffer (colour, plus z and ids if `full`).
+  void Draw(const Scene& scene, const Eigen::Isometry3d& X_WC, bool full);
+  void DrawShapes(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full);
+  void DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full);
+  void SetLight(const gl::ShadedProgram& p, const Scene& scene, const Eigen::Isometry3d& X_CW);
+  static void SetMaterial(const gl::ShadedProgram& p, const Material& m);
+  static void SetPose(const gl::ShadedProgram& p, const Eigen::Isometry3d& X_CS,
+                      const Eigen::Vector3d& scale);
+  const GpuGeometry& GeometryOf(const SceneShape& shape);
+  GLuint TagTexture(int tag_id);
+  void ForgetUnusedMeshes();
+  void CheckInputs(const Scene& scene, const Eigen::Isometry3d& X_WC) const;
+
+  // Readback of the framebuffer's attachments into images of the render size.
+  void ReadColor(cv::Mat* rgb) const;
+  void ReadDepthAndMask(cv::Mat* depth, cv::Mat* mask) const;
+  // Final images from the pinhole ones: a remap with distortion, else they already are.
+  void Finish(bool full, RenderedFrame* frame);
+
+  RendererOptions options;
+  CameraConfig camera;
+  gl::OsMesaContext context;  // before every GL object, so that it is destroyed after them
+  std::optional<LensDistortionRemap> distortion;
+  Intrinsics render_k;
+  bool anisotropy_supported = false;
+
+  gl::Object framebuffer, color_buffer, depth_value_buffer, instance_buffer, z_buffer;
+  // programs[textured][full_outputs]
+  std::array<std::array<gl::ShadedProgram, 2>, 2> programs;
+  GpuGeometry box, sphere, cylinder, tag_quad;
+  struct CachedMesh {
+    std::shared_ptr<const Mesh> mesh;  // keeps the key's address from being reused
+    GpuGeometry geometry;
+  };
+  std::unordered_map<const Mesh*, CachedMesh> meshes;
+  std::vector<gl::Object> tag_textures;  // by tag id, created on first use
+
+  // Scratch, reused between frames.
+  std::vector<std::pair<double, std::size_t>> draw_order;
+  RenderedFrame pinhole;  // pinhole images when the output is distorted
+  cv::Mat subframe_rgb, accumulator;
+};
+
+Renderer::Impl::Impl(const CameraConfig& camera_config, const RendererOptions& renderer_options)
+    : options((renderer_options.Validate(), renderer_options)),
+      camera((ValidateCamera(camera_config), camera_config)),
+      context(options.gl_major, options.gl_minor, options.lp_num_threads) {
+  // Limits of this OpenGL.
+  GLint max_renderbuffer = 0;
+  std::array<GLint, 2> max_viewport{};
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_renderbuffer);
+  glGetIntegerv(GL_MAX_VIEWPORT_DIMS, max_viewport.data());
+  const int max_side = std::min({max_renderbuffer, max_viewport[0], max_viewport[1]});
+
+  // Pinhole render size: the camera's, or a covering image for the distortion remap.
+  const Intrinsics& k = camera.intrinsics;
+  if (k.width > max_side || k.height > max_side)
+    throw vfg::Error(fmt::format(
+        "camera '{}': image {}x{} exceeds this OpenGL's largest framebuffer side {} ({})",
+        camera.name, k.width, k.height, max_side, context.description()));
+  render_k = k;
+  if (!camera.distortion.IsZero()) {
+    distortion.emplace(k, camera.distortion, std::min(max_side, 2 * std::max(k.width, k.height)));
+    render_k = distortion->render_intrinsics();
+  }
+
+  // Framebuffer: RGBA8 colour, R32F camera z, R16UI instance id, 24-bit depth buffer.
+  framebuffer = gl::Object::NewFramebuffer();
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.get());
+  const auto attach = [&](gl::Object* buffer, GLenum format, GLenum attachment) {
+    *buffer = gl::Object::NewRenderbuffer();
+    glBindRenderbuffer(GL_RENDERBUFFER, buffer->get());
+    glRenderbufferStorage(GL_RENDERBUFFER, format, render_k.width, render_k.height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, buffer->get());
+  };
+  attach(&color_buffer, GL_RGBA8, GL_COLOR_ATTACHMENT0);
+  attach(&depth_value_buffer, GL_R32F, GL_COLOR_ATTACHMENT1);
+  attach(&instance_buffer, GL_R16UI, GL_COLOR_ATTACHMENT2);
+  attach(&z_buffer, GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE)
+    throw vfg::Error(fmt::format("camera '{}': off-screen framebuffer {}x{} is incomplete (0x{:x})",
+                                 camera.name, render_k.width, render_k.height, status));
+  gl::CheckGlError("creating the framebuffer");
+
+  // Programs, with the projection that never changes.
+  const Eigen::Matrix4f clip_from_camera =
+      GlClipFromCamera(render_k, camera.near_m, camera.far_m).cast<float>();
+  for (int textured = 0; textured < 2; ++textured) {
+    for (int full = 0; full < 2; ++full) {
+      gl::ShadedProgram& p = programs[textured][full];
+      p = gl::BuildShadedProgram(textured != 0, full != 0);
+      glUseProgram(p.program.get());
+      glUniformMatrix4fv(p.clip_from_camera, 1, GL_FALSE, clip_from_camera.data());
+      if (textured) glUniform1i(p.tag_texture, 0);
+    }
+  }
+
+  // Unit primitives, tessellated once.
+  box = Upload(UnitBoxMesh(), nullptr);
+  sphere = Upload(UnitSphereMesh(options.sphere_slices, options.sphere_stacks), nullptr);
+  cylinder = Upload(UnitCylinderMesh(options.cylinder_slices), nullptr);
+  tag_quad = UploadTagQuad();
+  tag_textures.resize(static_cast<std::size_t>(TagFamily36h11Size()));
+
+  // Fixed state: depth test, back faces culled (clockwise on screen, see projection.h), exact
+  // colours (no dithering or blending), tightly packed pixel transfers.
+  GLint extensions = 0;
+  glGetIntegerv(GL_NUM_EXTENSIONS, &extensions);
+  for (GLint i = 0; i < extensions; ++i) {
+    const auto* name = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
+    if (name && (std::string_view(name) == "GL_ARB_texture_filter_anisotropic" ||
+                 std::string_view(name) == "GL_EXT_texture_filter_anisotropic"))
+      anisotropy_supported = true;
+  }
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(kFrontFacesAreClockwise ? GL_CW : GL_CCW);
+  glDisable(GL_DITHER);
+  glDisable(GL_BLEND);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl::CheckGlError("setting up the renderer");
+}
+
+Renderer::Impl::~Impl() {
+  // GL objects are deleted by their members' destructors, which need this context current.
+  try {
+    context.MakeCurrent();
+  } catch (const vfg::Error&) {
+    // Nothing better to do while destroying: the context itself is destroyed next.
+  }
+}
+
+void Renderer::Impl::CheckInputs(const Scene& scene, const Eigen::Isometry3d& X_WC) const {
+  scene.Validate();
+  if (!IsRigid(X_WC)) throw vfg::Error("render: X_WC must be a finite rigid transform");
+}
+
+void Renderer::Impl::ForgetUnusedMeshes() {
+  // A mesh only this cache still holds can no longer appear in a scene.
+  for (auto it = meshes.begin(); it != meshes.end();) {
+    if (it->second.mesh.use_count() == 1)
+      it = meshes.erase(it);
+    else
+      ++it;
+  }
+}
+
+const GpuGeometry& Renderer::Impl::GeometryOf(const SceneShape& shape) {
+  switch (shape.kind) {
+    case ShapeKind::kBox:
+      return box;
+    case ShapeKind::kSphere:
+      return sphere;
+    case ShapeKind::kCylinder:
+      return cylinder;
+    case ShapeKind::kMesh:
+      break;
+  }
+  auto it = meshes.find(shape.mesh.get());
+  if (it == meshes.end())
+    it = meshes.emplace(shape.mesh.get(), CachedMesh{shape.mesh, Upload(*shape.mesh, nullptr)})
+             .first;
+  return it->second.geometry;
+}
+
+GLuint Renderer::Impl::TagTexture(int tag_id) {
+  gl::Object& texture = tag_textures[static_cast<std::size_t>(tag_id)];
+  if (texture.get() != 0) return texture.get();
+  // The 10 x 10 pattern upsampled with hard cell edges, then mipmapped for small/oblique views.
+  const cv::Mat pattern = TagPattern36h11(tag_id);
+  cv::Mat texels;
+  cv::resize(pattern, texels, cv::Size(), options.tag_texels_per_cell, options.tag_texels_per_cell,
+             cv::INTER_NEAREST);
+  texture = gl::Object::NewTexture();
+  glBindTexture(GL_TEXTURE_2D, texture.get());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, texels.cols, texels.rows, 0, GL_RED, GL_UNSIGNED_BYTE,
+               texels.data);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  if (anisotropy_supported && options.tag_max_anisotropy > 1.0f)
+    glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, options.tag_max_anisotropy);
+  gl::CheckGlError("creating a tag texture");
+  return texture.get();
+}
+
+void Renderer::Impl::SetLight(const gl::ShadedProgram& p, const Scene& scene,
+                              const Eigen::Isometry3d& X_CW) {
+  const DirectionalLight& light = scene.light;
+  const Eigen::Vector3d travel_C = light.frame == DirectionalLight::Frame::kWorld
+                                       ? Eigen::Vector3d(X_CW.linear() * light.direction)
+                                       : light.direction;
+  const Eigen::Vector3f to_light_C = (-travel_C.normalized()).cast<float>();
+  glUniform3f(p.to_light_camera, to_light_C.x(), to_light_C.y(), to_light_C.z());
+  glUniform1f(p.light_intensity, light.intensity);
+}
+
+void Renderer::Impl::SetMaterial(const gl::ShadedProgram& p, const Material& m) {
+  glUniform3f(p.albedo, m.rgb.x(), m.rgb.y(), m.rgb.z());
+  glUniform4f(p.shading, m.ambient, m.diffuse, m.specular, m.shininess);
+}
+
+void Renderer::Impl::SetPose(const gl::ShadedProgram& p, const Eigen::Isometry3d& X_CS,
+                             const Eigen::Vector3d& scale) {
+  // Composed in double (world coordinates may be large), handed to GL in float.
+  const Eigen::Matrix4f camera_from_shape =
+      (X_CS.matrix() * scale.homogeneous().asDiagonal()).cast<float>();
+  const Eigen::Matrix3f normal_from_shape =
+      (X_CS.linear() * scale.cwiseInverse().asDiagonal()).cast<float>();
+  glUniformMatrix4fv(p.camera_from_shape, 1, GL_FALSE, camera_from_shape.data());
+  glUniformMatrix3fv(p.normal_camera_from_shape, 1, GL_FALSE, normal_from_shape.data());
+}
+
+void Renderer::Impl::Draw(const Scene& scene, const Eigen::Isometry3d& X_WC, bool full) {
+  // Clear the attachments this pass writes.
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.get());
+  glViewport(0, 0, render_k.width, render_k.height);
+  glDrawBuffers(full ? 3 : 1, kDrawBuffers.data());
+  const std::array<float, 4> background = {scene.background_rgb.x(), scene.background_rgb.y(),
+                                           scene.background_rgb.z(), 1.0f};
+  glClearBufferfv(GL_COLOR, 0, background.data());
+  if (full) {
+    const std::array<float, 4> no_depth = {0.0f, 0.0f, 0.0f, 0.0f};
+    const std::array<GLuint, 4> no_instance = {kBackgroundInstanceId, 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 1, no_depth.data());
+    glClearBufferuiv(GL_COLOR, 2, no_instance.data());
+  }
+  const float far_depth = 1.0f;
+  glClearBufferfv(GL_DEPTH, 0, &far_depth);
+
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  DrawShapes(scene, X_CW, full);
+  DrawTags(scene, X_CW, full);
+}
+
+void Renderer::Impl::DrawShapes(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full) {
+  if (scene.shapes.empty()) return;
+  const gl::ShadedProgram& p = programs[0][full ? 1 : 0];
+  glUseProgram(p.program.get());
+  SetLight(p, scene, X_CW);
+  // Front to back by the shapes' origins, so that hidden fragments fail the early depth test.
+  draw_order.clear();
+  for (std::size_t i = 0; i < scene.shapes.size(); ++i)
+    draw_order.emplace_back((X_CW * scene.shapes[i].X_WS.translation()).z(), i);
+  std::sort(draw_order.begin(), draw_order.end());
+  GLuint bound = 0;
+  for (const auto& [z, i] : draw_order) {
+    const SceneShape& shape = scene.shapes[i];
+    const GpuGeometry& geometry = GeometryOf(shape);
+    if (geometry.vertex_array.get() != bound) {
+      bound = geometry.vertex_array.get();
+      glBindVertexArray(bound);
+    }
+    SetPose(p, X_CW * shape.X_WS, shape.Scale());
+    SetMaterial(p, shape.material);
+    if (full) glUniform1ui(p.instance_id, shape.instance_id);
+    glDrawElements(GL_TRIANGLES, geometry.index_count, GL_UNSIGNED_INT, nullptr);
+  }
+}
+
+void Renderer::Impl::DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full) {
+  if (scene.tags.empty()) return;
+  const gl::ShadedProgram& p = programs[1][full ? 1 : 0];
+  glUseProgram(p.program.get());
+  SetLight(p, scene, X_CW);
+  glBindVertexArray(tag_quad.vertex_array.get());
+  glActiveTexture(GL_TEXTURE0);
+  // Pull tags slightly forward in the depth test only, so that they win against the surface
+  // they are printed on even without a physical gap (the depth image keeps their true z).
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(-1.0f, -4.0f);
+  for (const SceneTag& tag : scene.tags) {
+    glBindTexture(GL_TEXTURE_2D, TagTexture(tag.tag_id));
+    const double edge = tag.size_m * TagTotalWidthCells() / TagBlackWidthCells();
+    SetPose(p, X_CW * tag.X_WT, Eigen::Vector3d(edge, edge, 1.0));
+    SetMaterial(p, tag.material);
+    glUniform1f(p.ink, tag.ink);
+    if (full) glUniform1ui(p.instance_id, tag.instance_id);
+    glDrawElements(GL_TRIANGLES, tag_quad.index_count, GL_UNSIGNED_INT, nullptr);
+  }
+  glDisable(GL_POLYGON_OFFSET_FILL);
+}
+
+void Renderer::Impl::ReadColor(cv::Mat* rgb) const {
+  Prepare(render_k.height, render_k.width, CV_8UC3, rgb);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, render_k.width, render_k.height, GL_BGR, GL_UNSIGNED_BYTE, rgb->data);
+}
+
+void Renderer::Impl::ReadDepthAndMask(cv::Mat* depth, cv::Mat* mask) const {
+  Prepare(render_k.height, render_k.width, CV_32FC1, depth);
+  Prepare(render_k.height, render_k.width, CV_16UC1, mask);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, render_k.width, render_k.height, GL_RED, GL_FLOAT, depth->data);
+  glReadBuffer(GL_COLOR_ATTACHMENT2);
+  glReadPixels(0, 0, render_k.width, render_k.height, GL_RED_INTEGER, GL_UNSIGNED_SHORT,
+               mask->data);
+}
+
+void Renderer::Impl::Finish(bool full, RenderedFrame* frame) {
+  if (!full) {
+    frame->depth.release();
+    frame->mask.release();
+  }
+  if (!distortion) return;
+  distortion->RemapLinear(pinhole.rgb, &frame->rgb);
+  if (full) {
+    distortion->RemapNearest(pinhole.depth, &frame->depth);
+    distortion->RemapNearest(pinhole.mask, &frame->mask);
+  }
+}
+
+void Renderer::Impl::Render(const Scene& scene, const Eigen::Isometry3d& X_WC,
+                            RenderOutputs outputs, RenderedFrame* frame) {
+  CheckInputs(scene, X_WC);
+  context.MakeCurrent();
+  ForgetUnusedMeshes();
+  const bool full = outputs == RenderOutputs::kRgbDepthMask;
+  Draw(scene, X_WC, full);
+  // Read straight into the frame without distortion, into the pinhole images with it.
+  RenderedFrame& target = distortion ? pinhole : *frame;
+  ReadColor(&target.rgb);
+  if (full) ReadDepthAndMask(&target.depth, &target.mask);
+  gl::CheckGlError("rendering a frame");
+  Finish(full, frame);
+}
+
+void Renderer::Impl::RenderExposure(std::span<const Scene> scenes,
+                                    std::span<const Eigen::Isometry3d> X_WC, RenderOutputs outputs,
+                                    RenderedFrame* frame) {
+  if (scenes.empty() || scenes.size() != X_WC.size())
+    throw vfg::Error(fmt::format("render exposure: needs as many camera poses as scenes (>= 1), "
+                                 "got {} scenes and {} poses",
+                                 scenes.size(), X_WC.size()));
+  if (scenes.size() == 1) {
+    Render(scenes[0], X_WC[0], outputs, frame);
+    return;
+  }
+  for (std::size_t i = 0; i < scenes.size(); ++i) CheckInputs(scenes[i], X_WC[i]);
+  context.MakeCurrent();
+  ForgetUnusedMeshes();
+
+  // Sum the sub-frames' colour in float; depth and mask from the middle one.
+  const bool full = outputs == RenderOutputs::kRgbDepthMask;
+  const std::size_t middle = scenes.size() / 2;
+  RenderedFrame& target = distortion ? pinhole : *frame;
+  accumulator.create(render_k.height, render_k.width, CV_32FC3);
+  accumulator.setTo(cv::Scalar::all(0));
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    const bool full_here = full && i == middle;
+    Draw(scenes[i], X_WC[i], full_here);
+    ReadColor(&subframe_rgb);
+    cv::accumulate(subframe_rgb, accumulator);
+    if (full_here) ReadDepthAndMask(&target.depth, &target.mask);
+  }
+  gl::CheckGlError("rendering an exposure");
+  Prepare(render_k.height, render_k.width, CV_8UC3, &target.rgb);
+  accumulator.convertTo(target.rgb, CV_8U, 1.0 / static_cast<double>(scenes.size()));
+  Finish(full, frame);
+}
+
+Renderer::Renderer(const CameraConfig& camera, const RendererOptions& options)
+    : impl_(std::make_unique<Impl>(camera, options)) {}
+
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+Renderer::Impl& Renderer::impl() const {
+  if (!impl_) throw vfg::Error("renderer used after it was moved from");
+  return *impl_;
+}
+
+void Renderer::Render(const Scene& scene, const Eigen::Isometry3d& X_WC, RenderOutputs outputs,
+                      RenderedFrame* frame) {
+  if (frame == nullptr) throw vfg::Error("render: frame must not be null");
+  impl().Render(scene, X_WC, outputs, frame);
+}
+
+RenderedFrame Renderer::Render(const Scene& scene, const Eigen::Isometry3d& X_WC,
+                               RenderOutputs outputs) {
+  RenderedFrame frame;
+  Render(scene, X_WC, outputs, &frame);
+  return frame;
+}
+
+void Renderer::RenderExposure(std::span<const Scene> scenes,
+                              std::span<const Eigen::Isometry3d> X_WC, RenderOutputs outputs,
+                              RenderedFrame* frame) {
+  if (frame == nullptr) throw vfg::Error("render exposure: frame must not be null");
+  impl().RenderExposure(scenes, X_WC, outputs, frame);
+}
+
+const Intrinsics& Renderer::intrinsics() const { return impl().camera.intrinsics; }
+const Intrinsics& Renderer::render_intrinsics() const { return impl().render_k; }
+const std::string& Renderer::gl_description() const { return impl().context.description(); }
+int Renderer::cached_mesh_count() const { return static_cast<int>(impl().meshes.size()); }
+
+std::vector<TimeUs> ExposureSubframeTimes(TimeUs t_capture_us, TimeUs exposure_us, int subframes) {
+  if (subframes < 1 || exposure_us < 0)
+    throw vfg::Error(fmt::format("exposure sub-frames: need n >= 1 and exposure >= 0, got {} and {}",
+                                 subframes, exposure_us));
+  std::vector<TimeUs> times;
+  times.reserve(static_cast<std::size_t>(subframes));
+  for (int k = 0; k < subframes; ++k)
+    times.push_back(t_capture_us + static_cast<TimeUs>(std::llround(
+                                       (k + 0.5) * static_cast<double>(exposure_us) / subframes)));
+  return times;
+}
+
+}  // namespace vfg::cam

@@ -1,0 +1,125 @@
+#pragma once
+// Headless off-screen renderer of a Scene through a camera (OSMesa / llvmpipe, no X display):
+// colour image, depth along the optical axis and instance mask, with the camera's lens
+// distortion applied so that images follow OpenCV's model exactly, and motion blur by averaging
+// sub-frames over the exposure.
+//
+// Conventions:
+// - X_WC is the camera's pose in OpenCV's camera frame (x right, y down, z forward); the one
+//   place it meets OpenGL's conventions is camera/render/projection.h.
+// - rgb is CV_8UC3 in B, G, R channel order (what cv::imwrite and cv::VideoWriter expect), row 0
+//   at the top of the image, pixel (u, v) centred at integer coordinates as in OpenCV.
+// - depth is CV_32FC1: the camera-frame z [m] of the surface seen at the pixel centre (not the
+//   distance along the ray); 0 where no surface is seen. With lens distortion it is still the z
+//   of the surface seen through that (distorted) pixel.
+// - mask is CV_16UC1: the instance id of the surface seen at the pixel centre, 0 for background.
+// - Threads: one renderer per thread. A renderer owns an OpenGL context and makes it current on
+//   the calling thread in every call; never call one renderer from two threads at once.
+//   Renderers on different threads may run concurrently.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "camera/camera_model.h"
+#include "camera/render/scene.h"
+
+namespace vfg::cam {
+
+/// Which images a render produces.
+enum class RenderOutputs {
+  kRgb,           ///< colour only (fastest)
+  kRgbDepthMask,  ///< colour, depth and instance mask, from the same rasterisation
+};
+
+/// One rendered frame. Render() writes into these buffers in place, reallocating only when the
+/// size or type changes, so clone() an image that must outlive the next render.
+struct RenderedFrame {
+  cv::Mat rgb;    ///< CV_8UC3, B G R
+  cv::Mat depth;  ///< CV_32FC1, camera-frame z [m], 0 = no surface (empty for kRgb)
+  cv::Mat mask;   ///< CV_16UC1, instance ids, 0 = background (empty for kRgb)
+};
+
+/// Renderer settings that are not part of the camera model.
+struct RendererOptions {
+  /// llvmpipe rasteriser threads (LP_NUM_THREADS). Mesa reads it once per process, when the
+  /// first context is created, so every renderer of a process must agree. >= 0 sets it (0 renders
+  /// on the calling thread); -1 leaves the environment (or llvmpipe's one-per-CPU default) alone.
+  /// Default 2: the fastest setting on the project's 2-core machines (0 and 1 are 1.2-1.6x
+  /// slower), and the camera renders while physics waits for it.
+  int lp_num_threads = 2;
+  /// Tessellation of the unit sphere and cylinder that sphere and cylinder shapes are scaled
+  /// from (built once per renderer). Defaults keep facets within 0.43 % of the radius of a sphere
+  /// and 0.12 % of a cylinder's (0.6 mm on the 0.5 m palm disc).
+  int sphere_slices = 48;
+  int sphere_stacks = 24;
+  int cylinder_slices = 64;
+  /// Texels per tag cell of the tag textures (upsampled from the 10 x 10 pattern, mipmapped), so
+  /// that edges stay crisp when a tag is large on screen and filtered when it is small.
+  int tag_texels_per_cell = 32;
+  /// Anisotropic filtering of tag textures for oblique tags (1 = off).
+  float tag_max_anisotropy = 8.0f;
+  /// OpenGL core-profile version requested from OSMesa (the shaders need 3.3).
+  int gl_major = 3;
+  int gl_minor = 3;
+
+  /// Throws vfg::Error for values outside their ranges.
+  void Validate() const;
+};
+
+/// Renders scenes through one camera. Not copyable; movable (a moved-from renderer throws).
+class Renderer {
+ public:
+  /// Sets up an off-screen context for `camera` (intrinsics, distortion, near/far clip; mount,
+  /// timing and realism belong to the caller). Throws vfg::Error if OSMesa cannot give a context,
+  /// or if the camera is invalid or larger than this OpenGL can render.
+  explicit Renderer(const CameraConfig& camera, const RendererOptions& options = {});
+  ~Renderer();
+  Renderer(Renderer&&) noexcept;
+  Renderer& operator=(Renderer&&) noexcept;
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Renders `scene` seen by a camera at X_WC into `frame`. Throws vfg::Error for an invalid
+  /// scene or pose. Meshes are uploaded the first time they are seen and reused while the scene
+  /// still holds them; primitive shapes cost only their pose.
+  void Render(const Scene& scene, const Eigen::Isometry3d& X_WC, RenderOutputs outputs,
+              RenderedFrame* frame);
+  /// Convenience form that returns a new frame.
+  RenderedFrame Render(const Scene& scene, const Eigen::Isometry3d& X_WC,
+                       RenderOutputs outputs = RenderOutputs::kRgb);
+
+  /// Motion blur: renders scenes[i] from X_WC[i] (the physics states at sub-times inside the
+  /// exposure, see ExposureSubframeTimes) and averages their colour images, then applies lens
+  /// distortion once. Depth and mask, when asked for, come from the middle sub-frame (index
+  /// n / 2). One scene gives the same frame as Render. Throws vfg::Error if the spans are empty
+  /// or differ in length.
+  void RenderExposure(std::span<const Scene> scenes, std::span<const Eigen::Isometry3d> X_WC,
+                      RenderOutputs outputs, RenderedFrame* frame);
+
+  /// Intrinsics of the output images (the camera's).
+  const Intrinsics& intrinsics() const;
+  /// Intrinsics of the pinhole image actually rasterised: the camera's without distortion, a
+  /// larger covering image with it.
+  const Intrinsics& render_intrinsics() const;
+  /// OpenGL version and renderer strings of the context.
+  const std::string& gl_description() const;
+  /// Number of meshes whose geometry is currently uploaded (primitives not counted).
+  int cached_mesh_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  Impl& impl() const;
+};
+
+/// Sub-frame times for motion blur over an exposure that starts at the capture time:
+/// t_capture + round((k + 0.5) * exposure / n) for k = 0 .. n-1 [us] (n = 1: the mid-exposure
+/// time). The caller renders the physics state nearest each time.
+std::vector<TimeUs> ExposureSubframeTimes(TimeUs t_capture_us, TimeUs exposure_us, int subframes);
+
+}  // namespace vfg::cam

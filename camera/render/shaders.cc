@@ -1,0 +1,134 @@
+#include "camera/render/shaders.h"
+
+#include <fmt/format.h>
+
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+
+namespace vfg::cam::gl {
+namespace {
+
+// Vertices go to OpenCV's camera frame, then to clip space with GlClipFromCamera.
+constexpr const char* kVertexBody = R"(
+layout(location = 0) in vec3 a_position_S;
+layout(location = 1) in vec3 a_normal_S;
+uniform mat4 u_camera_from_shape;
+uniform mat3 u_normal_camera_from_shape;
+uniform mat4 u_clip_from_camera;
+out vec3 v_position_C;
+out vec3 v_normal_C;
+#ifdef TEXTURED
+layout(location = 2) in vec2 a_uv;
+out vec2 v_uv;
+#endif
+void main() {
+  vec4 p_C = u_camera_from_shape * vec4(a_position_S, 1.0);
+  v_position_C = p_C.xyz;
+  v_normal_C = u_normal_camera_from_shape * a_normal_S;
+#ifdef TEXTURED
+  v_uv = a_uv;
+#endif
+  gl_Position = u_clip_from_camera * p_C;
+}
+)";
+
+// Blinn-Phong with one directional light; depth is the camera-frame z, interpolated
+// perspective-correctly, so it is exact for the drawn triangle.
+constexpr const char* kFragmentBody = R"(
+in vec3 v_position_C;
+in vec3 v_normal_C;
+uniform vec3 u_albedo;
+uniform vec4 u_shading;
+uniform vec3 u_to_light_C;
+uniform float u_light_intensity;
+layout(location = 0) out vec4 o_color;
+#ifdef TEXTURED
+in vec2 v_uv;
+uniform sampler2D u_tag;
+uniform float u_ink;
+#endif
+#ifdef FULL_OUTPUTS
+uniform uint u_instance_id;
+layout(location = 1) out float o_depth;
+layout(location = 2) out uint o_instance;
+#endif
+void main() {
+  vec3 n = normalize(v_normal_C);
+  vec3 to_eye = normalize(-v_position_C);
+  vec3 albedo = u_albedo;
+#ifdef TEXTURED
+  albedo *= mix(u_ink, 1.0, texture(u_tag, v_uv).r);
+#endif
+  float lambert = max(dot(n, u_to_light_C), 0.0);
+  vec3 halfway = normalize(u_to_light_C + to_eye);
+  float highlight = pow(max(dot(n, halfway), 0.0), u_shading.w) * step(1e-6, lambert);
+  vec3 lit = albedo * (u_shading.x + u_shading.y * u_light_intensity * lambert) +
+             vec3(u_shading.z * u_light_intensity * highlight);
+  o_color = vec4(lit, 1.0);
+#ifdef FULL_OUTPUTS
+  o_depth = v_position_C.z;
+  o_instance = u_instance_id;
+#endif
+}
+)";
+
+Object Compile(GLenum stage, const std::string& source, const char* what) {
+  Object shader(ObjectKind::kShader, glCreateShader(stage));
+  const char* text = source.c_str();
+  glShaderSource(shader.get(), 1, &text, nullptr);
+  glCompileShader(shader.get());
+  GLint ok = GL_FALSE;
+  glGetShaderiv(shader.get(), GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    GLint length = 0;
+    glGetShaderiv(shader.get(), GL_INFO_LOG_LENGTH, &length);
+    std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)), '\0');
+    glGetShaderInfoLog(shader.get(), length, nullptr, log.data());
+    throw vfg::Error(fmt::format("compiling the {} shader failed: {}", what, log.data()));
+  }
+  return shader;
+}
+
+}  // namespace
+
+ShadedProgram BuildShadedProgram(bool textured, bool full_outputs) {
+  const std::string header = fmt::format("#version 330 core\n{}{}", textured ? "#define TEXTURED\n" : "",
+                                         full_outputs ? "#define FULL_OUTPUTS\n" : "");
+  const Object vertex = Compile(GL_VERTEX_SHADER, header + kVertexBody, "vertex");
+  const Object fragment = Compile(GL_FRAGMENT_SHADER, header + kFragmentBody, "fragment");
+
+  ShadedProgram p;
+  p.program = Object(ObjectKind::kProgram, glCreateProgram());
+  const GLuint id = p.program.get();
+  glAttachShader(id, vertex.get());
+  glAttachShader(id, fragment.get());
+  glLinkProgram(id);
+  GLint ok = GL_FALSE;
+  glGetProgramiv(id, GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    GLint length = 0;
+    glGetProgramiv(id, GL_INFO_LOG_LENGTH, &length);
+    std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)), '\0');
+    glGetProgramInfoLog(id, length, nullptr, log.data());
+    throw vfg::Error(fmt::format("linking the shader program failed: {}", log.data()));
+  }
+  glDetachShader(id, vertex.get());
+  glDetachShader(id, fragment.get());
+
+  p.camera_from_shape = glGetUniformLocation(id, "u_camera_from_shape");
+  p.normal_camera_from_shape = glGetUniformLocation(id, "u_normal_camera_from_shape");
+  p.clip_from_camera = glGetUniformLocation(id, "u_clip_from_camera");
+  p.albedo = glGetUniformLocation(id, "u_albedo");
+  p.shading = glGetUniformLocation(id, "u_shading");
+  p.to_light_camera = glGetUniformLocation(id, "u_to_light_C");
+  p.light_intensity = glGetUniformLocation(id, "u_light_intensity");
+  p.instance_id = glGetUniformLocation(id, "u_instance_id");
+  p.tag_texture = glGetUniformLocation(id, "u_tag");
+  p.ink = glGetUniformLocation(id, "u_ink");
+  CheckGlError("building a shader program");
+  return p;
+}
+
+}  // namespace vfg::cam::gl

@@ -1,0 +1,462 @@
+#include "camera/vision/pose_estimator.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <opencv2/calib3d.hpp>
+
+#include "core/error.h"
+#include "core/rotation.h"
+
+namespace vfg::cam {
+namespace {
+
+using FailFn = std::function<void(bool in_consistency, std::string_view key, std::string reason)>;
+
+// Every range check of the config, shared by Validate() and the YAML parser.
+void CheckPoseConfig(const PoseEstimatorConfig& c, const FailFn& fail) {
+  const auto need = [&](bool ok, bool group, std::string_view key, double value,
+                        std::string_view range) {
+    if (!ok) fail(group, key, fmt::format("must be {}, got {}", range, vfg::FormatNumber(value)));
+  };
+  need(c.max_hamming >= 0 && c.max_hamming <= 3, false, "max_hamming", c.max_hamming,
+       "in [0, 3]");
+  need(c.min_decision_margin >= 0.0 && c.min_decision_margin <= 255.0, false,
+       "min_decision_margin", c.min_decision_margin, "in [0, 255] grey levels");
+  need(c.min_tag_side_px >= 4.0 && c.min_tag_side_px <= 4096.0, false, "min_tag_side_px",
+       c.min_tag_side_px, "in [4, 4096] px");
+  need(c.min_border_distance_px >= 0.0 && c.min_border_distance_px <= 100.0, false,
+       "min_border_distance_px", c.min_border_distance_px, "in [0, 100] px");
+  need(c.max_tag_reprojection_rms_px > 0.0 && c.max_tag_reprojection_rms_px <= 50.0, false,
+       "max_tag_reprojection_rms_px", c.max_tag_reprojection_rms_px, "in (0, 50] px");
+  need(c.max_reprojection_rms_px > 0.0 && c.max_reprojection_rms_px <= 50.0, false,
+       "max_reprojection_rms_px", c.max_reprojection_rms_px, "in (0, 50] px");
+  need(c.ambiguity_ratio >= 1.0 && c.ambiguity_ratio <= 100.0, false, "ambiguity_ratio",
+       c.ambiguity_ratio, "in [1, 100]");
+  need(c.corner_noise_px > 0.0 && c.corner_noise_px <= 10.0, false, "corner_noise_px",
+       c.corner_noise_px, "in (0, 10] px");
+  need(c.max_unresolved_ambiguity_deg >= 0.0 && c.max_unresolved_ambiguity_deg <= 180.0, false,
+       "max_unresolved_ambiguity_deg", c.max_unresolved_ambiguity_deg, "in [0, 180] deg");
+  const PoseEstimatorConfig::Consistency& k = c.consistency;
+  need(k.window_s >= 0.0 && k.window_s <= 60.0, true, "window_s", k.window_s,
+       "in [0, 60] s (0 turns the check off)");
+  need(k.max_translation_m > 0.0 && k.max_translation_m <= 10.0, true, "max_translation_m",
+       k.max_translation_m, "in (0, 10] m");
+  need(k.max_speed_m_s >= 0.0 && k.max_speed_m_s <= 100.0, true, "max_speed_m_s",
+       k.max_speed_m_s, "in [0, 100] m/s");
+  need(k.max_rotation_deg > 0.0 && k.max_rotation_deg <= 180.0, true, "max_rotation_deg",
+       k.max_rotation_deg, "in (0, 180] deg");
+  need(k.max_angular_speed_deg_s >= 0.0 && k.max_angular_speed_deg_s <= 36000.0, true,
+       "max_angular_speed_deg_s", k.max_angular_speed_deg_s, "in [0, 36000] deg/s");
+}
+
+// A layout tag that passed the image gates, with its corners ready for PnP.
+struct UsableTag {
+  const TagPlacement* placement = nullptr;
+  double decision_margin = 0.0;
+  std::array<cv::Point2d, 4> ideal;  // undistorted pixels
+  std::array<cv::Point3d, 4> p_O;    // corners in the object frame
+};
+
+// An object pose hypothesis and its RMS reprojection error over the corners in use.
+struct Candidate {
+  Eigen::Isometry3d X_CO = Eigen::Isometry3d::Identity();
+  double rms = 0.0;
+};
+
+Eigen::Isometry3d FromRvecTvec(const cv::Vec3d& rvec, const cv::Vec3d& tvec) {
+  cv::Matx33d R;
+  cv::Rodrigues(rvec, R);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = R(r, c);
+    X.translation()(r) = tvec[r];
+  }
+  return X;
+}
+
+void ToRvecTvec(const Eigen::Isometry3d& X, cv::Vec3d* rvec, cv::Vec3d* tvec) {
+  cv::Matx33d R;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) R(r, c) = X.linear()(r, c);
+    (*tvec)[r] = X.translation()(r);
+  }
+  cv::Rodrigues(R, *rvec);
+}
+
+// Sum of squared pixel errors of one tag's corners under X_CO (points behind the camera count
+// as a huge error).
+double SquaredError(const Eigen::Isometry3d& X_CO, const UsableTag& tag, const Intrinsics& k) {
+  double sum = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d p =
+        X_CO * Eigen::Vector3d(tag.p_O[i].x, tag.p_O[i].y, tag.p_O[i].z);
+    if (p.z() <= 1e-9) return 1e12;
+    const double du = k.fx * p.x() / p.z() + k.cx - tag.ideal[i].x;
+    const double dv = k.fy * p.y() / p.z() + k.cy - tag.ideal[i].y;
+    sum += du * du + dv * dv;
+  }
+  return sum;
+}
+
+double Rms(const Eigen::Isometry3d& X_CO, std::span<const UsableTag> tags, const Intrinsics& k) {
+  double sum = 0.0;
+  for (const UsableTag& t : tags) sum += SquaredError(X_CO, t, k);
+  return std::sqrt(sum / (4.0 * static_cast<double>(tags.size())));
+}
+
+cv::Mat CameraMatrix(const Intrinsics& k) {
+  return (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+}
+
+// The two IPPE_SQUARE solutions for one tag, as object poses.
+std::vector<Candidate> TagCandidates(const UsableTag& tag, const cv::Mat& K,
+                                     const Intrinsics& k) {
+  const std::array<Eigen::Vector3d, 4> c_T = TagCornersInTag(tag.placement->size_m);
+  std::array<cv::Point3d, 4> object;
+  for (int i = 0; i < 4; ++i) object[i] = {c_T[i].x(), c_T[i].y(), 0.0};
+  std::vector<cv::Mat> rvecs, tvecs;
+  cv::solvePnPGeneric(object, tag.ideal, K, cv::noArray(), rvecs, tvecs, false,
+                      cv::SOLVEPNP_IPPE_SQUARE);
+  std::vector<Candidate> out;
+  const Eigen::Isometry3d X_TO = tag.placement->X_OT.inverse();
+  for (std::size_t s = 0; s < rvecs.size(); ++s) {
+    Candidate c;
+    c.X_CO = FromRvecTvec(cv::Vec3d(rvecs[s]), cv::Vec3d(tvecs[s])) * X_TO;
+    c.rms = std::sqrt(SquaredError(c.X_CO, tag, k) / 4.0);
+    out.push_back(c);
+  }
+  return out;
+}
+
+// Levenberg-Marquardt refinement of X_CO over all corners of `tags`.
+Candidate Refine(const Eigen::Isometry3d& X_CO, std::span<const UsableTag> tags, const cv::Mat& K,
+                 const Intrinsics& k) {
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  object.reserve(4 * tags.size());
+  image.reserve(4 * tags.size());
+  for (const UsableTag& t : tags) {
+    object.insert(object.end(), t.p_O.begin(), t.p_O.end());
+    image.insert(image.end(), t.ideal.begin(), t.ideal.end());
+  }
+  cv::Vec3d rvec, tvec;
+  ToRvecTvec(X_CO, &rvec, &tvec);
+  cv::solvePnPRefineLM(object, image, K, cv::noArray(), rvec, tvec,
+                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-10));
+  Candidate c;
+  c.X_CO = FromRvecTvec(rvec, tvec);
+  c.rms = Rms(c.X_CO, tags, k);
+  // LM cannot make things worse than its start; keep the start if it somehow did.
+  const double start = Rms(X_CO, tags, k);
+  if (!(c.rms <= start)) {
+    c.X_CO = X_CO;
+    c.rms = start;
+  }
+  return c;
+}
+
+// Best and (if distinct) second-best object pose over all corners of `tags`: every tag's two
+// IPPE solutions seed a candidate; the best seed and the best seed that differs from it are
+// refined by LM.
+std::vector<Candidate> ObjectCandidates(std::span<const UsableTag> tags, const cv::Mat& K,
+                                        const Intrinsics& k) {
+  if (tags.size() == 1) {
+    std::vector<Candidate> c = TagCandidates(tags[0], K, k);
+    std::sort(c.begin(), c.end(), [](const Candidate& a, const Candidate& b) {
+      return a.rms < b.rms;
+    });
+    return c;
+  }
+  std::vector<Candidate> seeds;
+  for (const UsableTag& t : tags)
+    for (Candidate c : TagCandidates(t, K, k)) {
+      c.rms = Rms(c.X_CO, tags, k);
+      seeds.push_back(c);
+    }
+  std::sort(seeds.begin(), seeds.end(),
+            [](const Candidate& a, const Candidate& b) { return a.rms < b.rms; });
+  std::vector<Candidate> out;
+  out.push_back(Refine(seeds.front().X_CO, tags, K, k));
+  // Distinct: rotated by more than 1 degree from the refined best.
+  for (std::size_t i = 1; i < seeds.size(); ++i) {
+    if (RotationDistance(seeds[i].X_CO.linear(), out[0].X_CO.linear()) < Radians(1.0)) continue;
+    Candidate second = Refine(seeds[i].X_CO, tags, K, k);
+    if (RotationDistance(second.X_CO.linear(), out[0].X_CO.linear()) >= Radians(1.0)) {
+      out.push_back(second);
+      if (out[1].rms < out[0].rms) std::swap(out[0], out[1]);
+    }
+    break;
+  }
+  return out;
+}
+
+std::string TagList(std::span<const UsableTag> tags) {
+  std::string s;
+  for (const UsableTag& t : tags) s += fmt::format("{}{}", s.empty() ? "" : ", ", t.placement->id);
+  return s;
+}
+
+}  // namespace
+
+void PoseEstimatorConfig::Validate() const {
+  CheckPoseConfig(*this, [](bool group, std::string_view key, std::string reason) {
+    throw vfg::Error(fmt::format("pose.{}{}: {}", group ? "consistency." : "", key, reason));
+  });
+}
+
+PoseEstimatorConfig ParsePoseEstimatorConfig(const vfg::ConfigNode& node) {
+  PoseEstimatorConfig c;
+  c.max_hamming = node.Get<int>("max_hamming", c.max_hamming);
+  c.min_decision_margin = node.Get<double>("min_decision_margin", c.min_decision_margin);
+  c.min_tag_side_px = node.Get<double>("min_tag_side_px", c.min_tag_side_px);
+  c.min_border_distance_px = node.Get<double>("min_border_distance_px", c.min_border_distance_px);
+  c.max_tag_reprojection_rms_px =
+      node.Get<double>("max_tag_reprojection_rms_px", c.max_tag_reprojection_rms_px);
+  c.max_reprojection_rms_px =
+      node.Get<double>("max_reprojection_rms_px", c.max_reprojection_rms_px);
+  c.ambiguity_ratio = node.Get<double>("ambiguity_ratio", c.ambiguity_ratio);
+  c.corner_noise_px = node.Get<double>("corner_noise_px", c.corner_noise_px);
+  c.max_unresolved_ambiguity_deg =
+      node.Get<double>("max_unresolved_ambiguity_deg", c.max_unresolved_ambiguity_deg);
+  const std::optional<vfg::ConfigNode> k = node.MaybeChild("consistency");
+  if (k) {
+    PoseEstimatorConfig::Consistency& s = c.consistency;
+    s.window_s = k->Get<double>("window_s", s.window_s);
+    s.max_translation_m = k->Get<double>("max_translation_m", s.max_translation_m);
+    s.max_speed_m_s = k->Get<double>("max_speed_m_s", s.max_speed_m_s);
+    s.max_rotation_deg = k->Get<double>("max_rotation_deg", s.max_rotation_deg);
+    s.max_angular_speed_deg_s =
+        k->Get<double>("max_angular_speed_deg_s", s.max_angular_speed_deg_s);
+  }
+  CheckPoseConfig(c, [&](bool group, std::string_view key, std::string reason) {
+    if (group && k) k->Fail(key, reason);
+    node.Fail(group ? fmt::format("consistency.{}", key) : std::string(key), reason);
+  });
+  if (k) k->Finish();
+  node.Finish();
+  return c;
+}
+
+const char* ToString(UnavailableReason reason) {
+  switch (reason) {
+    case UnavailableReason::kDetectorFailure: return "detector_failure";
+    case UnavailableReason::kNoTag: return "no_tag";
+    case UnavailableReason::kDuplicateTag: return "duplicate_tag";
+    case UnavailableReason::kHamming: return "hamming";
+    case UnavailableReason::kDecisionMargin: return "decision_margin";
+    case UnavailableReason::kImageBorder: return "image_border";
+    case UnavailableReason::kTooFewPixels: return "too_few_pixels";
+    case UnavailableReason::kReprojectionError: return "reprojection_error";
+    case UnavailableReason::kAmbiguous: return "ambiguous";
+    case UnavailableReason::kInconsistentJump: return "inconsistent_jump";
+  }
+  return "unknown";
+}
+
+PoseEstimator::PoseEstimator(const PoseEstimatorConfig& config, const CameraConfig& camera,
+                             const TagLayout& layout)
+    : config_(config),
+      intrinsics_(camera.intrinsics),
+      distortion_(camera.distortion),
+      layout_(layout) {
+  config_.Validate();
+  if (layout_.family != "tag36h11")
+    throw vfg::Error(fmt::format("PoseEstimator: tag family '{}' is not supported", layout_.family));
+  if (layout_.tags.empty()) throw vfg::Error("PoseEstimator: the tag layout has no tags");
+}
+
+PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, TimeUs t_capture_us,
+                                   const std::optional<Eigen::Isometry3d>& X_WC,
+                                   PoseEstimatorState* state) const {
+  ++state->images;
+  const Intrinsics& k = intrinsics_;
+  const PoseEstimatorConfig& g = config_;
+  std::vector<TagRejection> rejected;
+  const auto unavailable = [&](UnavailableReason reason, std::string detail) -> PoseResult {
+    return Unavailable{t_capture_us, reason, std::move(detail), rejected};
+  };
+
+  // 1. Image gates on each detection of a layout tag (ids of other tags are ignored).
+  std::vector<const TagDetection*> passed;
+  int layout_tags_seen = 0;
+  for (const TagDetection& d : detections) {
+    if (layout_.FindTag(d.id) == nullptr) continue;
+    ++layout_tags_seen;
+    const auto reject = [&](UnavailableReason r, double v) { rejected.push_back({d.id, r, v}); };
+    const long copies = std::count_if(detections.begin(), detections.end(),
+                                      [&](const TagDetection& o) { return o.id == d.id; });
+    double border = std::numeric_limits<double>::infinity();
+    for (const cv::Point2d& p : d.corners)
+      border = std::min({border, p.x, p.y, k.width - 1 - p.x, k.height - 1 - p.y});
+    if (copies > 1) {
+      reject(UnavailableReason::kDuplicateTag, static_cast<double>(copies));
+    } else if (d.hamming > g.max_hamming) {
+      reject(UnavailableReason::kHamming, d.hamming);
+    } else if (d.decision_margin < g.min_decision_margin) {
+      reject(UnavailableReason::kDecisionMargin, d.decision_margin);
+    } else if (border < g.min_border_distance_px) {
+      reject(UnavailableReason::kImageBorder, border);
+    } else {
+      passed.push_back(&d);
+    }
+  }
+
+  // 2. Undistort the corners of the tags that passed (P = K: ideal pixels), then gate on size.
+  std::vector<cv::Point2d> distorted, ideal;
+  distorted.reserve(4 * passed.size());
+  for (const TagDetection* d : passed) distorted.insert(distorted.end(), d->corners.begin(), d->corners.end());
+  const cv::Mat K = CameraMatrix(k);
+  if (!distorted.empty() && !distortion_.IsZero()) {
+    const Eigen::Matrix<double, 5, 1> dc = distortion_.Coefficients();
+    const cv::Mat D = (cv::Mat_<double>(1, 5) << dc[0], dc[1], dc[2], dc[3], dc[4]);
+    cv::undistortPoints(distorted, ideal, K, D, cv::noArray(), K,
+                        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 1e-6));
+  } else {
+    ideal = distorted;
+  }
+  std::vector<UsableTag> tags;
+  tags.reserve(passed.size());
+  for (std::size_t i = 0; i < passed.size(); ++i) {
+    UsableTag t;
+    t.placement = layout_.FindTag(passed[i]->id);
+    t.decision_margin = passed[i]->decision_margin;
+    double side = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 4; ++c) {
+      t.ideal[c] = ideal[4 * i + c];
+      side = std::min(side, cv::norm(ideal[4 * i + c] - ideal[4 * i + (c + 1) % 4]));
+    }
+    const std::array<Eigen::Vector3d, 4> p_O = TagCornersInObject(*t.placement);
+    for (int c = 0; c < 4; ++c) t.p_O[c] = {p_O[c].x(), p_O[c].y(), p_O[c].z()};
+    if (side < g.min_tag_side_px) {
+      rejected.push_back({t.placement->id, UnavailableReason::kTooFewPixels, side});
+      continue;
+    }
+    tags.push_back(t);
+  }
+
+  const auto reject_summary = [&]() {
+    std::string s;
+    for (const TagRejection& r : rejected)
+      s += fmt::format("{}tag {}: {} ({})", s.empty() ? "" : "; ", r.id, ToString(r.reason),
+                       vfg::FormatNumber(r.value));
+    return s;
+  };
+  if (tags.empty()) {
+    if (layout_tags_seen == 0)
+      return unavailable(UnavailableReason::kNoTag,
+                         fmt::format("no tag of the layout among {} detections", detections.size()));
+    // Report the gate that the most promising tag failed (the latest in gate order).
+    UnavailableReason worst = rejected.front().reason;
+    for (const TagRejection& r : rejected) worst = std::max(worst, r.reason);
+    return unavailable(worst, reject_summary());
+  }
+
+  // 3. Pose over all usable tags; drop tags that disagree with the others and refit.
+  std::vector<Candidate> candidates = ObjectCandidates(tags, K, k);
+  while (tags.size() > 1) {
+    std::size_t worst = 0;
+    double worst_rms = -1.0;
+    for (std::size_t i = 0; i < tags.size(); ++i) {
+      const double rms = std::sqrt(SquaredError(candidates[0].X_CO, tags[i], k) / 4.0);
+      if (rms > worst_rms) worst_rms = rms, worst = i;
+    }
+    if (worst_rms <= g.max_tag_reprojection_rms_px) break;
+    rejected.push_back({tags[worst].placement->id, UnavailableReason::kReprojectionError, worst_rms});
+    tags.erase(tags.begin() + static_cast<std::ptrdiff_t>(worst));
+    candidates = ObjectCandidates(tags, K, k);
+  }
+  if (tags.size() == 1) {
+    const double rms = candidates[0].rms;
+    if (rms > g.max_tag_reprojection_rms_px) {
+      rejected.push_back({tags[0].placement->id, UnavailableReason::kReprojectionError, rms});
+      return unavailable(UnavailableReason::kReprojectionError,
+                         fmt::format("tag {}: corners fit no square pose (RMS {} px > {} px)",
+                                     tags[0].placement->id, vfg::FormatNumber(rms),
+                                     vfg::FormatNumber(g.max_tag_reprojection_rms_px)));
+    }
+  }
+
+  // 4. The planar ambiguity: settled by the previous estimate when there is a recent one.
+  const PoseEstimatorState::Accepted* prev = nullptr;
+  const double dt = state->last ? UsToSeconds(t_capture_us - state->last->t_capture_us) : -1.0;
+  if (state->last && dt >= 0.0 && dt <= g.consistency.window_s) prev = &*state->last;
+  const bool world = X_WC.has_value() && prev != nullptr && prev->X_WO.has_value();
+  const auto compared = [&](const Eigen::Isometry3d& X_CO) -> Eigen::Isometry3d {
+    return world ? Eigen::Isometry3d(*X_WC * X_CO) : X_CO;
+  };
+  const auto previous = [&]() -> Eigen::Isometry3d { return world ? *prev->X_WO : prev->X_CO; };
+
+  Candidate chosen = candidates[0];
+  bool ambiguous = false;
+  AmbiguityResolution resolution = AmbiguityResolution::kNone;
+  if (candidates.size() > 1 &&
+      candidates[1].rms < g.ambiguity_ratio * std::max(candidates[0].rms, g.corner_noise_px)) {
+    ambiguous = true;
+    if (prev != nullptr) {
+      const Eigen::Matrix3d R_prev = previous().linear();
+      const double d0 = RotationDistance(compared(candidates[0].X_CO).linear(), R_prev);
+      const double d1 = RotationDistance(compared(candidates[1].X_CO).linear(), R_prev);
+      if (d1 < d0) chosen = candidates[1];
+      resolution = AmbiguityResolution::kPreviousEstimate;
+    } else {
+      const double apart = Degrees(
+          RotationDistance(candidates[0].X_CO.linear(), candidates[1].X_CO.linear()));
+      if (apart > g.max_unresolved_ambiguity_deg)
+        return unavailable(
+            UnavailableReason::kAmbiguous,
+            fmt::format("tags [{}]: two poses {} deg apart fit equally well (RMS {} vs {} px) "
+                        "and there is no previous estimate",
+                        TagList(tags), vfg::FormatNumber(apart),
+                        vfg::FormatNumber(candidates[0].rms), vfg::FormatNumber(candidates[1].rms)));
+      resolution = AmbiguityResolution::kUnresolved;
+    }
+  }
+
+  // 5. Overall fit and consistency with the previous estimate.
+  if (chosen.rms > g.max_reprojection_rms_px)
+    return unavailable(UnavailableReason::kReprojectionError,
+                       fmt::format("tags [{}]: RMS reprojection error {} px > {} px", TagList(tags),
+                                   vfg::FormatNumber(chosen.rms),
+                                   vfg::FormatNumber(g.max_reprojection_rms_px)));
+  if (prev != nullptr) {
+    const Eigen::Isometry3d now = compared(chosen.X_CO), before = previous();
+    const double moved = (now.translation() - before.translation()).norm();
+    const double turned = Degrees(RotationDistance(now.linear(), before.linear()));
+    const double max_moved = g.consistency.max_translation_m + g.consistency.max_speed_m_s * dt;
+    const double max_turned =
+        g.consistency.max_rotation_deg + g.consistency.max_angular_speed_deg_s * dt;
+    if (moved > max_moved || turned > max_turned)
+      return unavailable(
+          UnavailableReason::kInconsistentJump,
+          fmt::format("tags [{}]: moved {} m and turned {} deg in {} s (allowed {} m, {} deg)",
+                      TagList(tags), vfg::FormatNumber(moved), vfg::FormatNumber(turned),
+                      vfg::FormatNumber(dt), vfg::FormatNumber(max_moved),
+                      vfg::FormatNumber(max_turned)));
+  }
+
+  // 6. Accept.
+  ObjectPoseMeasurement m;
+  m.t_capture_us = t_capture_us;
+  m.X_CO = chosen.X_CO;
+  if (X_WC) m.X_WO = *X_WC * chosen.X_CO;
+  std::sort(tags.begin(), tags.end(), [](const UsableTag& a, const UsableTag& b) {
+    return a.placement->id < b.placement->id;
+  });
+  for (const UsableTag& t : tags) {
+    m.tag_ids.push_back(t.placement->id);
+    m.decision_margins.push_back(t.decision_margin);
+  }
+  m.reprojection_rms_px = chosen.rms;
+  m.ambiguous = ambiguous;
+  m.resolution = resolution;
+  m.rejected = std::move(rejected);
+  state->last = PoseEstimatorState::Accepted{t_capture_us, m.X_CO, m.X_WO};
+  ++state->accepted;
+  return m;
+}
+
+}  // namespace vfg::cam

@@ -1,0 +1,183 @@
+#pragma once
+// Object pose from AprilTag detections: gates each tag, undistorts its corners, solves one PnP
+// over every usable tag of the object's layout and says honestly when it cannot.
+//
+// Frames: C is the camera (OpenCV: x right, y down, z forward), O the object (tag_layout.h), W the
+// world. The estimator is a const description (config, camera, layout) plus an explicit
+// PoseEstimatorState that the caller owns, so a run can be replayed from its inputs.
+//
+// Method. One usable tag: IPPE_SQUARE gives both planar-pose solutions; if their reprojection
+// errors are too close to call (near-frontal or small tags) the one nearer the previous estimate
+// wins, and without one the measurement is only accepted when the two solutions differ little.
+// Several tags: every tag's two IPPE solutions seed candidates for the object pose, each scored
+// on all corners; the best is refined by Levenberg-Marquardt over all corners, tags that disagree
+// with the others are dropped and the fit repeated.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "camera/camera_model.h"
+#include "camera/tag_layout.h"
+#include "camera/vision/tag_detector.h"
+#include "core/config_node.h"
+#include "core/time.h"
+
+namespace vfg::cam {
+
+/// Gates and thresholds (YAML mapping `pose`, all keys optional). Pixel thresholds are in the
+/// undistorted image (camera matrix K, no distortion).
+struct PoseEstimatorConfig {
+  /// Largest number of corrected bits accepted in a decoded tag.
+  int max_hamming = 0;
+  /// Smallest accepted decision margin [grey levels].
+  double min_decision_margin = 25.0;
+  /// Smallest accepted edge of a tag's black square [px].
+  double min_tag_side_px = 12.0;
+  /// Tags with a corner closer than this to the image border are rejected [px] (a tag cut by
+  /// the border can still decode, with wrong corners).
+  double min_border_distance_px = 3.0;
+  /// Largest RMS reprojection error of one tag's corners under the object pose [px]; in a
+  /// multi-tag fit, tags above it are dropped as inconsistent with the others.
+  double max_tag_reprojection_rms_px = 1.0;
+  /// Largest RMS reprojection error over all corners used [px].
+  double max_reprojection_rms_px = 0.8;
+  /// Two candidate poses are "ambiguous" when the second's RMS error is below this multiple of
+  /// max(best RMS, corner_noise_px).
+  double ambiguity_ratio = 3.0;
+  /// Corner noise floor used in the ambiguity test [px].
+  double corner_noise_px = 0.1;
+  /// Without a previous estimate an ambiguous pose is accepted (and flagged) only if the two
+  /// candidates' rotations differ by at most this [deg]; otherwise it is "unavailable".
+  double max_unresolved_ambiguity_deg = 5.0;
+
+  /// Consistency with the previous accepted estimate, applied while it is at most `window_s` old:
+  /// the pose may move by max_translation_m + max_speed_m_s * dt and turn by
+  /// max_rotation_deg + max_angular_speed_deg_s * dt. Compared in the world frame when X_WC is
+  /// known for both, else in the camera frame.
+  struct Consistency {
+    double window_s = 0.5;
+    double max_translation_m = 0.02;
+    double max_speed_m_s = 1.0;
+    double max_rotation_deg = 5.0;
+    double max_angular_speed_deg_s = 180.0;
+  } consistency;
+
+  /// Throws vfg::Error naming the first invalid field.
+  void Validate() const;
+};
+
+/// Reads `pose` settings; unknown keys and out-of-range values are ConfigErrors.
+PoseEstimatorConfig ParsePoseEstimatorConfig(const vfg::ConfigNode& node);
+
+/// Why a tag was not used, or why there is no measurement.
+enum class UnavailableReason {
+  kDetectorFailure,    ///< the detector itself failed (not the same as "no tag")
+  kNoTag,              ///< no tag of the object's layout was detected
+  kDuplicateTag,       ///< the same layout id was detected more than once
+  kHamming,            ///< too many corrected bits
+  kDecisionMargin,     ///< decision margin below the gate
+  kImageBorder,        ///< tag touches the image border
+  kTooFewPixels,       ///< tag too small in the image
+  kReprojectionError,  ///< corners do not fit the pose (per tag or overall)
+  kAmbiguous,          ///< two poses fit and nothing tells them apart
+  kInconsistentJump,   ///< the pose jumped too far from the previous estimate
+};
+
+/// Stable lower-case name of a reason ("decision_margin", ...), for logs and JSON.
+const char* ToString(UnavailableReason reason);
+
+/// A detected layout tag that was not used, and the value that failed its gate.
+struct TagRejection {
+  int id = -1;
+  UnavailableReason reason = UnavailableReason::kNoTag;
+  double value = 0.0;
+};
+
+/// How the planar-pose ambiguity was settled.
+enum class AmbiguityResolution {
+  kNone,              ///< one candidate clearly fitted best
+  kPreviousEstimate,  ///< the candidate nearer the previous estimate was taken
+  kUnresolved,        ///< candidates fitted equally well but differed little; best fit taken
+};
+
+/// An accepted object-pose measurement.
+struct ObjectPoseMeasurement {
+  TimeUs t_capture_us = 0;
+  Eigen::Isometry3d X_CO = Eigen::Isometry3d::Identity();
+  /// X_WC * X_CO when the caller gave X_WC.
+  std::optional<Eigen::Isometry3d> X_WO;
+  /// Tags whose corners were used, ascending, and their decision margins.
+  std::vector<int> tag_ids;
+  std::vector<double> decision_margins;
+  /// RMS reprojection error over all corners used [px, undistorted image].
+  double reprojection_rms_px = 0.0;
+  /// True when two poses explained the corners about equally well (see `resolution`).
+  bool ambiguous = false;
+  AmbiguityResolution resolution = AmbiguityResolution::kNone;
+  /// Layout tags that were detected but not used.
+  std::vector<TagRejection> rejected;
+};
+
+/// No measurement for this image, and why.
+struct Unavailable {
+  TimeUs t_capture_us = 0;
+  UnavailableReason reason = UnavailableReason::kNoTag;
+  /// Human-readable specifics (which tag, which value, which gate).
+  std::string detail;
+  std::vector<TagRejection> rejected;
+};
+
+/// Either a measurement or an explicit "unavailable": callers must look at which it is.
+using PoseResult = std::variant<ObjectPoseMeasurement, Unavailable>;
+
+/// The measurement in `r`, or nullptr when unavailable.
+inline const ObjectPoseMeasurement* Measurement(const PoseResult& r) {
+  return std::get_if<ObjectPoseMeasurement>(&r);
+}
+
+/// What the estimator remembers between images (owned by the caller).
+struct PoseEstimatorState {
+  struct Accepted {
+    TimeUs t_capture_us = 0;
+    Eigen::Isometry3d X_CO = Eigen::Isometry3d::Identity();
+    std::optional<Eigen::Isometry3d> X_WO;
+  };
+  /// Last accepted measurement, if any.
+  std::optional<Accepted> last;
+  /// Images processed and measurements accepted.
+  std::int64_t images = 0;
+  std::int64_t accepted = 0;
+};
+
+/// Estimates the object's pose from the detections in one image.
+class PoseEstimator {
+ public:
+  /// Validates `config`; keeps copies of the camera's intrinsics/distortion and the layout.
+  PoseEstimator(const PoseEstimatorConfig& config, const CameraConfig& camera,
+                const TagLayout& layout);
+
+  /// Pose of the object from `detections` (as TagDetector reports them) of an image captured at
+  /// `t_capture_us`. With X_WC the measurement also carries X_WO. Updates `state` (the previous
+  /// estimate only when a measurement is accepted).
+  [[nodiscard]] PoseResult Estimate(std::span<const TagDetection> detections, TimeUs t_capture_us,
+                                    const std::optional<Eigen::Isometry3d>& X_WC,
+                                    PoseEstimatorState* state) const;
+
+  const PoseEstimatorConfig& config() const { return config_; }
+  const TagLayout& layout() const { return layout_; }
+
+ private:
+  PoseEstimatorConfig config_;
+  Intrinsics intrinsics_;
+  Distortion distortion_;
+  TagLayout layout_;
+};
+
+}  // namespace vfg::cam

@@ -1,0 +1,90 @@
+#pragma once
+// AprilTag detection: a RAII wrapper around the apriltag C library (which stays out of this
+// header). Corners come back in OpenCV's pixel convention (pixel centres at integer coordinates;
+// the library's +0.5 px offset removed) and still distorted: undistortion belongs to the pose
+// stage, which knows the camera model.
+
+#include <array>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "core/config_node.h"
+
+namespace vfg::cam {
+
+/// Detector settings (YAML mapping `detector`, all keys optional).
+struct DetectorConfig {
+  /// Tag family; only "tag36h11" (the prism's) is supported.
+  std::string family = "tag36h11";
+  /// Worker threads of the library (1 = run in the calling thread, no worker pool).
+  int threads = 1;
+  /// Quad detection on an image decimated by this factor (1 = full resolution). Decoding and
+  /// edge refinement always use the full-resolution image.
+  double decimate = 2.0;
+  /// Gaussian blur sigma for quad detection [px]; 0 = off, < 0 sharpens.
+  double sigma = 0.0;
+  /// Refine quad edges on the full-resolution image (needed for accuracy when decimating).
+  bool refine_edges = true;
+  /// Sharpening of the decoded samples (the library's default 0.25).
+  double decode_sharpening = 0.25;
+  /// Bit errors the library corrects when decoding (0..3); reported as `hamming`.
+  int max_bits_corrected = 2;
+
+  /// Throws vfg::Error naming the first invalid field.
+  void Validate() const;
+};
+
+/// Reads `detector` settings; unknown keys and out-of-range values are ConfigErrors.
+DetectorConfig ParseDetectorConfig(const vfg::ConfigNode& node);
+
+/// One decoded tag. Corners are in the library's order p[0..3] (see tag_layout.h: bottom-left,
+/// bottom-right, top-right, top-left of the printed tag), in distorted image pixels with
+/// OpenCV's convention (pixel centres at integers).
+struct TagDetection {
+  int id = -1;
+  /// Bits corrected to decode the id.
+  int hamming = 0;
+  /// The library's decision margin: mean distance of the sampled bits from the threshold
+  /// [grey levels]; small values mean a weak or damaged code.
+  double decision_margin = 0.0;
+  std::array<cv::Point2d, 4> corners;
+  cv::Point2d centre;
+};
+
+/// Outcome of one detection call. `ok == false` means the library failed (e.g. its worker
+/// threads could not be started): the detection list is then empty and means nothing, which is
+/// not the same as "no tag in view".
+struct [[nodiscard]] DetectStatus {
+  bool ok = true;
+  /// errno reported by the library on failure (0 if it set none).
+  int error_number = 0;
+  /// What failed, for logs.
+  std::string message;
+};
+
+/// The apriltag detector for one family, configured once. Not thread-safe: use one per thread.
+class TagDetector {
+ public:
+  explicit TagDetector(const DetectorConfig& config);
+  ~TagDetector();
+  TagDetector(const TagDetector&) = delete;
+  TagDetector& operator=(const TagDetector&) = delete;
+  TagDetector(TagDetector&&) noexcept;
+  TagDetector& operator=(TagDetector&&) noexcept;
+
+  /// Detects tags in an 8-bit grey (CV_8UC1) or RGB (CV_8UC3) image. Fills `detections`
+  /// (cleared first; its capacity is reused) sorted by id. Throws vfg::Error for an image of
+  /// another type; library failures are returned, not thrown.
+  DetectStatus Detect(const cv::Mat& image, std::vector<TagDetection>* detections);
+
+  const DetectorConfig& config() const { return config_; }
+
+ private:
+  struct Impl;
+  DetectorConfig config_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vfg::cam

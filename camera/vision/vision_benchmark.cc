@@ -1,0 +1,607 @@
+#include "camera/vision/vision_benchmark.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <string_view>
+
+#include "core/error.h"
+#include "core/rotation.h"
+
+namespace vfg::cam {
+namespace {
+
+using Polygon = std::vector<cv::Point2d>;
+
+// Ground truth of one tag in one image.
+struct TagTruth {
+  int id = -1;
+  std::array<cv::Point2d, 4> corners;  // distorted pixels, detector order
+  double size_px = 0.0;                // sqrt of the projected black-square area
+  bool in_view = false;                // facing the camera within the view angle, inside the image
+};
+
+cv::Mat CameraMatrix(const Intrinsics& k) {
+  return (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+}
+
+cv::Mat DistortionVector(const Distortion& d) {
+  return (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
+}
+
+double Area(const Polygon& p) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const cv::Point2d& u = p[i];
+    const cv::Point2d& v = p[(i + 1) % p.size()];
+    a += u.x * v.y - v.x * u.y;
+  }
+  return 0.5 * std::abs(a);
+}
+
+// The part of convex polygon `p` where n . x >= c (Sutherland-Hodgman, one plane).
+Polygon ClipHalfPlane(const Polygon& p, const cv::Point2d& n, double c) {
+  Polygon out;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const cv::Point2d& a = p[i];
+    const cv::Point2d& b = p[(i + 1) % p.size()];
+    const double da = n.dot(a) - c, db = n.dot(b) - c;
+    if (da >= 0) out.push_back(a);
+    if ((da >= 0) != (db >= 0)) out.push_back(a + (b - a) * (da / (da - db)));
+  }
+  return out;
+}
+
+Polygon InsideImage(const Polygon& p, const Intrinsics& k) {
+  // Pixel centres run 0..W-1; the image covers [-0.5, W-0.5] x [-0.5, H-0.5].
+  Polygon q = ClipHalfPlane(p, {1, 0}, -0.5);
+  q = ClipHalfPlane(q, {-1, 0}, -(k.width - 0.5));
+  q = ClipHalfPlane(q, {0, 1}, -0.5);
+  return ClipHalfPlane(q, {0, -1}, -(k.height - 0.5));
+}
+
+std::vector<TagTruth> Truth(const CameraConfig& camera, const TagLayout& layout,
+                            const Eigen::Isometry3d& X_CO, double max_view_angle_deg) {
+  const cv::Mat K = CameraMatrix(camera.intrinsics), D = DistortionVector(camera.distortion);
+  std::vector<TagTruth> out;
+  for (const TagPlacement& tag : layout.tags) {
+    TagTruth t;
+    t.id = tag.id;
+    const Eigen::Isometry3d X_CT = X_CO * tag.X_OT;
+    const Eigen::Vector3d sight = X_CT.translation().normalized();
+    // z_T points into the face: the tag faces the camera when z_T runs along the line of sight.
+    const double cos_view = X_CT.linear().col(2).dot(sight);
+    std::vector<cv::Point3d> p;
+    bool in_front = true;
+    for (const Eigen::Vector3d& c : TagCornersInObject(tag)) {
+      const Eigen::Vector3d q = X_CO * c;
+      in_front = in_front && q.z() > 0.01;
+      p.emplace_back(q.x(), q.y(), q.z());
+    }
+    if (!in_front) {
+      out.push_back(t);
+      continue;
+    }
+    std::vector<cv::Point2d> px;
+    cv::projectPoints(p, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, px);
+    std::copy(px.begin(), px.end(), t.corners.begin());
+    const Polygon quad(px.begin(), px.end());
+    t.size_px = std::sqrt(Area(quad));
+    const bool inside =
+        std::all_of(px.begin(), px.end(), [&](const cv::Point2d& c) {
+          return c.x >= 4 && c.y >= 4 && c.x <= camera.intrinsics.width - 5 &&
+                 c.y <= camera.intrinsics.height - 5;
+        });
+    t.in_view = inside && cos_view > std::cos(Radians(max_view_angle_deg));
+    out.push_back(t);
+  }
+  return out;
+}
+
+// A random object pose at depth `z` whose origin projects into the central part of the image,
+// with at least one tag in view.
+Eigen::Isometry3d RandomPose(std::mt19937_64& rng, double z, const CameraConfig& camera,
+                             const TagLayout& layout, double max_view_angle_deg) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.25, 0.75);
+  const Intrinsics& k = camera.intrinsics;
+  for (int attempt = 0; attempt < 10000; ++attempt) {
+    Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+    q.normalize();
+    Eigen::Isometry3d X_CO = Eigen::Isometry3d::Identity();
+    X_CO.linear() = q.toRotationMatrix();
+    const double u = uniform(rng) * k.width, v = uniform(rng) * k.height;
+    X_CO.translation() = Eigen::Vector3d((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
+    for (const TagTruth& t : Truth(camera, layout, X_CO, max_view_angle_deg))
+      if (t.in_view) return X_CO;
+  }
+  throw vfg::Error(fmt::format("vision benchmark: no object pose at {} m shows a tag", z));
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t j = std::min(i + 1, v.size() - 1);
+  return v[i] + (pos - static_cast<double>(i)) * (v[j] - v[i]);
+}
+
+// Accumulates errors of accepted measurements.
+struct ErrorAccumulator {
+  int images = 0, accepted = 0, false_accepts = 0;
+  std::vector<double> t_mm, r_deg;
+
+  void AddImage() { ++images; }
+  // Returns true for a false accept.
+  bool Add(const ObjectPoseMeasurement& m, const Eigen::Isometry3d& X_CO,
+           const VisionBenchmarkConfig& c) {
+    ++accepted;
+    const double et = 1000.0 * (m.X_CO.translation() - X_CO.translation()).norm();
+    const double er = Degrees(RotationDistance(m.X_CO.linear(), X_CO.linear()));
+    t_mm.push_back(et);
+    r_deg.push_back(er);
+    const bool bad = et > c.false_accept_translation_mm || er > c.false_accept_rotation_deg;
+    false_accepts += bad;
+    return bad;
+  }
+  ErrorStats Stats() const {
+    ErrorStats s;
+    s.images = images;
+    s.accepted = accepted;
+    s.false_accepts = false_accepts;
+    s.median_translation_mm = Percentile(t_mm, 0.5);
+    s.p95_translation_mm = Percentile(t_mm, 0.95);
+    s.median_rotation_deg = Percentile(r_deg, 0.5);
+    s.p95_rotation_deg = Percentile(r_deg, 0.95);
+    return s;
+  }
+};
+
+bool Detected(const std::vector<TagDetection>& detections, int id) {
+  return std::any_of(detections.begin(), detections.end(),
+                     [&](const TagDetection& d) { return d.id == id; });
+}
+
+// Fraction of `quad` covered by {n . x >= c}.
+double CoveredFraction(const Polygon& quad, const cv::Point2d& n, double c) {
+  return Area(ClipHalfPlane(quad, n, c)) / Area(quad);
+}
+
+std::vector<cv::Point2f> ToFloat(const Polygon& p) {
+  std::vector<cv::Point2f> out;
+  for (const cv::Point2d& q : p) out.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y));
+  return out;
+}
+
+// A disc as a 64-gon.
+Polygon Disc(const cv::Point2d& centre, double radius) {
+  Polygon p;
+  for (int i = 0; i < 64; ++i) {
+    const double a = 2.0 * M_PI * i / 64.0;
+    p.push_back(centre + radius * cv::Point2d(std::cos(a), std::sin(a)));
+  }
+  return p;
+}
+
+// Fraction of `quad` covered by the disc.
+double DiscCoveredFraction(const Polygon& quad, const cv::Point2d& centre, double radius) {
+  std::vector<cv::Point2f> overlap;
+  const float a = cv::intersectConvexConvex(ToFloat(quad), ToFloat(Disc(centre, radius)), overlap);
+  return a / Area(quad);
+}
+
+void PaintOccluder(cv::Mat* image, const Polygon& region, double grey) {
+  if (region.size() < 3) return;
+  // Sub-pixel vertices (8 fractional bits) with antialiased edges. OpenCV's fill puts pixel
+  // centres at integers, as the camera model does.
+  constexpr int kShift = 8;
+  std::vector<cv::Point> pts;
+  for (const cv::Point2d& p : region)
+    pts.emplace_back(cvRound(p.x * (1 << kShift)), cvRound(p.y * (1 << kShift)));
+  cv::fillConvexPoly(*image, pts, cv::Scalar::all(grey), cv::LINE_AA, kShift);
+}
+
+nlohmann::json StatsJson(const ErrorStats& s) {
+  return {{"images", s.images},
+          {"accepted", s.accepted},
+          {"false_accepts", s.false_accepts},
+          {"median_translation_error_mm", s.median_translation_mm},
+          {"p95_translation_error_mm", s.p95_translation_mm},
+          {"median_rotation_error_deg", s.median_rotation_deg},
+          {"p95_rotation_error_deg", s.p95_rotation_deg}};
+}
+
+}  // namespace
+
+cv::Mat AddPixelNoise(const cv::Mat& image, double sigma, std::uint64_t seed) {
+  if (sigma <= 0.0) return image.clone();
+  cv::Mat f, noise(image.size(), CV_32FC(image.channels()));
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, sigma);
+  image.convertTo(f, CV_32F);
+  f += noise;
+  cv::Mat out;
+  f.convertTo(out, image.type());
+  return out;
+}
+
+cv::Mat AddMotionBlur(const cv::Mat& image, double length_px, double angle_rad) {
+  if (length_px <= 0.5) return image.clone();
+  // Kernel: the segment of the given length splatted bilinearly at fine steps, normalised.
+  const int half = static_cast<int>(std::ceil(0.5 * length_px)) + 1;
+  const int size = 2 * half + 1;
+  cv::Mat kernel(size, size, CV_32F, cv::Scalar(0));
+  const int steps = static_cast<int>(std::ceil(length_px * 20.0)) + 1;
+  const double dx = std::cos(angle_rad), dy = std::sin(angle_rad);
+  for (int s = 0; s < steps; ++s) {
+    const double t = (static_cast<double>(s) / (steps - 1) - 0.5) * length_px;
+    const double x = half + t * dx, y = half + t * dy;
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    const double fx = x - x0, fy = y - y0;
+    kernel.at<float>(y0, x0) += static_cast<float>((1 - fx) * (1 - fy));
+    kernel.at<float>(y0, x0 + 1) += static_cast<float>(fx * (1 - fy));
+    kernel.at<float>(y0 + 1, x0) += static_cast<float>((1 - fx) * fy);
+    kernel.at<float>(y0 + 1, x0 + 1) += static_cast<float>(fx * fy);
+  }
+  kernel /= cv::sum(kernel)[0];
+  cv::Mat out;
+  cv::filter2D(image, out, -1, kernel, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
+  return out;
+}
+
+VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
+                                         const VisionConfig& vision, const CameraConfig& camera,
+                                         const TagLayout& layout,
+                                         const BenchmarkImageSource& source,
+                                         const std::function<void(const std::string&)>& progress) {
+  const auto say = [&](const std::string& s) {
+    if (progress) progress(s);
+  };
+  // Detector and estimator as VisionPipeline combines them, kept apart to time each.
+  TagDetector detector(vision.detector);
+  const PoseEstimator estimator(vision.pose, camera, layout);
+  std::vector<TagDetection> detections;
+  std::mt19937_64 rng(config.seed);
+  VisionBenchmarkResult result;
+  const double view = config.max_view_angle_deg;
+  const auto render = [&](const Eigen::Isometry3d& X_CO) {
+    cv::Mat img = source(X_CO);
+    if (img.cols != camera.intrinsics.width || img.rows != camera.intrinsics.height)
+      throw vfg::Error(fmt::format("vision benchmark: the image source returned {}x{}, the camera "
+                                   "is {}x{}",
+                                   img.cols, img.rows, camera.intrinsics.width,
+                                   camera.intrinsics.height));
+    return img;
+  };
+  // Runs detection and pose on a fresh state (every image on its own, no previous estimate).
+  struct Timing {
+    double detect_ms = 0.0, pose_ms = 0.0;
+  };
+  const auto process = [&](const cv::Mat& img, Timing* timing) -> PoseResult {
+    using Clock = std::chrono::steady_clock;
+    PoseEstimatorState state;
+    const auto t0 = Clock::now();
+    const DetectStatus status = detector.Detect(img, &detections);
+    const auto t1 = Clock::now();
+    if (!status.ok)
+      throw vfg::Error(fmt::format("vision benchmark: the detector failed: {}", status.message));
+    PoseResult r = estimator.Estimate(detections, 0, std::nullopt, &state);
+    const auto t2 = Clock::now();
+    if (timing != nullptr) {
+      timing->detect_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+      timing->pose_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+    }
+    return r;
+  };
+
+  std::vector<SizeBin> bins;
+  for (std::size_t i = 0; i + 1 < config.tag_size_bins_px.size(); ++i)
+    bins.push_back({config.tag_size_bins_px[i], config.tag_size_bins_px[i + 1], 0, 0});
+  const auto count_sizes = [&](const std::vector<TagTruth>& truth) {
+    for (const TagTruth& t : truth) {
+      if (!t.in_view) continue;
+      for (SizeBin& b : bins)
+        if (t.size_px >= b.min_px && t.size_px < b.max_px) {
+          ++b.tags;
+          b.detected += Detected(detections, t.id);
+        }
+    }
+  };
+
+  // 1. Clean images over the working range (accuracy, timing) and far away (detection only).
+  ErrorAccumulator clean, single, multi;
+  std::vector<double> times, detect_times, pose_times, warm_times;
+  for (double z : config.distances_m) {
+    ErrorAccumulator here;
+    for (int i = 0; i < config.poses_per_distance; ++i) {
+      const Eigen::Isometry3d X_CO = RandomPose(rng, z, camera, layout, view);
+      const cv::Mat img = render(X_CO);
+      Timing timing;
+      const PoseResult r = process(img, &timing);
+      times.push_back(timing.detect_ms + timing.pose_ms);
+      detect_times.push_back(timing.detect_ms);
+      pose_times.push_back(timing.pose_ms);
+      // The same image again, with the caches warm (no rendering in between).
+      const PoseResult again = process(img, &timing);
+      (void)again;
+      warm_times.push_back(timing.detect_ms + timing.pose_ms);
+      here.AddImage();
+      clean.AddImage();
+      if (const ObjectPoseMeasurement* m = Measurement(r)) {
+        here.Add(*m, X_CO, config);
+        clean.Add(*m, X_CO, config);
+        (m->tag_ids.size() == 1 ? single : multi).Add(*m, X_CO, config);
+      }
+      count_sizes(Truth(camera, layout, X_CO, view));
+    }
+    result.distances_m.push_back(z);
+    result.per_distance.push_back(here.Stats());
+    say(fmt::format("clean {} m: {}/{} accepted", z, here.accepted, here.images));
+  }
+  for (double z : config.far_distances_m) {
+    for (int i = 0; i < config.poses_per_distance; ++i) {
+      const Eigen::Isometry3d X_CO = RandomPose(rng, z, camera, layout, view);
+      const PoseResult r = process(render(X_CO), nullptr);
+      (void)r;
+      count_sizes(Truth(camera, layout, X_CO, view));
+    }
+    say(fmt::format("far {} m done", z));
+  }
+  result.clean = clean.Stats();
+  result.clean_single_tag = single.Stats();
+  result.clean_multi_tag = multi.Stats();
+  result.detection_vs_size = bins;
+  result.median_detect_and_pose_ms = Percentile(times, 0.5);
+  result.p95_detect_and_pose_ms = Percentile(times, 0.95);
+  result.timed_calls = static_cast<int>(times.size());
+  result.median_detect_ms = Percentile(detect_times, 0.5);
+  result.median_pose_ms = Percentile(pose_times, 0.5);
+  result.median_warm_detect_and_pose_ms = Percentile(warm_times, 0.5);
+
+  // Poses for the robustness sweeps, each with one in-view tag to occlude (seen well enough to
+  // be detected when clean: within 60 degrees of frontal and at least 20 px).
+  struct Base {
+    Eigen::Isometry3d X_CO;
+    cv::Mat image;
+    std::vector<TagTruth> truth;
+  };
+  std::vector<Base> pool;
+  const int pool_size = std::max(config.occlusion_trials, config.degradation_trials);
+  for (int i = 0; i < pool_size; ++i) {
+    const double z = config.robustness_distances_m[static_cast<std::size_t>(i) %
+                                                   config.robustness_distances_m.size()];
+    for (;;) {
+      const Eigen::Isometry3d X_CO = RandomPose(rng, z, camera, layout, 60.0);
+      std::vector<TagTruth> truth = Truth(camera, layout, X_CO, 60.0);
+      if (std::none_of(truth.begin(), truth.end(),
+                       [](const TagTruth& t) { return t.in_view && t.size_px >= 20.0; }))
+        continue;
+      pool.push_back({X_CO, render(X_CO), std::move(truth)});
+      break;
+    }
+  }
+  const auto pick_target = [&](const Base& b) {
+    std::vector<const TagTruth*> ok;
+    for (const TagTruth& t : b.truth)
+      if (t.in_view && t.size_px >= 20.0) ok.push_back(&t);
+    return *ok[std::uniform_int_distribution<std::size_t>(0, ok.size() - 1)(rng)];
+  };
+
+  // 2. Partial occlusion of one tag, by an occluder and by the image border.
+  int occluded_trials = 0, false_alone = 0, false_all = 0;
+  const double shades[3] = {30.0, 128.0, 220.0};
+  for (const std::string_view kind : {"card", "disc", "border"}) {
+    for (double f : config.occluded_fractions) {
+      OcclusionRow row;
+      row.kind = std::string(kind);
+      row.fraction = f;
+      for (int trial = 0; trial < config.occlusion_trials; ++trial) {
+        const Base& base = pool[static_cast<std::size_t>(trial) % pool.size()];
+        const TagTruth target = pick_target(base);
+        Eigen::Isometry3d X_CO = base.X_CO;
+        cv::Mat img;
+        const Polygon quad(target.corners.begin(), target.corners.end());
+        if (kind == "card") {
+          img = base.image.clone();
+          if (f > 0.0) {
+            // A straight-edged card from a random side, covering fraction f of the black square
+            // and reaching a little past the tag.
+            const double a = std::uniform_real_distribution<double>(0.0, 2.0 * M_PI)(rng);
+            const cv::Point2d n(std::cos(a), std::sin(a));
+            double lo = 1e300, hi = -1e300;
+            for (const cv::Point2d& p : quad) lo = std::min(lo, n.dot(p)), hi = std::max(hi, n.dot(p));
+            for (int it = 0; it < 60; ++it) {
+              const double mid = 0.5 * (lo + hi);
+              (CoveredFraction(quad, n, mid) > f ? lo : hi) = mid;
+            }
+            cv::Point2d centre(0, 0);
+            for (const cv::Point2d& p : quad) centre += 0.25 * p;
+            Polygon card;
+            for (const cv::Point2d& p : quad) card.push_back(centre + 1.6 * (p - centre));
+            PaintOccluder(&img, ClipHalfPlane(card, n, 0.5 * (lo + hi)), shades[trial % 3]);
+          }
+        } else if (kind == "disc") {
+          img = base.image.clone();
+          if (f > 0.0) {
+            // A round occluder (a fingertip) centred at a random point of the black square,
+            // its radius set so that it covers fraction f of the square.
+            cv::Point2d lo_c = quad[0], hi_c = quad[0];
+            for (const cv::Point2d& p : quad) {
+              lo_c = {std::min(lo_c.x, p.x), std::min(lo_c.y, p.y)};
+              hi_c = {std::max(hi_c.x, p.x), std::max(hi_c.y, p.y)};
+            }
+            cv::Point2d centre;
+            std::uniform_real_distribution<double> ux(lo_c.x, hi_c.x), uy(lo_c.y, hi_c.y);
+            do {
+              centre = {ux(rng), uy(rng)};
+            } while (cv::pointPolygonTest(ToFloat(quad), cv::Point2f(centre), false) <= 0);
+            double lo = 0.0, hi = 2.0 * std::max(hi_c.x - lo_c.x, hi_c.y - lo_c.y);
+            for (int it = 0; it < 50; ++it) {
+              const double mid = 0.5 * (lo + hi);
+              (DiscCoveredFraction(quad, centre, mid) < f ? lo : hi) = mid;
+            }
+            PaintOccluder(&img, Disc(centre, 0.5 * (lo + hi)), shades[trial % 3]);
+          }
+        } else {
+          // Slide the object sideways until fraction f of the tag is outside the image.
+          const int side = std::uniform_int_distribution<int>(0, 3)(rng);
+          const Eigen::Vector3d dir = side == 0   ? Eigen::Vector3d(-1, 0, 0)
+                                      : side == 1 ? Eigen::Vector3d(1, 0, 0)
+                                      : side == 2 ? Eigen::Vector3d(0, -1, 0)
+                                                  : Eigen::Vector3d(0, 1, 0);
+          const auto outside = [&](double s) {
+            Eigen::Isometry3d X = base.X_CO;
+            X.translation() += s * dir;
+            for (const TagTruth& t : Truth(camera, layout, X, 90.0))
+              if (t.id == target.id) {
+                const Polygon q(t.corners.begin(), t.corners.end());
+                return 1.0 - Area(InsideImage(q, camera.intrinsics)) / Area(q);
+              }
+            return 1.0;
+          };
+          img = base.image;
+          if (f > 0.0) {
+            double lo = 0.0, hi = 4.0 * base.X_CO.translation().z();
+            for (int it = 0; it < 60; ++it) {
+              const double mid = 0.5 * (lo + hi);
+              (outside(mid) < f ? lo : hi) = mid;
+            }
+            X_CO.translation() += 0.5 * (lo + hi) * dir;
+            img = render(X_CO);
+          }
+        }
+        ++row.trials;
+        const PoseResult all = process(img, nullptr);
+        const bool seen = Detected(detections, target.id);
+        row.detected += seen;
+        ErrorAccumulator acc_all, acc_alone;
+        if (const ObjectPoseMeasurement* m = Measurement(all)) {
+          ++row.accepted_all;
+          row.used_occluded_tag +=
+              std::count(m->tag_ids.begin(), m->tag_ids.end(), target.id) > 0;
+          row.false_accepts_all += acc_all.Add(*m, X_CO, config);
+        }
+        std::vector<TagDetection> alone;
+        for (const TagDetection& d : detections)
+          if (d.id == target.id) alone.push_back(d);
+        PoseEstimatorState state;
+        const PoseResult one = estimator.Estimate(alone, 0, std::nullopt, &state);
+        if (const ObjectPoseMeasurement* m = Measurement(one)) {
+          ++row.accepted_alone;
+          row.false_accepts_alone += acc_alone.Add(*m, X_CO, config);
+        }
+        if (f > 0.0) ++occluded_trials;
+      }
+      if (f > 0.0) {
+        false_alone += row.false_accepts_alone;
+        false_all += row.false_accepts_all;
+      }
+      result.occlusion.push_back(row);
+    }
+    say(fmt::format("occlusion by {} done", kind));
+  }
+  if (occluded_trials > 0) {
+    result.false_accept_rate = static_cast<double>(false_alone) / occluded_trials;
+    result.false_accept_rate_all_tags = static_cast<double>(false_all) / occluded_trials;
+  }
+
+  // 3. Pixel noise and motion blur on the clean robustness images.
+  const auto degrade = [&](const std::vector<double>& levels, bool noise) {
+    std::vector<DegradationRow> rows;
+    for (double level : levels) {
+      DegradationRow row;
+      row.level = level;
+      ErrorAccumulator acc;
+      for (int i = 0; i < config.degradation_trials; ++i) {
+        const Base& base = pool[static_cast<std::size_t>(i) % pool.size()];
+        const cv::Mat img =
+            noise ? AddPixelNoise(base.image, level, config.seed * 7919 + static_cast<std::uint64_t>(i))
+                  : AddMotionBlur(base.image, level,
+                                  std::uniform_real_distribution<double>(0.0, M_PI)(rng));
+        const PoseResult r = process(img, nullptr);
+        acc.AddImage();
+        if (const ObjectPoseMeasurement* m = Measurement(r)) acc.Add(*m, base.X_CO, config);
+        for (const TagTruth& t : base.truth) {
+          if (!t.in_view) continue;
+          ++row.tags;
+          row.detected += Detected(detections, t.id);
+        }
+      }
+      row.errors = acc.Stats();
+      rows.push_back(row);
+    }
+    return rows;
+  };
+  result.noise = degrade(config.noise_sigmas, true);
+  say("noise done");
+  result.blur = degrade(config.blur_lengths_px, false);
+  say("blur done");
+  return result;
+}
+
+nlohmann::json ToJson(const VisionBenchmarkResult& r) {
+  nlohmann::json j;
+  j["median_translation_error_mm"] = r.clean.median_translation_mm;
+  j["p95_translation_error_mm"] = r.clean.p95_translation_mm;
+  j["median_rotation_error_deg"] = r.clean.median_rotation_deg;
+  j["p95_rotation_error_deg"] = r.clean.p95_rotation_deg;
+  j["false_accept_rate"] = r.false_accept_rate;
+  j["false_accept_rate_all_tags"] = r.false_accept_rate_all_tags;
+  j["median_detect_and_pose_ms"] = r.median_detect_and_pose_ms;
+  j["p95_detect_and_pose_ms"] = r.p95_detect_and_pose_ms;
+  j["timed_calls"] = r.timed_calls;
+  j["median_detect_ms"] = r.median_detect_ms;
+  j["median_pose_ms"] = r.median_pose_ms;
+  j["median_warm_detect_and_pose_ms"] = r.median_warm_detect_and_pose_ms;
+  j["clean"] = StatsJson(r.clean);
+  j["clean_single_tag"] = StatsJson(r.clean_single_tag);
+  j["clean_multi_tag"] = StatsJson(r.clean_multi_tag);
+  j["per_distance"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.per_distance.size(); ++i) {
+    nlohmann::json d = StatsJson(r.per_distance[i]);
+    d["distance_m"] = r.distances_m[i];
+    j["per_distance"].push_back(d);
+  }
+  j["detection_vs_tag_size"] = nlohmann::json::array();
+  for (const SizeBin& b : r.detection_vs_size)
+    j["detection_vs_tag_size"].push_back(
+        {{"min_px", b.min_px},
+         {"max_px", b.max_px},
+         {"tags", b.tags},
+         {"detected", b.detected},
+         {"rate", b.tags > 0 ? static_cast<double>(b.detected) / b.tags : 0.0}});
+  j["occlusion"] = nlohmann::json::array();
+  for (const OcclusionRow& o : r.occlusion)
+    j["occlusion"].push_back({{"kind", o.kind},
+                              {"fraction", o.fraction},
+                              {"trials", o.trials},
+                              {"detected", o.detected},
+                              {"accepted_alone", o.accepted_alone},
+                              {"false_accepts_alone", o.false_accepts_alone},
+                              {"accepted_all", o.accepted_all},
+                              {"used_occluded_tag", o.used_occluded_tag},
+                              {"false_accepts_all", o.false_accepts_all}});
+  const auto rows = [](const std::vector<DegradationRow>& v, const char* name) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const DegradationRow& d : v) {
+      nlohmann::json e = StatsJson(d.errors);
+      e[name] = d.level;
+      e["tags"] = d.tags;
+      e["detected"] = d.detected;
+      e["detection_rate"] = d.tags > 0 ? static_cast<double>(d.detected) / d.tags : 0.0;
+      a.push_back(e);
+    }
+    return a;
+  };
+  j["noise"] = rows(r.noise, "sigma");
+  j["blur"] = rows(r.blur, "length_px");
+  return j;
+}
+
+}  // namespace vfg::cam

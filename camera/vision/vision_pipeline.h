@@ -1,0 +1,60 @@
+#pragma once
+// The vision half of the camera: image -> AprilTag detections -> object pose or "unavailable".
+// One VisionConfig (YAML) holds the detector settings and the pose gates.
+//
+// YAML layout (every key optional; defaults in tag_detector.h and pose_estimator.h):
+//   detector: {family, threads, decimate, sigma, refine_edges, decode_sharpening,
+//              max_bits_corrected}
+//   pose: {max_hamming, min_decision_margin, min_tag_side_px, min_border_distance_px,
+//          max_tag_reprojection_rms_px, max_reprojection_rms_px, ambiguity_ratio,
+//          corner_noise_px, max_unresolved_ambiguity_deg,
+//          consistency: {window_s, max_translation_m, max_speed_m_s, max_rotation_deg,
+//                        max_angular_speed_deg_s}}
+
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "camera/camera_model.h"
+#include "camera/tag_layout.h"
+#include "camera/vision/pose_estimator.h"
+#include "camera/vision/tag_detector.h"
+#include "core/config_node.h"
+
+namespace vfg::cam {
+
+/// Detector settings and pose gates.
+struct VisionConfig {
+  DetectorConfig detector;
+  PoseEstimatorConfig pose;
+};
+
+/// Reads a vision config from a YAML mapping with optional `detector` and `pose` mappings.
+VisionConfig ParseVisionConfig(const vfg::ConfigNode& node);
+
+/// Loads and validates a vision config file.
+VisionConfig LoadVisionConfig(const std::filesystem::path& file);
+
+/// Detector + pose estimator for one camera and one tagged object. Not thread-safe.
+class VisionPipeline {
+ public:
+  VisionPipeline(const VisionConfig& config, const CameraConfig& camera, const TagLayout& layout);
+
+  /// Object pose in `image` (8-bit grey or RGB, as rendered: distorted by the camera model)
+  /// captured at `t_capture_us`; X_WC, when given, adds X_WO. A detector failure comes back as
+  /// Unavailable{kDetectorFailure}. Updates `state` as PoseEstimator::Estimate does.
+  [[nodiscard]] PoseResult Process(const cv::Mat& image, TimeUs t_capture_us,
+                                   const std::optional<Eigen::Isometry3d>& X_WC,
+                                   PoseEstimatorState* state);
+
+  /// Detections of the last Process call (empty after a detector failure).
+  const std::vector<TagDetection>& detections() const { return detections_; }
+  const PoseEstimator& estimator() const { return estimator_; }
+
+ private:
+  TagDetector detector_;
+  PoseEstimator estimator_;
+  std::vector<TagDetection> detections_;
+};
+
+}  // namespace vfg::cam

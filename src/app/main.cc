@@ -1,0 +1,70 @@
+// vfgrasp: the command-line front end. Each subcommand lives in its own file; this one only
+// parses arguments and turns errors into messages and exit codes (0 ok, 1 run failed, 2 input).
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+
+#include "app/bench_command.h"
+#include "app/plot.h"
+#include "app/run_command.h"
+#include "app/version.h"
+#include "core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vfgrasp: vision-in-the-loop grasping and manipulation simulator\n"
+               "(Kawamura, Tahara, Kurazume, Hasegawa: robust grasping against lack of real-time "
+               "object information)"};
+  app.set_version_flag("--version", vfg::app::VersionString());
+  app.require_subcommand(1);
+
+  vfg::app::RunOptions run;
+  std::string run_out;
+  CLI::App* run_cmd = app.add_subcommand("run", "Run one scenario and write its results");
+  run_cmd->add_option("scenario", run.scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--out", run_out, "Output folder (default results/<scenario name>/)");
+  run_cmd->add_flag("--quiet,-q", run.quiet, "No progress display or final report");
+
+  CLI::App* bench_cmd = app.add_subcommand("bench", "Benchmarks that print their figures");
+  bench_cmd->require_subcommand(1);
+  vfg::app::BenchSimOptions bench_sim;
+  bench_sim.scenario = vfg::app::SourceRoot() / "experiments" / "paper_ground_truth.yaml";
+  std::string bench_sim_out;
+  CLI::App* bench_sim_cmd =
+      bench_cmd->add_subcommand("sim", "Physics + control steps per second and real-time factor");
+  bench_sim_cmd->add_option("--scenario", bench_sim.scenario, "Scenario to time")
+      ->check(CLI::ExistingFile)->capture_default_str();
+  bench_sim_cmd->add_option("--duration", bench_sim.duration_s, "Simulated seconds per repeat")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  bench_sim_cmd->add_option("--repeat", bench_sim.repeat, "Repeats (the median is reported)")
+      ->check(CLI::Range(1, 100))->capture_default_str();
+  bench_sim_cmd->add_option("--out", bench_sim_out, "Folder for bench_sim.json");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  spdlog::set_pattern("[%l] %v");
+  try {
+    if (*run_cmd) {
+      if (!run_out.empty()) run.out = run_out;
+      return vfg::app::RunCommand(run);
+    }
+    if (*bench_sim_cmd) {
+      if (!bench_sim_out.empty()) bench_sim.out = bench_sim_out;
+      return vfg::app::BenchSimCommand(bench_sim);
+    }
+  } catch (const vfg::ConfigError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const vfg::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "internal error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,19 @@
+#pragma once
+// `vfgrasp run SCENARIO.yaml [--out DIR] [--quiet]`
+
+#include <filesystem>
+#include <optional>
+
+namespace vfg::app {
+
+struct RunOptions {
+  std::filesystem::path scenario;
+  std::optional<std::filesystem::path> out;  ///< default results/<scenario name>/
+  bool quiet = false;
+};
+
+/// Runs one scenario and writes trace.csv, summary.json, manifest.json and plot.png.
+/// Returns the process exit code: 0 ok, 1 the run diverged/dropped, 2 bad input.
+int RunCommand(const RunOptions& options);
+
+}  // namespace vfg::app

@@ -1,0 +1,43 @@
+#pragma once
+// The controller's settings as a scenario gives them: Table 2 values, the deviations from them
+// (each an explicit field), and the control rate.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "control/grasp_controller.h"
+#include "core/config_node.h"
+#include "model/hand_arm_model.h"
+
+namespace vfg::control {
+
+struct ControllerConfig {
+  double rate_hz = 1000.0;  ///< control rate; torques are held between updates
+  double f_d = 10.0;
+  double K_p = 4.762;
+  double K_o = 0.238;
+  /// Joint damping C per group in joint order: arm (5), thumb (5), finger 2 (4), finger 3 (4).
+  Eigen::VectorXd damping;
+  /// Deviations from Table 2: multipliers on the arm's and on all fingers' damping.
+  double arm_damping_scale = 1.0;
+  double finger_damping_scale = 1.0;
+  Eigen::Vector3d x_d = Eigen::Vector3d(0.100, 0.500, 0.700);
+  /// R_d as given (Table 2 prints it to two decimals) and its projection onto SO(3).
+  Eigen::Matrix3d R_d_given = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();
+  /// Distance of the given R_d from the nearest rotation (Frobenius norm).
+  double R_d_projection_residual = 0.0;
+
+  /// Gains in the form the control law takes (scales applied, radii from the model).
+  GraspGains Gains(const model::HandArmModel& model) const;
+};
+
+/// Table 2 of the paper, exactly as printed (R_d not yet projected).
+ControllerConfig PaperTable2();
+
+/// Reads `controller:` over the Table 2 defaults. The damping lists are `damping: {arm: [..5],
+/// thumb: [..5], finger2: [..4], finger3: [..4]}`; R_d is projected to the nearest rotation.
+ControllerConfig ParseControllerConfig(const vfg::ConfigNode& node, int num_dofs);
+
+}  // namespace vfg::control

@@ -1,0 +1,117 @@
+#include "cosim/scenario.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/time.h"
+
+namespace vfg::cosim {
+
+const std::vector<std::string>& PaperJointOrder() {
+  static const std::vector<std::string> order = {
+      "a1", "a2", "a3", "a4", "a5", "j11", "j12", "j13", "j14",
+      "j15", "j21", "j22", "j23", "j24", "j31", "j32", "j33", "j34"};
+  return order;
+}
+
+namespace {
+
+ModelFiles ParseModel(const vfg::ConfigNode& m) {
+  ModelFiles f;
+  f.hand_arm_urdf = m.GetExistingPath("hand_arm");
+  f.object_urdf = m.GetExistingPath("object");
+  f.joint_order = m.Get<std::vector<std::string>>("joint_order", PaperJointOrder());
+  f.fingertip_links = m.Get<std::vector<std::string>>(
+      "fingertips", {"thumb_tip", "finger2_tip", "finger3_tip"});
+  m.Require(f.fingertip_links.size() == 3, "fingertips",
+            "the paper's controller needs exactly three fingertips");
+  m.Finish();
+  return f;
+}
+
+InitialState ParseInitial(const vfg::ConfigNode& s, int num_dofs) {
+  InitialState init;
+  init.q = Eigen::VectorXd::Zero(num_dofs);
+  const struct {
+    const char* key;
+    int offset, size;
+  } groups[] = {{"q_arm", 0, 5}, {"q_thumb", 5, 5}, {"q_finger2", 10, 4}, {"q_finger3", 14, 4}};
+  for (const auto& g : groups) {
+    const std::vector<double> v = s.Get<std::vector<double>>(g.key);
+    s.Require(static_cast<int>(v.size()) == g.size, g.key,
+              fmt::format("needs {} joint angles, got {}", g.size, v.size()));
+    for (int i = 0; i < g.size; ++i) init.q[g.offset + i] = v[i];
+  }
+  init.object_position = s.Get<Eigen::Vector3d>("object_position");
+  init.object_rotation = s.Get<Eigen::Matrix3d>("object_rotation", init.object_rotation);
+  const Eigen::Matrix3d& R = init.object_rotation;
+  s.Require((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9 &&
+                R.determinant() > 0.0,
+            "object_rotation", "must be a rotation matrix");
+  s.Finish();
+  return init;
+}
+
+}  // namespace
+
+Scenario ParseScenario(const vfg::ConfigNode& root) {
+  Scenario sc;
+  sc.file = root.file();
+  sc.name = root.Get<std::string>("name");
+  root.Require(!sc.name.empty() && sc.name.find('/') == std::string::npos, "name",
+               "must be a non-empty name without '/' (it names the output folder)");
+  sc.description = root.Get<std::string>("description", "");
+  sc.duration_s = root.Get<double>("duration_s");
+  root.Require(sc.duration_s > 0.0 && sc.duration_s <= 1e5, "duration_s",
+               "must be in (0, 1e5] s");
+  sc.seed = static_cast<std::uint64_t>(root.Get<std::int64_t>("seed", 1));
+
+  sc.model = ParseModel(root.Child("model"));
+  const int num_dofs = static_cast<int>(sc.model.joint_order.size());
+  root.Require(num_dofs == 18, "model",
+               fmt::format("joint_order must list the paper's 18 joints, got {}", num_dofs));
+  sc.initial = ParseInitial(root.Child("initial_state"), num_dofs);
+
+  const auto physics = root.MaybeChild("physics");
+  const auto contact = root.MaybeChild("contact");
+  sc.physics = sim::ParsePhysicsConfig(physics ? &*physics : nullptr, contact ? &*contact : nullptr);
+
+  if (auto c = root.MaybeChild("controller")) {
+    sc.controller = control::ParseControllerConfig(*c, num_dofs);
+  } else {
+    sc.controller = control::PaperTable2();
+  }
+  const double control_period = 1.0 / sc.controller.rate_hz;
+  const double ratio = control_period / sc.physics.dt_s;
+  root.Require(std::abs(ratio - std::round(ratio)) < 1e-6 && ratio >= 1.0 - 1e-9, "controller",
+               fmt::format("the control period ({} s) must be a whole multiple of physics.dt_s "
+                           "({} s)",
+                           FormatNumber(control_period), FormatNumber(sc.physics.dt_s)));
+
+  if (auto t = root.MaybeChild("termination")) {
+    Termination& term = sc.termination;
+    term.contact_loss_timeout_s = t->Get<double>("contact_loss_timeout_s", term.contact_loss_timeout_s);
+    t->Require(term.contact_loss_timeout_s >= 0.0, "contact_loss_timeout_s", "must be >= 0 s");
+    term.position_tolerance_m = t->Get<double>("position_tolerance_m", term.position_tolerance_m);
+    t->Require(term.position_tolerance_m > 0.0, "position_tolerance_m", "must be > 0 m");
+    term.attitude_tolerance_deg = t->Get<double>("attitude_tolerance_deg", term.attitude_tolerance_deg);
+    t->Require(term.attitude_tolerance_deg > 0.0, "attitude_tolerance_deg", "must be > 0 deg");
+    t->Finish();
+  }
+  if (auto o = root.MaybeChild("output")) {
+    sc.output.trace_rate_hz = o->Get<double>("trace_rate_hz", sc.output.trace_rate_hz);
+    o->Require(sc.output.trace_rate_hz > 0.0 && sc.output.trace_rate_hz <= sc.controller.rate_hz,
+               "trace_rate_hz", "must be in (0, controller.rate_hz]");
+    sc.output.plot = o->Get<bool>("plot", sc.output.plot);
+    o->Finish();
+  }
+  root.Finish();
+  return sc;
+}
+
+Scenario LoadScenario(const std::filesystem::path& file) {
+  return ParseScenario(vfg::ConfigNode::LoadFile(file));
+}
+
+}  // namespace vfg::cosim

@@ -1,0 +1,67 @@
+#pragma once
+// A scenario: one YAML file that describes one run completely (model, initial state, physics,
+// contact, controller, termination, outputs). Unknown keys and impossible values are errors
+// naming the file, line and key.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "control/controller_config.h"
+#include "core/config_node.h"
+#include "sim/physics_config.h"
+
+namespace vfg::cosim {
+
+/// The joint order of the paper: q_a1..q_a5, q_11..q_15, q_21..q_24, q_31..q_34.
+const std::vector<std::string>& PaperJointOrder();
+
+struct ModelFiles {
+  std::filesystem::path hand_arm_urdf;
+  std::filesystem::path object_urdf;
+  std::vector<std::string> joint_order;
+  std::vector<std::string> fingertip_links;
+};
+
+struct InitialState {
+  Eigen::VectorXd q;  ///< joint angles in joint order [rad]; velocities start at zero (Table 3)
+  Eigen::Vector3d object_position = Eigen::Vector3d::Zero();  ///< x(0) [m]
+  Eigen::Matrix3d object_rotation = Eigen::Matrix3d::Identity();  ///< R(0)
+};
+
+/// When a run stops early.
+struct Termination {
+  /// A fingertip out of contact longer than this ends the run as "dropped" [s].
+  double contact_loss_timeout_s = 0.05;
+  /// Convergence thresholds used for the summary's time-to-converge [m], [deg].
+  double position_tolerance_m = 0.005;
+  double attitude_tolerance_deg = 2.0;
+};
+
+struct OutputOptions {
+  double trace_rate_hz = 100.0;  ///< rows per simulated second in trace.csv
+  bool plot = true;  ///< write plot.png (needs /usr/bin/python3 with matplotlib)
+};
+
+struct Scenario {
+  std::filesystem::path file;  ///< where it was read from
+  std::string name;
+  std::string description;
+  double duration_s = 10.0;
+  std::uint64_t seed = 1;
+  ModelFiles model;
+  InitialState initial;
+  sim::PhysicsConfig physics;
+  control::ControllerConfig controller;
+  Termination termination;
+  OutputOptions output;
+};
+
+/// Loads and validates a scenario file. Throws ConfigError (file, line, key, reason).
+Scenario LoadScenario(const std::filesystem::path& file);
+
+/// Parses an already loaded scenario node (tests, sweeps).
+Scenario ParseScenario(const vfg::ConfigNode& root);
+
+}  // namespace vfg::cosim

@@ -1,0 +1,100 @@
+#include "cosim/summary_json.h"
+
+#include <cmath>
+
+namespace vfg::cosim {
+
+nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+namespace {
+
+nlohmann::json Vec(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+nlohmann::json Mat(const Eigen::Matrix3d& m) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) a.push_back({m(r, 0), m(r, 1), m(r, 2)});
+  return a;
+}
+
+nlohmann::json Numbers(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(NumberOrNull(x));
+  return a;
+}
+
+}  // namespace
+
+nlohmann::json SummaryToJson(const EpisodeSummary& s) {
+  nlohmann::json j;
+  j["status"] = ToString(s.status);
+  j["status_detail"] = s.status_detail;
+  j["grasp_kept"] = s.grasp_kept;
+  j["final_position_error_m"] = NumberOrNull(s.final_position_error_m);
+  j["final_attitude_error_deg"] = NumberOrNull(s.final_attitude_error_deg);
+  j["time_to_converge_s"] = NumberOrNull(s.time_to_converge_s);
+  j["min_dr_m"] = NumberOrNull(s.min_dr_m);
+  j["max_dr_m"] = NumberOrNull(s.max_dr_m);
+  j["sim_time_s"] = s.sim_time_s;
+  j["wall_time_s"] = s.wall_time_s;
+  j["real_time_factor"] = s.real_time_factor;
+  j["physics_steps"] = s.physics_steps;
+  j["control_steps"] = s.control_steps;
+  j["slip_steps"] = s.slip_steps;
+  j["max_tangential_over_normal"] = s.max_tangential_over_normal;
+  const EquilibriumCheck& e = s.equilibrium;
+  j["equilibrium"] = {{"normal_force_N", Numbers(e.normal_force_N)},
+                      {"k_dr2_N", Numbers(e.k_dr2_N)},
+                      {"pure_normal_balance_N", Numbers(e.balance_force_N)},
+                      {"tangential_over_normal", Numbers(e.tangential_over_normal)},
+                      {"max_law_error", NumberOrNull(e.max_law_error)},
+                      {"max_balance_error", NumberOrNull(e.max_balance_error)}};
+  return j;
+}
+
+nlohmann::json ScenarioToJson(const Scenario& s) {
+  nlohmann::json j;
+  j["file"] = s.file.string();
+  j["name"] = s.name;
+  j["description"] = s.description;
+  j["duration_s"] = s.duration_s;
+  j["seed"] = s.seed;
+  j["model"] = {{"hand_arm", s.model.hand_arm_urdf.string()},
+                {"object", s.model.object_urdf.string()},
+                {"joint_order", s.model.joint_order},
+                {"fingertips", s.model.fingertip_links}};
+  j["initial_state"] = {{"q", Vec(s.initial.q)},
+                        {"object_position", Vec(s.initial.object_position)},
+                        {"object_rotation", Mat(s.initial.object_rotation)}};
+  const sim::PhysicsConfig& p = s.physics;
+  j["physics"] = {{"dt_s", p.dt_s},
+                  {"gravity", Vec(p.gravity)},
+                  {"solver", sim::ToString(p.solver)},
+                  {"solver_iterations", p.solver_iterations}};
+  const sim::ContactParams& c = p.contact;
+  j["contact"] = {{"stiffness_k", c.stiffness_k},   {"damping_law", sim::ToString(c.damping_law)},
+                  {"damping_c", c.damping_c},       {"friction_mu", c.friction_mu},
+                  {"spin_mu_m", c.spin_mu_m},       {"rolling_mu_m", c.rolling_mu_m}};
+  const control::ControllerConfig& k = s.controller;
+  j["controller"] = {{"rate_hz", k.rate_hz},
+                     {"f_d", k.f_d},
+                     {"K_p", k.K_p},
+                     {"K_o", k.K_o},
+                     {"damping", Vec(k.damping)},
+                     {"arm_damping_scale", k.arm_damping_scale},
+                     {"finger_damping_scale", k.finger_damping_scale},
+                     {"x_d", Vec(k.x_d)},
+                     {"R_d_given", Mat(k.R_d_given)},
+                     {"R_d", Mat(k.R_d)},
+                     {"R_d_projection_residual", k.R_d_projection_residual}};
+  j["termination"] = {{"contact_loss_timeout_s", s.termination.contact_loss_timeout_s},
+                      {"position_tolerance_m", s.termination.position_tolerance_m},
+                      {"attitude_tolerance_deg", s.termination.attitude_tolerance_deg}};
+  j["output"] = {{"trace_rate_hz", s.output.trace_rate_hz}, {"plot", s.output.plot}};
+  return j;
+}
+
+}  // namespace vfg::cosim

@@ -1,0 +1,87 @@
+#include "model/urdf_util.h"
+
+#include <fmt/format.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace vfg::model {
+
+urdf::ModelInterfaceSharedPtr ParseUrdfFile(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file))
+    throw vfg::Error(fmt::format("{}: URDF file does not exist", file.string()));
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(file.string());
+  if (!model)
+    throw vfg::Error(fmt::format("{}: not a valid URDF (urdfdom could not parse it)", file.string()));
+  return model;
+}
+
+Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
+                                  pose.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+MassProperties ReadDiagonalInertial(const urdf::Link& link, const std::string& file) {
+  const urdf::Inertial& in = *link.inertial;
+  const Eigen::Isometry3d X = ToIsometry(in.origin);
+  if ((X.linear() - Eigen::Matrix3d::Identity()).norm() > 1e-9)
+    throw vfg::Error(fmt::format("{}: link '{}': inertial origin must have rpy = 0 (the inertia "
+                                 "axes must be the link axes)",
+                                 file, link.name));
+  if (std::abs(in.ixy) > 1e-12 || std::abs(in.ixz) > 1e-12 || std::abs(in.iyz) > 1e-12)
+    throw vfg::Error(fmt::format("{}: link '{}': inertia must be diagonal in the link frame", file,
+                                 link.name));
+  if (in.ixx <= 0.0 || in.iyy <= 0.0 || in.izz <= 0.0)
+    throw vfg::Error(
+        fmt::format("{}: link '{}': inertia diagonal must be positive", file, link.name));
+  return MassProperties{in.mass, X.translation(), Eigen::Vector3d(in.ixx, in.iyy, in.izz)};
+}
+
+VisualGeometry ReadVisual(const urdf::Visual& visual, const std::filesystem::path& dir,
+                          const Eigen::Isometry3d& X_BL, const std::string& file,
+                          const std::string& link) {
+  VisualGeometry g;
+  g.X_BG = X_BL * ToIsometry(visual.origin);
+  if (visual.material) {
+    const urdf::Color& c = visual.material->color;
+    g.rgba = Eigen::Vector4d(c.r, c.g, c.b, c.a);
+  }
+  switch (visual.geometry->type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(*visual.geometry);
+      g.kind = VisualGeometry::Kind::kBox;
+      g.size = Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
+      break;
+    }
+    case urdf::Geometry::SPHERE:
+      g.kind = VisualGeometry::Kind::kSphere;
+      g.size = Eigen::Vector3d(static_cast<const urdf::Sphere&>(*visual.geometry).radius, 0, 0);
+      break;
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(*visual.geometry);
+      g.kind = VisualGeometry::Kind::kCylinder;
+      g.size = Eigen::Vector3d(c.radius, c.length, 0);
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(*visual.geometry);
+      g.kind = VisualGeometry::Kind::kMesh;
+      g.mesh_file = dir / m.filename;
+      g.mesh_scale = Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z);
+      if (!std::filesystem::exists(g.mesh_file))
+        throw vfg::Error(fmt::format("{}: link '{}': mesh '{}' does not exist", file, link,
+                                     g.mesh_file.string()));
+      break;
+    }
+  }
+  return g;
+}
+
+}  // namespace vfg::model
