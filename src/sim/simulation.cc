@@ -343,6 +343,12 @@ std::vector<ContactState> Simulation::QueryContacts() const {
   return out;
 }
 
+Eigen::Vector3d Simulation::BulletFingertipCentre(int f) const {
+  const btCollisionObject& col = *impl_->tip_colliders[f];
+  const auto& compound = static_cast<const btCompoundShape&>(*col.getCollisionShape());
+  return ToEigen((col.getWorldTransform() * compound.getChildTransform(0)).getOrigin());
+}
+
 Eigen::Isometry3d Simulation::BulletBodyPose(int body) const {
   const Impl& m = *impl_;
   m.hand->forwardKinematics(m.scratch_rot, m.scratch_pos);

@@ -72,6 +72,8 @@ class Simulation {
 
   /// Bullet's own pose of body b's frame (for cross-checking our kinematics).
   Eigen::Isometry3d BulletBodyPose(int body) const;
+  /// Centre of fingertip f's collision sphere as Bullet places it (for cross-checking).
+  Eigen::Vector3d BulletFingertipCentre(int f) const;
   /// Contact geometry evaluated now (without stepping), for tests and diagnostics.
   std::vector<ContactState> QueryContacts() const;
 

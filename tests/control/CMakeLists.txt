@@ -1,0 +1,3 @@
+vfgrasp_add_test(control_test
+  SOURCES grasp_controller_test.cc controller_config_test.cc
+  LIBS vfgrasp_control)

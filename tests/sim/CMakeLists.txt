@@ -1,0 +1,3 @@
+vfgrasp_add_test(sim_test
+  SOURCES bullet_kinematics_test.cc soft_contact_test.cc simulation_test.cc
+  LIBS vfgrasp_sim vfgrasp_control)
