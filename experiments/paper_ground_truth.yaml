@@ -22,7 +22,7 @@ initial_state:                             # Table 3 (joint velocities zero)
   object_rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
 
 physics:
-  dt_s: 0.00025
+  dt_s: 0.0005                # 0.25 and 1 ms give the same trajectory (README, "Time step")
   gravity: [0, 0, 0]
   solver: mlcp
 

@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("scenario", run.scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   run_cmd->add_option("--out", run_out, "Output folder (default results/<scenario name>/)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress display or final report");
+  run_cmd->add_option("--set", run.overrides,
+                      "Override a scenario field, e.g. --set controller.finger_damping_scale=7 "
+                      "(repeatable)");
 
   CLI::App* bench_cmd = app.add_subcommand("bench", "Benchmarks that print their figures");
   bench_cmd->require_subcommand(1);

@@ -26,7 +26,7 @@ void WriteJson(const std::filesystem::path& file, const nlohmann::json& j) {
 
 int RunCommand(const RunOptions& options) {
   // Everything that can be wrong with the input is checked before anything is written.
-  const cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
+  const cosim::Scenario scenario = cosim::LoadScenario(options.scenario, options.overrides);
   cosim::Episode episode(scenario);
   const std::filesystem::path out =
       options.out ? *options.out : std::filesystem::path("results") / scenario.name;
@@ -46,6 +46,7 @@ int RunCommand(const RunOptions& options) {
   nlohmann::json manifest = {{"vfgrasp_version", VersionString()},
                              {"command", "run"},
                              {"seed", scenario.seed},
+                             {"overrides", options.overrides},
                              {"scenario", cosim::ScenarioToJson(scenario)}};
   WriteJson(staging.path() / "manifest.json", manifest);
   nlohmann::json summary_json = cosim::SummaryToJson(summary);

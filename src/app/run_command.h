@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace vfg::app {
 
@@ -10,6 +12,7 @@ struct RunOptions {
   std::filesystem::path scenario;
   std::optional<std::filesystem::path> out;  ///< default results/<scenario name>/
   bool quiet = false;
+  std::vector<std::string> overrides;  ///< "key.path=value" applied to the scenario
 };
 
 /// Runs one scenario and writes trace.csv, summary.json, manifest.json and plot.png.

@@ -63,6 +63,43 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& or
   return ConfigNode(root, std::make_shared<const std::string>(origin), "");
 }
 
+ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file,
+                                const std::vector<std::string>& overrides) {
+  ConfigNode root = LoadFile(file);
+  for (const std::string& o : overrides) {
+    const std::size_t eq = o.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError(file.string(), 0, "", fmt::format("override '{}' is not KEY=VALUE", o));
+    const std::string path = o.substr(0, eq);
+    YAML::Node value;
+    try {
+      value = YAML::Load(o.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw ConfigError(file.string(), 0, path, fmt::format("override value is not YAML: {}", e.msg));
+    }
+    // Walk (and create) the mappings along a.b.c, then set the last key.
+    std::vector<YAML::Node> chain = {root.node_};
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t dot = path.find('.', start);
+      const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
+      if (key.empty()) throw ConfigError(file.string(), 0, path, "override has an empty key");
+      if (dot == std::string::npos) {
+        chain.back()[key] = value;
+        break;
+      }
+      YAML::Node next = chain.back()[key];
+      if (next.IsDefined() && !next.IsNull() && !next.IsMap())
+        throw ConfigError(file.string(), 0, path,
+                          fmt::format("override: '{}' is not a mapping", key));
+      if (!next.IsDefined() || next.IsNull()) chain.back()[key] = YAML::Node(YAML::NodeType::Map);
+      chain.push_back(chain.back()[key]);
+      start = dot + 1;
+    }
+  }
+  return root;
+}
+
 std::filesystem::path ConfigNode::Directory() const {
   return std::filesystem::path(*file_).parent_path();
 }

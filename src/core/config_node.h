@@ -28,6 +28,11 @@ class ConfigNode {
   /// Parses YAML text (tests and embedded defaults); `origin` names it in error messages.
   static ConfigNode LoadString(const std::string& text, const std::string& origin);
 
+  /// Like LoadFile, then applies overrides "a.b.c=value" (value parsed as YAML), each replacing
+  /// or adding that key. A malformed override is a ConfigError naming it.
+  static ConfigNode LoadFile(const std::filesystem::path& file,
+                             const std::vector<std::string>& overrides);
+
   /// The file this node came from, and its directory (for resolving relative paths).
   const std::string& file() const { return *file_; }
   std::filesystem::path Directory() const;

@@ -110,8 +110,9 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
   return sc;
 }
 
-Scenario LoadScenario(const std::filesystem::path& file) {
-  return ParseScenario(vfg::ConfigNode::LoadFile(file));
+Scenario LoadScenario(const std::filesystem::path& file,
+                      const std::vector<std::string>& overrides) {
+  return ParseScenario(vfg::ConfigNode::LoadFile(file, overrides));
 }
 
 }  // namespace vfg::cosim

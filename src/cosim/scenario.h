@@ -58,8 +58,10 @@ struct Scenario {
   OutputOptions output;
 };
 
-/// Loads and validates a scenario file. Throws ConfigError (file, line, key, reason).
-Scenario LoadScenario(const std::filesystem::path& file);
+/// Loads and validates a scenario file, after applying "key.path=value" overrides (as given to
+/// `vfgrasp run --set`). Throws ConfigError (file, line, key, reason).
+Scenario LoadScenario(const std::filesystem::path& file,
+                      const std::vector<std::string>& overrides = {});
 
 /// Parses an already loaded scenario node (tests, sweeps).
 Scenario ParseScenario(const vfg::ConfigNode& root);

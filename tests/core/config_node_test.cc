@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 namespace vfg {
 namespace {
 
@@ -54,6 +57,24 @@ TEST(ConfigNode, ChildrenReportIndexedPaths) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.key(), "list[1].a");
   }
+}
+
+}  // namespace
+}  // namespace vfg
+
+namespace vfg {
+namespace {
+
+TEST(ConfigNode, OverridesReplaceAndAddNestedKeys) {
+  const auto file = std::filesystem::temp_directory_path() / "vfg_override.yaml";
+  { std::ofstream(file) << "a: 1\nsub:\n  k: 2\n"; }
+  const ConfigNode n =
+      ConfigNode::LoadFile(file, {"sub.k=5", "a=[1, 2]", "new.deep.key=true"});
+  EXPECT_EQ(n.Child("sub").Get<int>("k"), 5);
+  EXPECT_EQ(n.Get<std::vector<double>>("a"), (std::vector<double>{1, 2}));
+  EXPECT_TRUE(n.Child("new").Child("deep").Get<bool>("key"));
+  EXPECT_THROW(ConfigNode::LoadFile(file, {"novalue"}), ConfigError);
+  EXPECT_THROW(ConfigNode::LoadFile(file, {"a.b=1"}), ConfigError);  // a is not a mapping
 }
 
 }  // namespace

@@ -46,7 +46,7 @@ TEST_F(ScenarioFiles, ShippedScenariosLoad) {
     const Scenario s = LoadScenario(testing::SourceRoot() / "experiments" / name);
     EXPECT_EQ(s.initial.q, testing::Table3Q());
     EXPECT_EQ(s.initial.object_position, testing::Table3X());
-    EXPECT_DOUBLE_EQ(s.physics.dt_s, 2.5e-4);
+    EXPECT_DOUBLE_EQ(s.physics.dt_s, 5e-4);
     EXPECT_DOUBLE_EQ(s.controller.rate_hz, 1000);
   }
   const Scenario table2 = LoadScenario(testing::SourceRoot() / "experiments" / "paper_table2.yaml");
@@ -64,9 +64,9 @@ TEST_F(ScenarioFiles, UnknownKeyIsNamedWithItsLine) {
 }
 
 TEST_F(ScenarioFiles, WrongTypesAndImpossibleValues) {
-  EXPECT_EQ(LoadExpectingError("  dt_s: 0.00025", "  dt_s: fast").key(), "physics.dt_s");
-  EXPECT_EQ(LoadExpectingError("  dt_s: 0.00025", "  dt_s: -0.001").key(), "physics.dt_s");
-  EXPECT_EQ(LoadExpectingError("  dt_s: 0.00025", "  dt_s: 0.0003").key(), "controller");
+  EXPECT_EQ(LoadExpectingError("  dt_s: 0.0005", "  dt_s: fast").key(), "physics.dt_s");
+  EXPECT_EQ(LoadExpectingError("  dt_s: 0.0005", "  dt_s: -0.001").key(), "physics.dt_s");
+  EXPECT_EQ(LoadExpectingError("  dt_s: 0.0005", "  dt_s: 0.0003").key(), "controller");
   EXPECT_EQ(LoadExpectingError("duration_s: 90.0", "duration_s: 0").key(), "duration_s");
   EXPECT_EQ(LoadExpectingError("  stiffness_k: 1.0e5", "  stiffness_k: 0").key(),
             "contact.stiffness_k");
