@@ -1,0 +1,46 @@
+#pragma once
+// The virtual frame that replaces the object while its pose is unknown (paper section 4.2,
+// Fig. 3 not recovered; shared model.md section 4.3 gives the two options implemented here).
+//
+// Origin: x_c = (1/N) sum_i x_0i (eq. 13).
+// Option A (positions only, Tahara/Wimbock style):
+//   r_x = (x_02 - x_03)/|.|,  r_y = ((x_03 - x_01) x (x_02 - x_01))/|.|,  r_z = r_x x r_y
+// Option B (positions and fingertip attitudes, the paper's wording):
+//   R_vir(t) = Proj_SO3( (1/N) sum_i R_0i(t) R_0i(t_s)^T ) R_vir^A(t_s)
+//   i.e. the frame starts as option A at the switching instant t_s and then turns with the mean
+//   rotation of the fingertips since t_s (closed form: no integration drift).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "model/kinematics.h"
+
+namespace vfg::control {
+
+enum class VirtualFrameKind {
+  kFingertipPositions,  ///< option A
+  kFingertipAttitudes,  ///< option B
+};
+
+/// "positions" (A) | "attitudes" (B).
+VirtualFrameKind ParseVirtualFrameKind(const std::string& name, bool* ok);
+const char* ToString(VirtualFrameKind kind);
+
+/// Option A attitude from the first three fingertip centres (thumb, finger 2, finger 3).
+Eigen::Matrix3d VirtualAttitudeFromPositions(const model::KinematicsData& kin);
+
+/// What option B remembers from the switching instant.
+struct VirtualFrameAnchor {
+  Eigen::Matrix3d R_vir = Eigen::Matrix3d::Identity();  ///< R_vir at t_s (option A)
+  std::vector<Eigen::Matrix3d> R_tip;  ///< fingertip attitudes R_0i at t_s
+};
+
+/// Anchor for option B taken now.
+VirtualFrameAnchor AnchorVirtualFrame(const model::KinematicsData& kin);
+
+/// The virtual frame's attitude now.
+Eigen::Matrix3d VirtualAttitude(VirtualFrameKind kind, const model::KinematicsData& kin,
+                                const VirtualFrameAnchor& anchor);
+
+}  // namespace vfg::control
