@@ -4,10 +4,11 @@ add_library(vfgrasp_camera
   camera_model.cc
   tag_layout.cc
   tag_family.cc
+  tag_visibility.cc
 )
 target_include_directories(vfgrasp_camera PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vfgrasp_camera
-  PUBLIC vfgrasp_core Eigen3::Eigen opencv_core opencv_imgproc
+  PUBLIC vfgrasp_core Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d
   PRIVATE apriltag::apriltag)
 vfgrasp_target_flags(vfgrasp_camera)
 

@@ -160,7 +160,8 @@ Object Object::NewFramebuffer() {
 void CheckGlError(const char* what) {
   const GLenum error = glGetError();
   if (error != GL_NO_ERROR)
-    throw vfg::Error(fmt::format("OpenGL error 0x{:04x} in {}", static_cast<unsigned>(error), what));
+    throw vfg::Error(
+        fmt::format("OpenGL error 0x{:04x} in {}", static_cast<unsigned>(error), what));
 }
 
 }  // namespace vfg::cam::gl

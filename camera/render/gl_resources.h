@@ -38,8 +38,15 @@ class OsMesaContext {
 };
 
 /// Kinds of GL object names, each with its own delete call.
-enum class ObjectKind { kBuffer, kVertexArray, kTexture, kRenderbuffer, kFramebuffer, kProgram,
-                        kShader };
+enum class ObjectKind {
+  kBuffer,
+  kVertexArray,
+  kTexture,
+  kRenderbuffer,
+  kFramebuffer,
+  kProgram,
+  kShader
+};
 
 /// Owns one GL object name; deletes it on destruction (the owning context must be current).
 class Object {

@@ -1,7 +1,8 @@
 #pragma once
-// Seeded Gaussian pixel noise for rendered images. The generator is std::mt19937_64 seeded from
-// the camera's realism seed and the frame index, so frames differ from each other while a run
-// with the same seed repeats bit for bit.
+// Seeded Gaussian pixel noise for rendered images. The generators are std::mt19937_64 seeded
+// from the camera's realism seed, the frame index and a stripe of 32 image rows, so frames differ
+// from each other while a run with the same seed repeats bit for bit, however many threads add
+// the noise.
 
 #include <cstdint>
 #include <opencv2/core.hpp>
@@ -11,11 +12,11 @@
 namespace vfg::cam {
 
 /// Adds zero-mean Gaussian noise of standard deviation `sigma` grey levels independently to every
-/// channel of every pixel of an 8-bit image (CV_8UC1/3/4), in place, rounding and saturating to
-/// [0, 255]. Normal deviates come from a table of 2^16 quantiles (exact to the table's
-/// resolution, tails cut at +-4.3 sigma), four per generator draw, so that noise costs about a
-/// millisecond per VGA frame. sigma = 0 leaves the image untouched. Throws vfg::Error for other
-/// image types or a negative sigma.
+/// channel of every pixel of an 8-bit image, in place, rounding to the nearest level and
+/// saturating to [0, 255]. Normal deviates are the 2^13 quantiles at (i + 0.5) / 2^13 picked
+/// uniformly (so tails are cut at +-3.8 sigma), four per generator draw; stripes of rows run in
+/// parallel (cv::parallel_for_). sigma = 0 leaves the image untouched. Throws vfg::Error for
+/// other image depths or sigma outside [0, 1000].
 void AddGaussianNoise(double sigma, std::uint64_t seed, std::int64_t frame_index, cv::Mat* image);
 
 /// AddGaussianNoise with the camera's realism settings (noise_sigma, seed).

@@ -174,8 +174,8 @@ void LensDistortionRemap::RemapNearest(const cv::Mat& pinhole, cv::Mat* distorte
   if (pinhole.cols != render_.width || pinhole.rows != render_.height)
     throw vfg::Error(fmt::format("lens distortion: pinhole image is {}x{}, expected {}x{}",
                                  pinhole.cols, pinhole.rows, render_.width, render_.height));
-  cv::remap(pinhole, *distorted, nearest_xy_, cv::noArray(), cv::INTER_NEAREST,
-            cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  cv::remap(pinhole, *distorted, nearest_xy_, cv::noArray(), cv::INTER_NEAREST, cv::BORDER_CONSTANT,
+            cv::Scalar::all(0));
 }
 
 }  // namespace vfg::cam

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -15,8 +14,8 @@ namespace vfg::cam {
 
 void Mesh::Validate() const {
   if (normals.size() != positions.size())
-    throw vfg::Error(fmt::format("mesh has {} positions but {} normals", positions.size(),
-                                 normals.size()));
+    throw vfg::Error(
+        fmt::format("mesh has {} positions but {} normals", positions.size(), normals.size()));
   if (indices.size() % 3 != 0)
     throw vfg::Error(fmt::format("mesh index count {} is not a multiple of 3", indices.size()));
   for (std::size_t i = 0; i < positions.size(); ++i) {
@@ -39,8 +38,8 @@ Mesh FlatShadedMesh(const std::vector<Eigen::Vector3f>& positions,
   for (const auto& t : triangles) {
     for (std::uint32_t i : t) {
       if (i >= positions.size())
-        throw vfg::Error(fmt::format("triangle index {} is out of range ({} vertices)", i,
-                                     positions.size()));
+        throw vfg::Error(
+            fmt::format("triangle index {} is out of range ({} vertices)", i, positions.size()));
     }
     // Face normal in double so that thin triangles of large meshes keep their direction.
     const Eigen::Vector3d a = positions[t[0]].cast<double>();
@@ -142,8 +141,8 @@ Mesh UnitBoxMesh() {
 
 Mesh UnitSphereMesh(int slices, int stacks) {
   if (slices < 3 || stacks < 2)
-    throw vfg::Error(fmt::format("sphere tessellation needs slices >= 3 and stacks >= 2, got {} x {}",
-                                 slices, stacks));
+    throw vfg::Error(fmt::format(
+        "sphere tessellation needs slices >= 3 and stacks >= 2, got {} x {}", slices, stacks));
   // Latitude rings from the south pole (k = 0) to the north pole (k = stacks); the seam is
   // duplicated so that every ring has slices + 1 vertices.
   Mesh mesh;
@@ -170,6 +169,13 @@ Mesh UnitSphereMesh(int slices, int stacks) {
   }
   return mesh;
 }
+
+double UnitSphereFacetError(int slices, int stacks) {
+  // An equatorial quad is split along its diagonal; the diagonal's midpoint is the deepest point.
+  return 1.0 - std::cos(std::hypot(M_PI / slices, M_PI / (2.0 * stacks)));
+}
+
+double UnitCylinderFacetError(int slices) { return 1.0 - std::cos(M_PI / slices); }
 
 Mesh UnitCylinderMesh(int slices) {
   if (slices < 3)

@@ -39,12 +39,19 @@ Mesh LoadObjMesh(const std::filesystem::path& file);
 Mesh UnitBoxMesh();
 
 /// Sphere of radius 1 centred on the origin with `slices` around z and `stacks` from pole to pole.
-/// Vertices lie on the sphere; facets are inside it by up to about
-/// 1 - cos(hypot(pi / slices, pi / (2 stacks))) (0.0043 for 48 x 24).
+/// Vertices lie on the sphere and facets inside it (see UnitSphereFacetError).
 Mesh UnitSphereMesh(int slices, int stacks);
 
+/// Largest inward distance of UnitSphereMesh's facets from the unit sphere:
+/// 1 - cos(hypot(pi / slices, pi / (2 stacks))), reached at the centre of an equatorial facet.
+double UnitSphereFacetError(int slices, int stacks);
+
 /// Cylinder of radius 1 along z from -0.5 to +0.5 with flat caps and `slices` side facets
-/// (smooth side normals). Side facets are inside the cylinder by up to 1 - cos(pi / slices).
+/// (smooth side normals). Side facets are inside the cylinder (see UnitCylinderFacetError).
 Mesh UnitCylinderMesh(int slices);
+
+/// Largest inward distance of UnitCylinderMesh's side facets from the unit cylinder:
+/// 1 - cos(pi / slices).
+double UnitCylinderFacetError(int slices);
 
 }  // namespace vfg::cam

@@ -30,32 +30,10 @@ RenderRate TimeMode(Renderer* renderer, const Scene& scene, const Eigen::Isometr
   RenderRate rate;
   rate.fps = frames / total_s;
   rate.mean_ms = 1e3 * total_s / frames;
+  rate.best_ms = *std::min_element(ms.begin(), ms.end());
   std::nth_element(ms.begin(), ms.begin() + frames / 2, ms.end());
   rate.median_ms = ms[static_cast<std::size_t>(frames / 2)];
   return rate;
-}
-
-int TriangleCount(const Scene& scene, const RendererOptions& options) {
-  const int sphere = UnitSphereMesh(options.sphere_slices, options.sphere_stacks).TriangleCount();
-  const int cylinder = UnitCylinderMesh(options.cylinder_slices).TriangleCount();
-  int count = 2 * static_cast<int>(scene.tags.size());
-  for (const SceneShape& s : scene.shapes) {
-    switch (s.kind) {
-      case ShapeKind::kBox:
-        count += 12;
-        break;
-      case ShapeKind::kSphere:
-        count += sphere;
-        break;
-      case ShapeKind::kCylinder:
-        count += cylinder;
-        break;
-      case ShapeKind::kMesh:
-        count += s.mesh ? s.mesh->TriangleCount() : 0;
-        break;
-    }
-  }
-  return count;
 }
 
 }  // namespace
@@ -63,15 +41,16 @@ int TriangleCount(const Scene& scene, const RendererOptions& options) {
 RenderBenchmark BenchmarkRenderer(const CameraConfig& camera, const Scene& scene,
                                   const Eigen::Isometry3d& X_WC, int frames,
                                   const RendererOptions& options) {
-  if (frames < 1) throw vfg::Error(fmt::format("render benchmark: frames must be >= 1, got {}", frames));
+  if (frames < 1)
+    throw vfg::Error(fmt::format("render benchmark: frames must be >= 1, got {}", frames));
   Renderer renderer(camera, options);
   RenderBenchmark result;
   result.width = camera.intrinsics.width;
   result.height = camera.intrinsics.height;
   result.frames = frames;
-  result.triangles = TriangleCount(scene, options);
   result.gl = renderer.gl_description();
   result.rgb = TimeMode(&renderer, scene, X_WC, RenderOutputs::kRgb, frames);
+  result.triangles = renderer.last_triangle_count();
   result.rgb_depth_mask = TimeMode(&renderer, scene, X_WC, RenderOutputs::kRgbDepthMask, frames);
   return result;
 }

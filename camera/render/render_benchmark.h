@@ -14,6 +14,7 @@ struct RenderRate {
   double fps = 0.0;
   double mean_ms = 0.0;    ///< wall-clock time per frame
   double median_ms = 0.0;  ///< per-frame median (robust to other load on the machine)
+  double best_ms = 0.0;    ///< fastest frame (close to the cost on an otherwise idle machine)
 };
 
 /// Result of BenchmarkRenderer.
@@ -21,7 +22,7 @@ struct RenderBenchmark {
   int width = 0;
   int height = 0;
   int frames = 0;             ///< frames timed per mode
-  int triangles = 0;          ///< triangles drawn per frame (shapes + 2 per tag)
+  int triangles = 0;          ///< triangles drawn per frame (after culling and level of detail)
   RenderRate rgb;             ///< RenderOutputs::kRgb
   RenderRate rgb_depth_mask;  ///< RenderOutputs::kRgbDepthMask
   std::string gl;             ///< GL version / renderer strings

@@ -88,8 +88,8 @@ GpuGeometry Upload(const Mesh& mesh, const std::vector<Eigen::Vector2f>* uvs) {
 // column s follows x_T (printed columns) and row t follows y_T (printed rows, top first).
 GpuGeometry UploadTagQuad() {
   Mesh quad;
-  quad.positions = {{-0.5f, -0.5f, 0.0f}, {-0.5f, 0.5f, 0.0f}, {0.5f, 0.5f, 0.0f},
-                    {0.5f, -0.5f, 0.0f}};
+  quad.positions = {
+      {-0.5f, -0.5f, 0.0f}, {-0.5f, 0.5f, 0.0f}, {0.5f, 0.5f, 0.0f}, {0.5f, -0.5f, 0.0f}};
   quad.normals.assign(4, Eigen::Vector3f(0.0f, 0.0f, -1.0f));
   quad.indices = {0, 1, 2, 0, 2, 3};  // counter-clockwise seen from -z
   std::vector<Eigen::Vector2f> uvs;
@@ -97,10 +97,30 @@ GpuGeometry UploadTagQuad() {
   return Upload(quad, &uvs);
 }
 
+// One level of detail of a unit primitive: its geometry and the largest inward error of its
+// facets relative to the radius.
+struct DetailLevel {
+  GpuGeometry geometry;
+  double relative_error = 0.0;
+  int triangles = 0;
+};
+
+// Slices of the levels of detail, coarse to fine (spheres use slices / 2 stacks).
+constexpr std::array<int, 9> kSphereSlices = {8, 12, 16, 24, 32, 48, 64, 96, 128};
+constexpr std::array<int, 11> kCylinderSlices = {8, 12, 16, 24, 32, 48, 64, 96, 128, 192, 256};
+
+// The coarsest level whose error, scaled by `radius`, is within `tolerance` (else the finest).
+const DetailLevel& ChooseLevel(const std::vector<DetailLevel>& levels, double radius,
+                               double tolerance) {
+  for (const DetailLevel& level : levels)
+    if (level.relative_error * radius <= tolerance) return level;
+  return levels.back();
+}
+
 bool IsRigid(const Eigen::Isometry3d& X) {
   const Eigen::Matrix3d R = X.linear();
-  return X.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
-         R.determinant() > 0.0;
+  return X.matrix().allFinite() &&
+         (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0.0;
 }
 
 void ValidateCamera(const CameraConfig& c) {
@@ -108,7 +128,8 @@ void ValidateCamera(const CameraConfig& c) {
   const auto fail = [&](const std::string& why) {
     throw vfg::Error(fmt::format("camera '{}': {}", c.name, why));
   };
-  if (k.width < 1 || k.height < 1) fail(fmt::format("image size {}x{} is empty", k.width, k.height));
+  if (k.width < 1 || k.height < 1)
+    fail(fmt::format("image size {}x{} is empty", k.width, k.height));
   if (!(std::isfinite(k.fx) && k.fx > 0.0 && std::isfinite(k.fy) && k.fy > 0.0))
     fail("fx and fy must be finite and > 0");
   if (!std::isfinite(k.cx) || !std::isfinite(k.cy)) fail("cx and cy must be finite");
@@ -131,9 +152,10 @@ void RendererOptions::Validate() const {
     if (!ok) throw vfg::Error("renderer options: " + what);
   };
   check(lp_num_threads >= -1 && lp_num_threads <= 32, "lp_num_threads must be in [-1, 32]");
-  check(sphere_slices >= 8 && sphere_slices <= 512, "sphere_slices must be in [8, 512]");
-  check(sphere_stacks >= 4 && sphere_stacks <= 256, "sphere_stacks must be in [4, 256]");
-  check(cylinder_slices >= 8 && cylinder_slices <= 1024, "cylinder_slices must be in [8, 1024]");
+  check(std::isfinite(max_facet_error_px) && max_facet_error_px > 0.0,
+        "max_facet_error_px must be > 0");
+  check(std::isfinite(max_facet_error_m) && max_facet_error_m > 0.0,
+        "max_facet_error_m must be > 0");
   check(tag_texels_per_cell >= 1 && tag_texels_per_cell <= 64,
         "tag_texels_per_cell must be in [1, 64]");
   check(std::isfinite(tag_max_anisotropy) && tag_max_anisotropy >= 1.0f &&
@@ -155,18 +177,24 @@ struct Renderer::Impl {
   // Rasterises one scene into the framebuffer (colour, plus z and ids if `full`).
   void Draw(const Scene& scene, const Eigen::Isometry3d& X_WC, bool full);
   void DrawShapes(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full);
+  void DrawSpheres(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full);
+  // True if `shape` is a sphere drawn by ray casting on a camera-facing quad.
+  bool RayCastable(const SceneShape& shape, const Eigen::Vector3d& centre_C) const;
   void DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full);
   void SetLight(const gl::ShadedProgram& p, const Scene& scene, const Eigen::Isometry3d& X_CW);
   static void SetMaterial(const gl::ShadedProgram& p, const Material& m);
   static void SetPose(const gl::ShadedProgram& p, const Eigen::Isometry3d& X_CS,
                       const Eigen::Vector3d& scale);
-  const GpuGeometry& GeometryOf(const SceneShape& shape);
+  // Geometry to draw for `shape` at X_CS and its triangle count; nullptr if it is out of view.
+  const GpuGeometry* GeometryOf(const SceneShape& shape, const Eigen::Isometry3d& X_CS,
+                                int* triangles);
+  bool InView(const Eigen::Vector3d& centre_C, double radius) const;
   GLuint TagTexture(int tag_id);
   void ForgetUnusedMeshes();
   void CheckInputs(const Scene& scene, const Eigen::Isometry3d& X_WC) const;
 
   // Readback of the framebuffer's attachments into images of the render size.
-  void ReadColor(cv::Mat* rgb) const;
+  void ReadColor(cv::Mat* rgb);
   void ReadDepthAndMask(cv::Mat* depth, cv::Mat* mask) const;
   // Final images from the pinhole ones: a remap with distortion, else they already are.
   void Finish(bool full, RenderedFrame* frame);
@@ -179,20 +207,27 @@ struct Renderer::Impl {
   bool anisotropy_supported = false;
 
   gl::Object framebuffer, color_buffer, depth_value_buffer, instance_buffer, z_buffer;
-  // programs[textured][full_outputs]
-  std::array<std::array<gl::ShadedProgram, 2>, 2> programs;
-  GpuGeometry box, sphere, cylinder, tag_quad;
+  // programs[Surface][full_outputs]
+  std::array<std::array<gl::ShadedProgram, 2>, 3> programs;
+  GpuGeometry box, tag_quad;
+  std::vector<DetailLevel> sphere_levels, cylinder_levels;
   struct CachedMesh {
     std::shared_ptr<const Mesh> mesh;  // keeps the key's address from being reused
     GpuGeometry geometry;
+    double bounding_radius = 0.0;  // of the unscaled mesh about the shape origin [m]
   };
   std::unordered_map<const Mesh*, CachedMesh> meshes;
   std::vector<gl::Object> tag_textures;  // by tag id, created on first use
 
+  // View frustum of the render as unit inward normals of the four side planes (camera frame).
+  std::array<Eigen::Vector3d, 4> side_planes;
+  int last_triangles = 0;
+
   // Scratch, reused between frames.
   std::vector<std::pair<double, std::size_t>> draw_order;
+  std::vector<std::size_t> ray_cast_spheres;
   RenderedFrame pinhole;  // pinhole images when the output is distorted
-  cv::Mat subframe_rgb, accumulator;
+  cv::Mat readback_rgba, subframe_rgb, accumulator;
 };
 
 Renderer::Impl::Impl(const CameraConfig& camera_config, const RendererOptions& renderer_options)
@@ -240,21 +275,41 @@ Renderer::Impl::Impl(const CameraConfig& camera_config, const RendererOptions& r
   // Programs, with the projection that never changes.
   const Eigen::Matrix4f clip_from_camera =
       GlClipFromCamera(render_k, camera.near_m, camera.far_m).cast<float>();
-  for (int textured = 0; textured < 2; ++textured) {
+  for (gl::Surface surface :
+       {gl::Surface::kPlain, gl::Surface::kTagTextured, gl::Surface::kSphere}) {
     for (int full = 0; full < 2; ++full) {
-      gl::ShadedProgram& p = programs[textured][full];
-      p = gl::BuildShadedProgram(textured != 0, full != 0);
+      gl::ShadedProgram& p = programs[static_cast<int>(surface)][full];
+      p = gl::BuildShadedProgram(surface, full != 0);
       glUseProgram(p.program.get());
       glUniformMatrix4fv(p.clip_from_camera, 1, GL_FALSE, clip_from_camera.data());
-      if (textured) glUniform1i(p.tag_texture, 0);
+      glUniform1i(p.tag_texture, 0);
+      glUniform2f(p.ndc_depth, clip_from_camera(2, 2), clip_from_camera(2, 3));
     }
   }
 
   // Unit primitives, tessellated once.
   box = Upload(UnitBoxMesh(), nullptr);
-  sphere = Upload(UnitSphereMesh(options.sphere_slices, options.sphere_stacks), nullptr);
-  cylinder = Upload(UnitCylinderMesh(options.cylinder_slices), nullptr);
+  for (int slices : kSphereSlices) {
+    const Mesh mesh = UnitSphereMesh(slices, slices / 2);
+    sphere_levels.push_back(
+        {Upload(mesh, nullptr), UnitSphereFacetError(slices, slices / 2), mesh.TriangleCount()});
+  }
+  for (int slices : kCylinderSlices) {
+    const Mesh mesh = UnitCylinderMesh(slices);
+    cylinder_levels.push_back(
+        {Upload(mesh, nullptr), UnitCylinderFacetError(slices), mesh.TriangleCount()});
+  }
   tag_quad = UploadTagQuad();
+
+  // Side planes of the view through the outer edges of the border pixels.
+  const double left = (-0.5 - render_k.cx) / render_k.fx;
+  const double right = (render_k.width - 0.5 - render_k.cx) / render_k.fx;
+  const double top = (-0.5 - render_k.cy) / render_k.fy;
+  const double bottom = (render_k.height - 0.5 - render_k.cy) / render_k.fy;
+  side_planes = {Eigen::Vector3d(1.0, 0.0, -left).normalized(),
+                 Eigen::Vector3d(-1.0, 0.0, right).normalized(),
+                 Eigen::Vector3d(0.0, 1.0, -top).normalized(),
+                 Eigen::Vector3d(0.0, -1.0, bottom).normalized()};
   tag_textures.resize(static_cast<std::size_t>(TagFamily36h11Size()));
 
   // Fixed state: depth test, back faces culled (clockwise on screen, see projection.h), exact
@@ -262,7 +317,8 @@ Renderer::Impl::Impl(const CameraConfig& camera_config, const RendererOptions& r
   GLint extensions = 0;
   glGetIntegerv(GL_NUM_EXTENSIONS, &extensions);
   for (GLint i = 0; i < extensions; ++i) {
-    const auto* name = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
+    const auto* name =
+        reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
     if (name && (std::string_view(name) == "GL_ARB_texture_filter_anisotropic" ||
                  std::string_view(name) == "GL_EXT_texture_filter_anisotropic"))
       anisotropy_supported = true;
@@ -303,22 +359,55 @@ void Renderer::Impl::ForgetUnusedMeshes() {
   }
 }
 
-const GpuGeometry& Renderer::Impl::GeometryOf(const SceneShape& shape) {
-  switch (shape.kind) {
-    case ShapeKind::kBox:
-      return box;
-    case ShapeKind::kSphere:
-      return sphere;
-    case ShapeKind::kCylinder:
-      return cylinder;
-    case ShapeKind::kMesh:
-      break;
+bool Renderer::Impl::InView(const Eigen::Vector3d& centre_C, double radius) const {
+  if (centre_C.z() + radius < camera.near_m || centre_C.z() - radius > camera.far_m) return false;
+  for (const Eigen::Vector3d& n : side_planes)
+    if (n.dot(centre_C) < -radius) return false;
+  return true;
+}
+
+bool Renderer::Impl::RayCastable(const SceneShape& shape, const Eigen::Vector3d& centre_C) const {
+  // The quad around the sphere must lie wholly beyond the near plane.
+  return options.ray_cast_spheres && shape.kind == ShapeKind::kSphere &&
+         centre_C.z() - 2.0 * shape.radius_m > camera.near_m;
+}
+
+const GpuGeometry* Renderer::Impl::GeometryOf(const SceneShape& shape,
+                                              const Eigen::Isometry3d& X_CS, int* triangles) {
+  const Eigen::Vector3d& centre_C = X_CS.translation();
+  // Boxes and meshes: one tessellation.
+  if (shape.kind == ShapeKind::kBox || shape.kind == ShapeKind::kMesh) {
+    const GpuGeometry* geometry = &box;
+    double radius = shape.half_extents_m.norm();
+    if (shape.kind == ShapeKind::kMesh) {
+      auto it = meshes.find(shape.mesh.get());
+      if (it == meshes.end()) {
+        CachedMesh entry{shape.mesh, Upload(*shape.mesh, nullptr), 0.0};
+        for (const Eigen::Vector3f& p : shape.mesh->positions)
+          entry.bounding_radius = std::max(entry.bounding_radius, static_cast<double>(p.norm()));
+        it = meshes.emplace(shape.mesh.get(), std::move(entry)).first;
+      }
+      geometry = &it->second.geometry;
+      radius = it->second.bounding_radius * shape.mesh_scale.maxCoeff();
+    }
+    if (!InView(centre_C, radius)) return nullptr;
+    *triangles = geometry->index_count / 3;
+    return geometry;
   }
-  auto it = meshes.find(shape.mesh.get());
-  if (it == meshes.end())
-    it = meshes.emplace(shape.mesh.get(), CachedMesh{shape.mesh, Upload(*shape.mesh, nullptr)})
-             .first;
-  return it->second.geometry;
+  // Spheres and cylinders: the coarsest level within the facet tolerances, judged at the
+  // nearest point of the shape's bounding sphere.
+  const bool is_sphere = shape.kind == ShapeKind::kSphere;
+  const double radius =
+      is_sphere ? shape.radius_m : std::hypot(shape.radius_m, 0.5 * shape.length_m);
+  if (!InView(centre_C, radius)) return nullptr;
+  const double nearest_z = std::max(centre_C.z() - radius, camera.near_m);
+  const double focal = std::max(render_k.fx, render_k.fy);
+  const double tolerance =
+      std::min(options.max_facet_error_m, options.max_facet_error_px * nearest_z / focal);
+  const DetailLevel& level =
+      ChooseLevel(is_sphere ? sphere_levels : cylinder_levels, shape.radius_m, tolerance);
+  *triangles = level.triangles;
+  return &level.geometry;
 }
 
 GLuint Renderer::Impl::TagTexture(int tag_id) {
@@ -389,38 +478,86 @@ void Renderer::Impl::Draw(const Scene& scene, const Eigen::Isometry3d& X_WC, boo
   glClearBufferfv(GL_DEPTH, 0, &far_depth);
 
   const Eigen::Isometry3d X_CW = X_WC.inverse();
+  last_triangles = 0;
   DrawShapes(scene, X_CW, full);
+  DrawSpheres(scene, X_CW, full);
   DrawTags(scene, X_CW, full);
 }
 
 void Renderer::Impl::DrawShapes(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full) {
   if (scene.shapes.empty()) return;
-  const gl::ShadedProgram& p = programs[0][full ? 1 : 0];
+  const gl::ShadedProgram& p = programs[static_cast<int>(gl::Surface::kPlain)][full ? 1 : 0];
   glUseProgram(p.program.get());
   SetLight(p, scene, X_CW);
   // Front to back by the shapes' origins, so that hidden fragments fail the early depth test.
+  // Spheres that can be ray-cast wait for their own pass.
   draw_order.clear();
-  for (std::size_t i = 0; i < scene.shapes.size(); ++i)
-    draw_order.emplace_back((X_CW * scene.shapes[i].X_WS.translation()).z(), i);
+  ray_cast_spheres.clear();
+  for (std::size_t i = 0; i < scene.shapes.size(); ++i) {
+    const Eigen::Vector3d centre_C = X_CW * scene.shapes[i].X_WS.translation();
+    if (RayCastable(scene.shapes[i], centre_C))
+      ray_cast_spheres.push_back(i);
+    else
+      draw_order.emplace_back(centre_C.z(), i);
+  }
   std::sort(draw_order.begin(), draw_order.end());
   GLuint bound = 0;
   for (const auto& [z, i] : draw_order) {
     const SceneShape& shape = scene.shapes[i];
-    const GpuGeometry& geometry = GeometryOf(shape);
-    if (geometry.vertex_array.get() != bound) {
-      bound = geometry.vertex_array.get();
+    const Eigen::Isometry3d X_CS = X_CW * shape.X_WS;
+    int triangles = 0;
+    const GpuGeometry* geometry = GeometryOf(shape, X_CS, &triangles);
+    if (geometry == nullptr) continue;
+    if (geometry->vertex_array.get() != bound) {
+      bound = geometry->vertex_array.get();
       glBindVertexArray(bound);
     }
-    SetPose(p, X_CW * shape.X_WS, shape.Scale());
+    SetPose(p, X_CS, shape.Scale());
     SetMaterial(p, shape.material);
     if (full) glUniform1ui(p.instance_id, shape.instance_id);
-    glDrawElements(GL_TRIANGLES, geometry.index_count, GL_UNSIGNED_INT, nullptr);
+    glDrawElements(GL_TRIANGLES, geometry->index_count, GL_UNSIGNED_INT, nullptr);
+    last_triangles += triangles;
   }
+}
+
+void Renderer::Impl::DrawSpheres(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full) {
+  if (ray_cast_spheres.empty()) return;
+  const gl::ShadedProgram& p = programs[static_cast<int>(gl::Surface::kSphere)][full ? 1 : 0];
+  glUseProgram(p.program.get());
+  SetLight(p, scene, X_CW);
+  glBindVertexArray(tag_quad.vertex_array.get());
+  // The quads face the camera either way round; their fragments decide coverage themselves.
+  glDisable(GL_CULL_FACE);
+  for (std::size_t i : ray_cast_spheres) {
+    const SceneShape& shape = scene.shapes[i];
+    const Eigen::Vector3d centre_C = X_CW * shape.X_WS.translation();
+    const double r = shape.radius_m, d = centre_C.norm();
+    if (!InView(centre_C, r)) continue;
+    // Square through the centre, facing the camera, just covering the cone of rays that touch
+    // the sphere (half-width r d / sqrt(d^2 - r^2), 1 % wider for rounding).
+    const Eigen::Vector3d w = centre_C / d;
+    const Eigen::Vector3d e =
+        std::abs(w.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d u = w.cross(e).normalized(), v = w.cross(u);
+    const double edge = 2.0 * 1.01 * r * d / std::sqrt(d * d - r * r);
+    Eigen::Isometry3d X_CQ = Eigen::Isometry3d::Identity();
+    X_CQ.linear() << u, v, w;
+    X_CQ.translation() = centre_C;
+    SetPose(p, X_CQ, Eigen::Vector3d(edge, edge, 1.0));
+    glUniform3f(p.sphere_centre, static_cast<float>(centre_C.x()), static_cast<float>(centre_C.y()),
+                static_cast<float>(centre_C.z()));
+    glUniform1f(p.sphere_radius, static_cast<float>(r));
+    SetMaterial(p, shape.material);
+    if (full) glUniform1ui(p.instance_id, shape.instance_id);
+    glDrawElements(GL_TRIANGLES, tag_quad.index_count, GL_UNSIGNED_INT, nullptr);
+    last_triangles += tag_quad.index_count / 3;
+  }
+  glEnable(GL_CULL_FACE);
 }
 
 void Renderer::Impl::DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full) {
   if (scene.tags.empty()) return;
-  const gl::ShadedProgram& p = programs[1][full ? 1 : 0];
+  const gl::ShadedProgram& p = programs[static_cast<int>(gl::Surface::kTagTextured)][full ? 1 : 0];
   glUseProgram(p.program.get());
   SetLight(p, scene, X_CW);
   glBindVertexArray(tag_quad.vertex_array.get());
@@ -437,14 +574,20 @@ void Renderer::Impl::DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW,
     glUniform1f(p.ink, tag.ink);
     if (full) glUniform1ui(p.instance_id, tag.instance_id);
     glDrawElements(GL_TRIANGLES, tag_quad.index_count, GL_UNSIGNED_INT, nullptr);
+    last_triangles += tag_quad.index_count / 3;
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
 }
 
-void Renderer::Impl::ReadColor(cv::Mat* rgb) const {
-  Prepare(render_k.height, render_k.width, CV_8UC3, rgb);
+void Renderer::Impl::ReadColor(cv::Mat* rgb) {
+  // Mesa copies RGBA8 to GL_RGBA without conversion; swizzling to BGR in OpenCV afterwards is
+  // 1.6-1.7x faster than asking glReadPixels for GL_BGR (measured at 640x480 and 1280x720).
+  Prepare(render_k.height, render_k.width, CV_8UC4, &readback_rgba);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, render_k.width, render_k.height, GL_BGR, GL_UNSIGNED_BYTE, rgb->data);
+  glReadPixels(0, 0, render_k.width, render_k.height, GL_RGBA, GL_UNSIGNED_BYTE,
+               readback_rgba.data);
+  Prepare(render_k.height, render_k.width, CV_8UC3, rgb);
+  cv::cvtColor(readback_rgba, *rgb, cv::COLOR_RGBA2BGR);
 }
 
 void Renderer::Impl::ReadDepthAndMask(cv::Mat* depth, cv::Mat* mask) const {
@@ -489,9 +632,10 @@ void Renderer::Impl::RenderExposure(std::span<const Scene> scenes,
                                     std::span<const Eigen::Isometry3d> X_WC, RenderOutputs outputs,
                                     RenderedFrame* frame) {
   if (scenes.empty() || scenes.size() != X_WC.size())
-    throw vfg::Error(fmt::format("render exposure: needs as many camera poses as scenes (>= 1), "
-                                 "got {} scenes and {} poses",
-                                 scenes.size(), X_WC.size()));
+    throw vfg::Error(
+        fmt::format("render exposure: needs as many camera poses as scenes (>= 1), "
+                    "got {} scenes and {} poses",
+                    scenes.size(), X_WC.size()));
   if (scenes.size() == 1) {
     Render(scenes[0], X_WC[0], outputs, frame);
     return;
@@ -555,11 +699,13 @@ const Intrinsics& Renderer::intrinsics() const { return impl().camera.intrinsics
 const Intrinsics& Renderer::render_intrinsics() const { return impl().render_k; }
 const std::string& Renderer::gl_description() const { return impl().context.description(); }
 int Renderer::cached_mesh_count() const { return static_cast<int>(impl().meshes.size()); }
+int Renderer::last_triangle_count() const { return impl().last_triangles; }
 
 std::vector<TimeUs> ExposureSubframeTimes(TimeUs t_capture_us, TimeUs exposure_us, int subframes) {
   if (subframes < 1 || exposure_us < 0)
-    throw vfg::Error(fmt::format("exposure sub-frames: need n >= 1 and exposure >= 0, got {} and {}",
-                                 subframes, exposure_us));
+    throw vfg::Error(
+        fmt::format("exposure sub-frames: need n >= 1 and exposure >= 0, got {} and {}", subframes,
+                    exposure_us));
   std::vector<TimeUs> times;
   times.reserve(static_cast<std::size_t>(subframes));
   for (int k = 0; k < subframes; ++k)

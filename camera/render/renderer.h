@@ -5,14 +5,19 @@
 // sub-frames over the exposure.
 //
 // Conventions:
-// - X_WC is the camera's pose in OpenCV's camera frame (x right, y down, z forward); the one
-//   place it meets OpenGL's conventions is camera/render/projection.h.
+// - X_WC is the pose in the world of the camera frame C, which is OpenCV's (x right, y down,
+//   z forward); the one place it meets OpenGL's conventions is camera/render/projection.h.
 // - rgb is CV_8UC3 in B, G, R channel order (what cv::imwrite and cv::VideoWriter expect), row 0
 //   at the top of the image, pixel (u, v) centred at integer coordinates as in OpenCV.
 // - depth is CV_32FC1: the camera-frame z [m] of the surface seen at the pixel centre (not the
 //   distance along the ray); 0 where no surface is seen. With lens distortion it is still the z
 //   of the surface seen through that (distorted) pixel.
 // - mask is CV_16UC1: the instance id of the surface seen at the pixel centre, 0 for background.
+//   Tags carry the id of the object they are printed on.
+// - Sampling: no multisampling; each pixel shows what the ray through its centre hits, so
+//   geometry edges are aliased (tag textures are filtered). With lens distortion, colour is
+//   resampled bilinearly and depth and mask nearest-neighbour, so depth/mask edges may sit up to
+//   half a pixel from where they would be without the resampling.
 // - Threads: one renderer per thread. A renderer owns an OpenGL context and makes it current on
 //   the calling thread in every call; never call one renderer from two threads at once.
 //   Renderers on different threads may run concurrently.
@@ -47,17 +52,22 @@ struct RenderedFrame {
 /// Renderer settings that are not part of the camera model.
 struct RendererOptions {
   /// llvmpipe rasteriser threads (LP_NUM_THREADS). Mesa reads it once per process, when the
-  /// first context is created, so every renderer of a process must agree. >= 0 sets it (0 renders
-  /// on the calling thread); -1 leaves the environment (or llvmpipe's one-per-CPU default) alone.
-  /// Default 2: the fastest setting on the project's 2-core machines (0 and 1 are 1.2-1.6x
-  /// slower), and the camera renders while physics waits for it.
+  /// first context is created, so every renderer of a process must agree (a different value
+  /// later throws). >= 0 sets it with setenv (0 renders on the calling thread), overriding the
+  /// environment; -1 leaves the environment (or llvmpipe's one-per-CPU default) alone. Create
+  /// the first renderer before starting threads that read the environment. Default 2: one per
+  /// core of the project's 2-core machines, where 1 thread was 1.5x slower and 3-4 no better;
+  /// the camera renders while physics waits for it, so it may use every core.
   int lp_num_threads = 2;
-  /// Tessellation of the unit sphere and cylinder that sphere and cylinder shapes are scaled
-  /// from (built once per renderer). Defaults keep facets within 0.43 % of the radius of a sphere
-  /// and 0.12 % of a cylinder's (0.6 mm on the 0.5 m palm disc).
-  int sphere_slices = 48;
-  int sphere_stacks = 24;
-  int cylinder_slices = 64;
+  /// Spheres are ray-cast per pixel on a camera-facing quad (exact silhouette, normal and depth,
+  /// two triangles each) unless this is false or the sphere is too near the camera for its quad.
+  bool ray_cast_spheres = true;
+  /// Cylinders (and spheres that are not ray-cast) are drawn from unit tessellations built once
+  /// per renderer at several levels of detail; each shape uses the coarsest whose facets stay
+  /// within both tolerances of the true surface (inward error, at the shape's nearest distance
+  /// from the camera). Shapes outside the view are not drawn.
+  double max_facet_error_px = 0.25;  ///< [pixels]
+  double max_facet_error_m = 0.001;  ///< [m]
   /// Texels per tag cell of the tag textures (upsampled from the 10 x 10 pattern, mipmapped), so
   /// that edges stay crisp when a tag is large on screen and filtered when it is small.
   int tag_texels_per_cell = 32;
@@ -110,6 +120,8 @@ class Renderer {
   const std::string& gl_description() const;
   /// Number of meshes whose geometry is currently uploaded (primitives not counted).
   int cached_mesh_count() const;
+  /// Triangles submitted for the last scene drawn (after view culling and level of detail).
+  int last_triangle_count() const;
 
  private:
   struct Impl;

@@ -15,8 +15,8 @@ bool InUnit(float v) { return std::isfinite(v) && v >= 0.0f && v <= 1.0f; }
 
 bool IsRigid(const Eigen::Isometry3d& X) {
   const Eigen::Matrix3d R = X.linear();
-  return X.matrix().allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
-         R.determinant() > 0.0;
+  return X.matrix().allFinite() &&
+         (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0.0;
 }
 
 bool Positive(double v) { return std::isfinite(v) && v > 0.0; }

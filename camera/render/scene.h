@@ -58,8 +58,8 @@ struct SceneShape {
 
   static SceneShape Box(const Eigen::Vector3d& half_extents_m, const Eigen::Isometry3d& X_WS,
                         const Material& material, std::uint16_t instance_id);
-  static SceneShape Sphere(double radius_m, const Eigen::Isometry3d& X_WS,
-                           const Material& material, std::uint16_t instance_id);
+  static SceneShape Sphere(double radius_m, const Eigen::Isometry3d& X_WS, const Material& material,
+                           std::uint16_t instance_id);
   static SceneShape Cylinder(double radius_m, double length_m, const Eigen::Isometry3d& X_WS,
                              const Material& material, std::uint16_t instance_id);
   static SceneShape MeshShape(std::shared_ptr<const Mesh> mesh, const Eigen::Isometry3d& X_WS,

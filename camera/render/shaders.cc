@@ -35,7 +35,8 @@ void main() {
 )";
 
 // Blinn-Phong with one directional light; depth is the camera-frame z, interpolated
-// perspective-correctly, so it is exact for the drawn triangle.
+// perspective-correctly, so it is exact for the drawn triangle. Spheres replace the interpolated
+// point by the ray's hit on the true sphere.
 constexpr const char* kFragmentBody = R"(
 in vec3 v_position_C;
 in vec3 v_normal_C;
@@ -49,14 +50,32 @@ in vec2 v_uv;
 uniform sampler2D u_tag;
 uniform float u_ink;
 #endif
+#ifdef SPHERE
+uniform vec3 u_sphere_centre_C;
+uniform float u_sphere_radius;
+uniform vec2 u_ndc_depth;
+#endif
 #ifdef FULL_OUTPUTS
 uniform uint u_instance_id;
 layout(location = 1) out float o_depth;
 layout(location = 2) out uint o_instance;
 #endif
 void main() {
+#ifdef SPHERE
+  // Nearest hit of the pixel's ray with the sphere; q is the centre's offset from the ray.
+  vec3 ray = normalize(v_position_C);
+  float along = dot(ray, u_sphere_centre_C);
+  vec3 q = u_sphere_centre_C - along * ray;
+  float disc = u_sphere_radius * u_sphere_radius - dot(q, q);
+  if (disc < 0.0) discard;
+  vec3 p_C = (along - sqrt(disc)) * ray;
+  vec3 n = (p_C - u_sphere_centre_C) / u_sphere_radius;
+  gl_FragDepth = 0.5 * (u_ndc_depth.x + u_ndc_depth.y / p_C.z) + 0.5;
+#else
+  vec3 p_C = v_position_C;
   vec3 n = normalize(v_normal_C);
-  vec3 to_eye = normalize(-v_position_C);
+#endif
+  vec3 to_eye = normalize(-p_C);
   vec3 albedo = u_albedo;
 #ifdef TEXTURED
   albedo *= mix(u_ink, 1.0, texture(u_tag, v_uv).r);
@@ -68,7 +87,7 @@ void main() {
              vec3(u_shading.z * u_light_intensity * highlight);
   o_color = vec4(lit, 1.0);
 #ifdef FULL_OUTPUTS
-  o_depth = v_position_C.z;
+  o_depth = p_C.z;
   o_instance = u_instance_id;
 #endif
 }
@@ -93,8 +112,11 @@ Object Compile(GLenum stage, const std::string& source, const char* what) {
 
 }  // namespace
 
-ShadedProgram BuildShadedProgram(bool textured, bool full_outputs) {
-  const std::string header = fmt::format("#version 330 core\n{}{}", textured ? "#define TEXTURED\n" : "",
+ShadedProgram BuildShadedProgram(Surface surface, bool full_outputs) {
+  const char* surface_define = surface == Surface::kTagTextured ? "#define TEXTURED\n"
+                               : surface == Surface::kSphere    ? "#define SPHERE\n"
+                                                                : "";
+  const std::string header = fmt::format("#version 330 core\n{}{}", surface_define,
                                          full_outputs ? "#define FULL_OUTPUTS\n" : "");
   const Object vertex = Compile(GL_VERTEX_SHADER, header + kVertexBody, "vertex");
   const Object fragment = Compile(GL_FRAGMENT_SHADER, header + kFragmentBody, "fragment");
@@ -127,6 +149,9 @@ ShadedProgram BuildShadedProgram(bool textured, bool full_outputs) {
   p.instance_id = glGetUniformLocation(id, "u_instance_id");
   p.tag_texture = glGetUniformLocation(id, "u_tag");
   p.ink = glGetUniformLocation(id, "u_ink");
+  p.sphere_centre = glGetUniformLocation(id, "u_sphere_centre_C");
+  p.sphere_radius = glGetUniformLocation(id, "u_sphere_radius");
+  p.ndc_depth = glGetUniformLocation(id, "u_ndc_depth");
   CheckGlError("building a shader program");
   return p;
 }

@@ -1,0 +1,72 @@
+#include "camera/tag_visibility.h"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace vfg::cam {
+namespace {
+
+constexpr int kPointsPerEdge = 8;  // edges curve under distortion: sample them
+
+}  // namespace
+
+std::vector<TagVisibility> ComputeTagVisibility(const CameraConfig& camera,
+                                                const TagLayout& layout,
+                                                const Eigen::Isometry3d& X_CO, const cv::Mat& mask,
+                                                std::uint16_t object_id) {
+  const Intrinsics& k = camera.intrinsics;
+  cv::Mat K, dist;
+  const Eigen::Matrix3d Ke = k.K();
+  K = (cv::Mat_<double>(3, 3) << Ke(0, 0), 0, Ke(0, 2), 0, Ke(1, 1), Ke(1, 2), 0, 0, 1);
+  const auto d = camera.distortion.Coefficients();
+  dist = (cv::Mat_<double>(1, 5) << d[0], d[1], d[2], d[3], d[4]);
+  // Tags are drawn on a canvas with a margin so that off-image parts count toward the area.
+  const int margin_x = k.width, margin_y = k.height;
+  cv::Mat canvas(k.height + 2 * margin_y, k.width + 2 * margin_x, CV_8UC1);
+
+  std::vector<TagVisibility> out;
+  for (const TagPlacement& tag : layout.tags) {
+    TagVisibility v;
+    v.id = tag.id;
+    const Eigen::Isometry3d X_CT = X_CO * tag.X_OT;
+    const auto corners_T = TagCornersInTag(tag.size_m);
+    // Outline points (corners and edge samples) in the camera frame.
+    std::vector<cv::Point3d> outline;
+    bool in_front = true;
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector3d a = corners_T[c], b = corners_T[(c + 1) % 4];
+      for (int s = 0; s < kPointsPerEdge; ++s) {
+        const Eigen::Vector3d p = X_CT * (a + (b - a) * (static_cast<double>(s) / kPointsPerEdge));
+        in_front = in_front && p.z() > camera.near_m;
+        outline.emplace_back(p.x(), p.y(), p.z());
+      }
+    }
+    // Printed side faces -z_T; it faces the camera when the camera is on that side.
+    const Eigen::Vector3d outward = -X_CT.linear().col(2);
+    v.faces_camera = in_front && outward.dot(-X_CT.translation()) > 0.0;
+    std::vector<cv::Point2d> projected;
+    cv::projectPoints(outline, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, dist, projected);
+    for (int c = 0; c < 4; ++c)
+      v.corners_px[c] = Eigen::Vector2d(projected[c * kPointsPerEdge].x, projected[c * kPointsPerEdge].y);
+    if (!v.faces_camera) {
+      out.push_back(v);
+      continue;
+    }
+    std::vector<cv::Point> polygon;
+    for (const cv::Point2d& p : projected)
+      polygon.emplace_back(cvRound(p.x) + margin_x, cvRound(p.y) + margin_y);
+    canvas.setTo(0);
+    cv::fillPoly(canvas, std::vector<std::vector<cv::Point>>{polygon}, cv::Scalar(255));
+    const cv::Mat inside = canvas(cv::Rect(margin_x, margin_y, k.width, k.height));
+    const double total = cv::countNonZero(canvas);
+    const double in_frame = cv::countNonZero(inside);
+    cv::Mat object_pixels = (mask == object_id) & inside;
+    v.area_px = total;
+    v.in_frame_fraction = total > 0 ? in_frame / total : 0.0;
+    v.visible_fraction = total > 0 ? cv::countNonZero(object_pixels) / total : 0.0;
+    out.push_back(v);
+  }
+  return out;
+}
+
+}  // namespace vfg::cam

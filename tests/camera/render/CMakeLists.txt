@@ -1,0 +1,11 @@
+# Renderer tests: projection vs cv::projectPoints, depth vs ray casting, mask vs geometry, image
+# orientation, tags found by the apriltag detector, lens distortion, noise, motion blur, errors.
+vfgrasp_add_test(camera_render_test
+  SOURCES
+    image_noise_test.cc
+    lens_distortion_test.cc
+    mesh_test.cc
+    projection_test.cc
+    renderer_test.cc
+    tag_render_test.cc
+  LIBS vfgrasp_camera_render opencv_calib3d apriltag::apriltag)
