@@ -9,6 +9,17 @@
 
 namespace vfg::cam {
 
+bool ObjectFace::Contains(const Eigen::Vector2d& uv, double tolerance) const {
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const Eigen::Vector2d a = outline[i], b = outline[(i + 1) % outline.size()];
+    const Eigen::Vector2d edge = b - a;
+    // Inside a CCW polygon: left of every edge.
+    const double cross = edge.x() * (uv - a).y() - edge.y() * (uv - a).x();
+    if (cross < -tolerance * edge.norm()) return false;
+  }
+  return !outline.empty();
+}
+
 const TagPlacement* TagLayout::FindTag(int id) const {
   for (const auto& t : tags)
     if (t.id == id) return &t;
@@ -73,12 +84,30 @@ TagLayout LoadTagLayout(const std::filesystem::path& file) {
     // Files give 8 digits: re-orthonormalise so that derived tag frames are exact rotations.
     face.normal.normalize();
     face.u_axis = (face.u_axis - face.u_axis.dot(face.normal) * face.normal).normalized();
-    const std::vector<double> ur = f.Get<std::vector<double>>("u_range");
-    const std::vector<double> vr = f.Get<std::vector<double>>("v_range");
-    f.Require(ur.size() == 2 && ur[0] < ur[1], "u_range", "must be [min, max] with min < max");
-    f.Require(vr.size() == 2 && vr[0] < vr[1], "v_range", "must be [min, max] with min < max");
-    face.u_range = {ur[0], ur[1]};
-    face.v_range = {vr[0], vr[1]};
+    if (f.Has("polygon")) {
+      f.Require(!f.Has("u_range") && !f.Has("v_range"), "polygon",
+                "give either 'polygon' or 'u_range' and 'v_range'");
+      for (const vfg::ConfigNode& p : f.Children("polygon")) {
+        face.outline.emplace_back(p.Get<double>("u"), p.Get<double>("v"));
+        p.Finish();
+      }
+      f.Require(face.outline.size() >= 3, "polygon", "needs at least 3 vertices");
+      for (std::size_t i = 0; i < face.outline.size(); ++i) {
+        const Eigen::Vector2d a = face.outline[i], b = face.outline[(i + 1) % face.outline.size()],
+                              c = face.outline[(i + 2) % face.outline.size()];
+        const Eigen::Vector2d e1 = b - a, e2 = c - b;
+        f.Require(e1.x() * e2.y() - e1.y() * e2.x() > 0.0, "polygon",
+                  "must be convex and counter-clockwise in (u, v)");
+      }
+    } else {
+      const std::vector<double> ur = f.Get<std::vector<double>>("u_range");
+      const std::vector<double> vr = f.Get<std::vector<double>>("v_range");
+      f.Require(ur.size() == 2 && ur[0] < ur[1], "u_range", "must be [min, max] with min < max");
+      f.Require(vr.size() == 2 && vr[0] < vr[1], "v_range", "must be [min, max] with min < max");
+      face.u_range = {ur[0], ur[1]};
+      face.v_range = {vr[0], vr[1]};
+      face.outline = {{ur[0], vr[0]}, {ur[1], vr[0]}, {ur[1], vr[1]}, {ur[0], vr[1]}};
+    }
     f.Require(layout.FindFace(face.name) == nullptr, "name",
               fmt::format("face '{}' is defined twice", face.name));
     f.Finish();
@@ -108,9 +137,7 @@ TagLayout LoadTagLayout(const std::filesystem::path& file) {
          {Eigen::Vector3d(-half, -half, 0), Eigen::Vector3d(half, -half, 0),
           Eigen::Vector3d(half, half, 0), Eigen::Vector3d(-half, half, 0)}) {
       const Eigen::Vector3d d = tag.X_OT * corner - face->origin;
-      const double u = d.dot(face->u_axis), v = d.dot(face->v_axis());
-      t.Require(u >= face->u_range[0] - 1e-9 && u <= face->u_range[1] + 1e-9 &&
-                    v >= face->v_range[0] - 1e-9 && v <= face->v_range[1] + 1e-9,
+      t.Require(face->Contains(Eigen::Vector2d(d.dot(face->u_axis), d.dot(face->v_axis()))),
                 "position", fmt::format("tag {} (with its white border) does not fit on face '{}'",
                                         tag.id, tag.face));
     }

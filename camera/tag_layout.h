@@ -25,6 +25,12 @@ struct ObjectFace {
   Eigen::Vector3d u_axis = Eigen::Vector3d::UnitX();  ///< unit in-face axis, orthogonal to normal
   Eigen::Vector2d u_range = {-1, 1};  ///< extent of the face along u from origin [m]
   Eigen::Vector2d v_range = {-1, 1};  ///< extent of the face along v from origin [m]
+  /// The face's outline as a convex polygon in (u, v), counter-clockwise; built from the ranges
+  /// when the file gives `u_range`/`v_range`, or given directly as `polygon` (e.g. a triangle).
+  std::vector<Eigen::Vector2d> outline;
+
+  /// True if (u, v) lies on the face (inside the outline, within `tolerance` m).
+  bool Contains(const Eigen::Vector2d& uv, double tolerance = 1e-9) const;
 
   Eigen::Vector3d v_axis() const { return normal.cross(u_axis); }
 };

@@ -50,3 +50,7 @@ controller:                   # Table 2, with the one deviation marked below
 
 termination:
   contact_loss_timeout_s: 0.05
+
+camera:
+  model: ../assets/cameras/default.yaml
+  tags: ../assets/prism_tags.yaml

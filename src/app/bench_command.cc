@@ -11,7 +11,12 @@
 #include "app/machine.h"
 #include "app/output_dir.h"
 #include "app/version.h"
+#include "camera/render/render_benchmark.h"
+#include "core/error.h"
 #include "cosim/episode.h"
+#include "cosim/scene_builder.h"
+#include "model/kinematics.h"
+#include "sim/simulation.h"
 
 namespace vfg::app {
 
@@ -58,6 +63,58 @@ int BenchSimCommand(const BenchSimOptions& options) {
                         {"machine", MachineDescription()},
                         {"vfgrasp_version", VersionString()}};
     std::ofstream(staging.path() / "bench_sim.json") << j.dump(2) << '\n';
+    staging.Commit();
+  }
+  return 0;
+}
+
+int BenchRenderCommand(const BenchRenderOptions& options) {
+  cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
+  if (!scenario.camera)
+    throw vfg::ConfigError(scenario.file.string(), 0, "camera", "the scenario has no camera");
+  scenario.duration_s = 1e-3;
+  cosim::Episode episode(scenario);
+  episode.Run(nullptr);
+  model::KinematicsData kin(episode.hand());
+  model::ComputeKinematics(episode.hand(), episode.simulation().q(), &kin);
+  const cosim::SceneBuilder builder(episode.hand(), episode.object(), scenario.camera->tags,
+                                    scenario.look);
+  cam::Scene scene;
+  builder.Build(kin, episode.simulation().object().X_WO, cosim::OccludersAt(scenario.occluders, 0),
+                &scene);
+  const Eigen::Isometry3d X_WC =
+      cosim::CameraPoseAt(*scenario.camera, episode.camera_mount_body(), kin, 0.0);
+  nlohmann::json results = nlohmann::json::array();
+  fmt::print("bench render: {} scene ({} shapes, {} tags), {} frames per mode\n", scenario.name,
+             scene.shapes.size(), scene.tags.size(), options.frames);
+  for (const auto& [w, h] : {std::pair{640, 480}, std::pair{1280, 720}}) {
+    // Same field of view, scaled to the resolution.
+    cam::CameraConfig camera = scenario.camera->camera;
+    const double s = static_cast<double>(w) / camera.intrinsics.width;
+    camera.intrinsics.fx *= s;
+    camera.intrinsics.fy *= s;
+    camera.intrinsics.width = w;
+    camera.intrinsics.height = h;
+    camera.intrinsics.cx = (w - 1) * 0.5;
+    camera.intrinsics.cy = (h - 1) * 0.5;
+    const cam::RenderBenchmark b = cam::BenchmarkRenderer(camera, scene, X_WC, options.frames);
+    fmt::print("  {}x{}: RGB {:.0f} fps (median {:.2f} ms), RGB+depth+mask {:.0f} fps (median "
+               "{:.2f} ms), {} triangles\n",
+               w, h, b.rgb.fps, b.rgb.median_ms, b.rgb_depth_mask.fps, b.rgb_depth_mask.median_ms,
+               b.triangles);
+    results.push_back({{"width", w}, {"height", h}, {"triangles", b.triangles},
+                       {"rgb_fps", b.rgb.fps}, {"rgb_median_ms", b.rgb.median_ms},
+                       {"rgb_depth_mask_fps", b.rgb_depth_mask.fps},
+                       {"rgb_depth_mask_median_ms", b.rgb_depth_mask.median_ms}, {"gl", b.gl}});
+  }
+  fmt::print("machine: {}\n", MachineDescription());
+  if (options.out) {
+    StagedOutputDir staging(*options.out);
+    const nlohmann::json j = {{"benchmark", "render"}, {"scenario", scenario.name},
+                              {"frames", options.frames}, {"results", results},
+                              {"machine", MachineDescription()},
+                              {"vfgrasp_version", VersionString()}};
+    std::ofstream(staging.path() / "bench_render.json") << j.dump(2) << '\n';
     staging.Commit();
   }
   return 0;

@@ -17,4 +17,14 @@ struct BenchSimOptions {
 /// the real-time factor (median of the repeats). Returns the exit code.
 int BenchSimCommand(const BenchSimOptions& options);
 
+struct BenchRenderOptions {
+  std::filesystem::path scenario;  ///< default experiments/paper_ground_truth.yaml (needs a camera)
+  int frames = 300;
+  std::optional<std::filesystem::path> out;  ///< writes bench_render.json there
+};
+
+/// Frames per second of the scenario's scene at t = 0 through its camera, at 640x480 and
+/// 1280x720 (intrinsics scaled), RGB only and RGB + depth + mask.
+int BenchRenderCommand(const BenchRenderOptions& options);
+
 }  // namespace vfg::app

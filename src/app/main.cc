@@ -8,6 +8,7 @@
 
 #include "app/bench_command.h"
 #include "app/plot.h"
+#include "app/render_command.h"
 #include "app/run_command.h"
 #include "app/version.h"
 #include "core/error.h"
@@ -29,6 +30,18 @@ int main(int argc, char** argv) {
                       "Override a scenario field, e.g. --set controller.finger_damping_scale=7 "
                       "(repeatable)");
 
+  vfg::app::RenderOptions render;
+  std::string render_out;
+  CLI::App* render_cmd =
+      app.add_subcommand("render", "Render the camera's view of a scenario at one instant");
+  render_cmd->add_option("scenario", render.scenario, "Scenario YAML file (needs a camera)")
+      ->required()->check(CLI::ExistingFile);
+  render_cmd->add_option("--at", render.at_s, "Simulated time to render [s]")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  render_cmd->add_option("--out", render_out, "Output folder (default results/<name>/render_<T>s/)");
+  render_cmd->add_option("--set", render.overrides, "Override a scenario field (repeatable)");
+  render_cmd->add_flag("--quiet,-q", render.quiet, "No progress display");
+
   CLI::App* bench_cmd = app.add_subcommand("bench", "Benchmarks that print their figures");
   bench_cmd->require_subcommand(1);
   vfg::app::BenchSimOptions bench_sim;
@@ -44,6 +57,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100))->capture_default_str();
   bench_sim_cmd->add_option("--out", bench_sim_out, "Folder for bench_sim.json");
 
+  vfg::app::BenchRenderOptions bench_render;
+  bench_render.scenario = bench_sim.scenario;
+  std::string bench_render_out;
+  CLI::App* bench_render_cmd = bench_cmd->add_subcommand(
+      "render", "Frames per second of the camera's view of a scenario (640x480, 1280x720)");
+  bench_render_cmd->add_option("--scenario", bench_render.scenario, "Scenario with a camera")
+      ->check(CLI::ExistingFile)->capture_default_str();
+  bench_render_cmd->add_option("--frames", bench_render.frames, "Frames timed per mode")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
+  bench_render_cmd->add_option("--out", bench_render_out, "Folder for bench_render.json");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -54,6 +78,14 @@ int main(int argc, char** argv) {
     if (*run_cmd) {
       if (!run_out.empty()) run.out = run_out;
       return vfg::app::RunCommand(run);
+    }
+    if (*render_cmd) {
+      if (!render_out.empty()) render.out = render_out;
+      return vfg::app::RenderCommand(render);
+    }
+    if (*bench_render_cmd) {
+      if (!bench_render_out.empty()) bench_render.out = bench_render_out;
+      return vfg::app::BenchRenderCommand(bench_render);
     }
     if (*bench_sim_cmd) {
       if (!bench_sim_out.empty()) bench_sim.out = bench_sim_out;

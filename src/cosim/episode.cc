@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "control/grasp_controller.h"
+#include "core/error.h"
 #include "core/rotation.h"
 #include "model/kinematics.h"
 #include "sim/simulation.h"
@@ -108,7 +109,16 @@ Episode::Episode(const Scenario& scenario)
       hand_(model::LoadHandArmUrdf(scenario.model.hand_arm_urdf, scenario.model.joint_order,
                                    scenario.model.fingertip_links)),
       object_(model::LoadObjectUrdf(scenario.model.object_urdf)),
-      sim_(std::make_unique<sim::Simulation>(hand_, object_, scenario.physics)) {}
+      sim_(std::make_unique<sim::Simulation>(hand_, object_, scenario.physics)) {
+  if (scenario.camera && !scenario.camera->camera.mount.link.empty()) {
+    const std::string& link = scenario.camera->camera.mount.link;
+    camera_mount_body_ = hand_.BodyIndex(link);
+    if (camera_mount_body_ < 0)
+      throw vfg::Error(fmt::format("{}: camera mount link '{}' is not a moving link of {}",
+                                   scenario.camera->model_file.string(), link,
+                                   scenario.model.hand_arm_urdf.string()));
+  }
+}
 
 Episode::~Episode() = default;
 

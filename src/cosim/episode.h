@@ -66,6 +66,10 @@ class Episode {
   const Scenario& scenario() const { return scenario_; }
   const model::HandArmModel& hand() const { return hand_; }
   const model::RigidObjectModel& object() const { return object_; }
+  /// The simulation (its state is the end of the last Run).
+  const sim::Simulation& simulation() const { return *sim_; }
+  /// Body the camera rides on, or -1 for a camera fixed in the world (or no camera).
+  int camera_mount_body() const { return camera_mount_body_; }
 
   /// The trace's column names (fixed for a scenario).
   static std::vector<std::string> TraceColumns();
@@ -75,6 +79,7 @@ class Episode {
   model::HandArmModel hand_;
   model::RigidObjectModel object_;
   std::unique_ptr<sim::Simulation> sim_;
+  int camera_mount_body_ = -1;
 };
 
 }  // namespace vfg::cosim

@@ -106,6 +106,10 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
     sc.output.plot = o->Get<bool>("plot", sc.output.plot);
     o->Finish();
   }
+  if (auto cam_node = root.MaybeChild("camera")) sc.camera = ParseCameraSetup(*cam_node);
+  if (auto look = root.MaybeChild("scene")) sc.look = ParseSceneLook(*look);
+  sc.occluders = ParseOccluders(root);
+  root.Require(sc.occluders.empty() || sc.camera, "occluders", "occluders need a camera");
   root.Finish();
   return sc;
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "control/controller_config.h"
+#include "cosim/camera_setup.h"
 #include "core/config_node.h"
 #include "sim/physics_config.h"
 
@@ -56,6 +57,10 @@ struct Scenario {
   control::ControllerConfig controller;
   Termination termination;
   OutputOptions output;
+  /// The virtual camera, its tags and the scene's looks (absent: no camera in this scenario).
+  std::optional<CameraSetup> camera;
+  SceneLook look;
+  std::vector<OccluderSpec> occluders;
 };
 
 /// Loads and validates a scenario file, after applying "key.path=value" overrides (as given to

@@ -94,6 +94,46 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
                       {"position_tolerance_m", s.termination.position_tolerance_m},
                       {"attitude_tolerance_deg", s.termination.attitude_tolerance_deg}};
   j["output"] = {{"trace_rate_hz", s.output.trace_rate_hz}, {"plot", s.output.plot}};
+  if (s.camera) {
+    const cam::CameraConfig& c = s.camera->camera;
+    const cam::Intrinsics& k = c.intrinsics;
+    j["camera"] = {
+        {"model", s.camera->model_file.string()},
+        {"tags", s.camera->tags_file.string()},
+        {"intrinsics", {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy},
+                        {"cx", k.cx}, {"cy", k.cy}}},
+        {"distortion", Vec(c.distortion.Coefficients())},
+        {"clip", {c.near_m, c.far_m}},
+        {"mount", {{"link", c.mount.link},
+                   {"position", Vec(c.mount.pose.translation())},
+                   {"rotation", Mat(c.mount.pose.linear())}}},
+        {"timing", {{"fps", c.timing.fps},
+                    {"capture_offset_s", c.timing.capture_offset_us * 1e-6},
+                    {"latency_s", c.timing.latency_us * 1e-6},
+                    {"exposure_s", c.timing.exposure_us * 1e-6}}},
+        {"realism", {{"noise_sigma", c.realism.noise_sigma},
+                     {"blur_subframes", c.realism.blur_subframes},
+                     {"seed", c.realism.seed}}}};
+    nlohmann::json path = nlohmann::json::array();
+    for (const Keyframe& k : s.camera->look_at_path.keys())
+      path.push_back({{"t", k.t_s}, {"look_at", Vec(k.value)}});
+    j["camera"]["look_at_path"] = path;
+  }
+  j["scene"] = {{"background", Vec(s.look.background_rgb.cast<double>())},
+                {"light_direction", Vec(s.look.light_direction)},
+                {"light_intensity", s.look.light_intensity},
+                {"table", s.look.table},
+                {"table_top_z_m", s.look.table_top_z_m}};
+  nlohmann::json occluders = nlohmann::json::array();
+  for (const OccluderSpec& o : s.occluders) {
+    nlohmann::json path = nlohmann::json::array();
+    for (const Keyframe& k : o.path.keys()) path.push_back({{"t", k.t_s}, {"position", Vec(k.value)}});
+    occluders.push_back({{"name", o.name},
+                         {"size", Vec(2 * o.half_extents_m)},
+                         {"color", Vec(o.rgb.cast<double>())},
+                         {"path", path}});
+  }
+  j["occluders"] = occluders;
   return j;
 }
 

@@ -15,7 +15,7 @@ const std::filesystem::path kLayout =
 
 TEST(TagLayout, PrismLayoutPutsTagsFlatOnTheirFaces) {
   const TagLayout layout = LoadTagLayout(kLayout);
-  ASSERT_EQ(layout.tags.size(), 6u);
+  ASSERT_EQ(layout.tags.size(), 8u);
   for (const TagPlacement& tag : layout.tags) {
     const ObjectFace* face = layout.FindFace(tag.face);
     ASSERT_NE(face, nullptr);

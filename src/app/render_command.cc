@@ -1,0 +1,112 @@
+#include "app/render_command.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "app/image_io.h"
+#include "app/output_dir.h"
+#include "app/progress.h"
+#include "app/version.h"
+#include "camera/render/image_noise.h"
+#include "camera/render/renderer.h"
+#include "camera/tag_visibility.h"
+#include "core/error.h"
+#include "cosim/episode.h"
+#include "cosim/scene_builder.h"
+#include "model/kinematics.h"
+#include "sim/simulation.h"
+
+namespace vfg::app {
+
+namespace {
+
+nlohmann::json PoseJson(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  return {{"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
+          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+}  // namespace
+
+int RenderCommand(const RenderOptions& options) {
+  cosim::Scenario scenario = cosim::LoadScenario(options.scenario, options.overrides);
+  if (!scenario.camera)
+    throw vfg::ConfigError(scenario.file.string(), 0, "camera",
+                           "the scenario has no camera: nothing to render");
+  if (options.at_s < 0.0 || options.at_s > scenario.duration_s)
+    throw vfg::Error(fmt::format("--at {} is outside the scenario's [0, {}] s", options.at_s,
+                                 scenario.duration_s));
+  const double t = options.at_s;
+  scenario.duration_s = t;
+  cosim::Episode episode(scenario);
+  const std::filesystem::path out =
+      options.out ? *options.out
+                  : std::filesystem::path("results") / scenario.name / fmt::format("render_{:g}s", t);
+  cam::Renderer renderer(scenario.camera->camera);
+
+  // Simulate to T (a zero-length run just sets the initial state).
+  ProgressLine progress(fmt::format("render {} at {:g} s", scenario.name, t), t,
+                        !options.quiet && t >= 2.0);
+  const cosim::EpisodeSummary summary =
+      episode.Run(nullptr, [&](double s) { progress.Update(s, fmt::format("t = {:.1f} s", s)); });
+  progress.Finish();
+  if (summary.status != cosim::RunStatus::kOk)
+    fmt::print(stderr, "note: the run {} before {:g} s ({}); rendering its last state at {:g} s\n",
+               cosim::ToString(summary.status), t, summary.status_detail, summary.sim_time_s);
+
+  const sim::Simulation& sim = episode.simulation();
+  model::KinematicsData kin(episode.hand());
+  model::ComputeKinematics(episode.hand(), sim.q(), &kin);
+  const cosim::SceneBuilder builder(episode.hand(), episode.object(), scenario.camera->tags,
+                                    scenario.look);
+  cam::Scene scene;
+  const double t_state = summary.sim_time_s;
+  builder.Build(kin, sim.object().X_WO, cosim::OccludersAt(scenario.occluders, t_state), &scene);
+  const Eigen::Isometry3d X_WC =
+      cosim::CameraPoseAt(*scenario.camera, episode.camera_mount_body(), kin, t_state);
+  cam::RenderedFrame frame;
+  renderer.Render(scene, X_WC, cam::RenderOutputs::kRgbDepthMask, &frame);
+  const auto frame_index = static_cast<std::int64_t>(t_state * scenario.camera->camera.timing.fps);
+  cam::AddCameraNoise(scenario.camera->camera.realism, frame_index, &frame.rgb);
+
+  StagedOutputDir staging(out);
+  WritePng(staging.path() / "rgb.png", frame.rgb);
+  WritePng(staging.path() / "depth.png", FalseColourDepth(frame.depth));
+  WritePng(staging.path() / "mask.png", FalseColourMask(frame.mask));
+  WritePng(staging.path() / "mask_ids.png", frame.mask);
+  const Eigen::Isometry3d X_CO = X_WC.inverse() * sim.object().X_WO;
+  nlohmann::json tags = nlohmann::json::array();
+  for (const cam::TagVisibility& v : cam::ComputeTagVisibility(
+           scenario.camera->camera, scenario.camera->tags, X_CO, frame.mask, cosim::instance::kObject)) {
+    nlohmann::json corners = nlohmann::json::array();
+    for (const Eigen::Vector2d& c : v.corners_px) corners.push_back({c.x(), c.y()});
+    tags.push_back({{"id", v.id},
+                    {"faces_camera", v.faces_camera},
+                    {"area_px", v.area_px},
+                    {"in_frame_fraction", v.in_frame_fraction},
+                    {"visible_fraction", v.visible_fraction},
+                    {"corners_px", corners}});
+  }
+  nlohmann::json legend;
+  for (std::uint16_t id : {0, 1, 2, 3, 4, 5, 6}) legend[std::to_string(id)] = cosim::SceneBuilder::InstanceName(id);
+  for (std::size_t k = 0; k < scenario.occluders.size(); ++k)
+    legend[std::to_string(cosim::instance::kOccluderBase + k)] = scenario.occluders[k].name;
+  const nlohmann::json info = {{"scenario", scenario.name},
+                               {"t_s", t_state},
+                               {"X_WC", PoseJson(X_WC)},
+                               {"X_WO", PoseJson(sim.object().X_WO)},
+                               {"X_CO", PoseJson(X_CO)},
+                               {"tags", tags},
+                               {"instance_ids", legend},
+                               {"gl", renderer.gl_description()},
+                               {"vfgrasp_version", VersionString()}};
+  std::ofstream(staging.path() / "render.json") << info.dump(2) << '\n';
+  staging.Commit();
+  if (!options.quiet) fmt::print("rendered {} at t = {:g} s into {}\n", scenario.name, t_state,
+                                 staging.target().string());
+  return 0;
+}
+
+}  // namespace vfg::app

@@ -1,0 +1,88 @@
+#include "cosim/camera_setup.h"
+
+#include <fmt/format.h>
+
+namespace vfg::cosim {
+
+CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
+  CameraSetup s;
+  s.model_file = node.GetExistingPath("model");
+  s.tags_file = node.GetExistingPath("tags");
+  s.camera = cam::LoadCameraConfig(s.model_file);
+  s.tags = cam::LoadTagLayout(s.tags_file);
+  if (node.Has("look_at_path")) {
+    s.look_at_path = ParseKeyframePath(node, "look_at_path", "look_at");
+    node.Require(s.camera.mount.link.empty(), "look_at_path",
+                 "a look-at path needs a camera fixed in the world");
+  }
+  node.Finish();
+  return s;
+}
+
+SceneLook ParseSceneLook(const vfg::ConfigNode& node) {
+  SceneLook look;
+  const auto colour = [&](const char* key, Eigen::Vector3f fallback) {
+    const Eigen::Vector3d c = node.Get<Eigen::Vector3d>(key, fallback.cast<double>());
+    node.Require(c.minCoeff() >= 0.0 && c.maxCoeff() <= 1.0, key, "colour entries must be in [0, 1]");
+    return Eigen::Vector3f(c.cast<float>());
+  };
+  look.background_rgb = colour("background", look.background_rgb);
+  look.light_direction = node.Get<Eigen::Vector3d>("light_direction", look.light_direction);
+  node.Require(look.light_direction.norm() > 1e-9, "light_direction", "must not be zero");
+  look.light_intensity = static_cast<float>(node.Get<double>("light_intensity", look.light_intensity));
+  node.Require(look.light_intensity >= 0.0f && look.light_intensity <= 4.0f, "light_intensity",
+               "must be in [0, 4]");
+  if (node.Has("table_top_z_m")) {
+    look.table = true;
+    look.table_top_z_m = node.Get<double>("table_top_z_m");
+  }
+  look.table_rgb = colour("table_color", look.table_rgb);
+  node.Finish();
+  return look;
+}
+
+std::vector<OccluderSpec> ParseOccluders(const vfg::ConfigNode& root) {
+  std::vector<OccluderSpec> out;
+  if (!root.Has("occluders")) return out;
+  for (const vfg::ConfigNode& o : root.Children("occluders")) {
+    OccluderSpec s;
+    s.name = o.Get<std::string>("name", fmt::format("occluder{}", out.size()));
+    const Eigen::Vector3d size = o.Get<Eigen::Vector3d>("size");
+    o.Require(size.minCoeff() > 0.0, "size", "extents must be > 0 m");
+    s.half_extents_m = size / 2;
+    const Eigen::Vector3d c = o.Get<Eigen::Vector3d>("color", s.rgb.cast<double>());
+    o.Require(c.minCoeff() >= 0.0 && c.maxCoeff() <= 1.0, "color", "entries must be in [0, 1]");
+    s.rgb = c.cast<float>();
+    s.path = ParseKeyframePath(o, "path", "position");
+    o.Finish();
+    out.push_back(s);
+  }
+  root.Require(out.size() <= 50, "occluders", "at most 50 occluders");
+  return out;
+}
+
+std::vector<OccluderPose> OccludersAt(const std::vector<OccluderSpec>& specs, double t_s) {
+  std::vector<OccluderPose> poses;
+  for (const OccluderSpec& s : specs) {
+    OccluderPose p;
+    p.half_extents_m = s.half_extents_m;
+    p.rgb = s.rgb;
+    p.X_WS.translation() = s.path.At(t_s);
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+Eigen::Isometry3d CameraPoseAt(const CameraSetup& setup, int mount_body,
+                               const model::KinematicsData& kin, double t_s) {
+  Eigen::Isometry3d X_WC = setup.camera.mount.pose;
+  if (mount_body >= 0) X_WC = kin.X_WB[mount_body] * setup.camera.mount.pose;
+  if (!setup.look_at_path.empty()) {
+    // Keep the camera's position and its "up" (image -y) as close to the original as possible.
+    const Eigen::Vector3d up = -X_WC.linear().col(1);
+    X_WC = cam::LookAt(X_WC.translation(), setup.look_at_path.At(t_s), up);
+  }
+  return X_WC;
+}
+
+}  // namespace vfg::cosim

@@ -1,0 +1,58 @@
+#pragma once
+// The camera side of a scenario: which camera file, which tag layout, how the scene looks, the
+// scripted occluders and an optional camera look-at path (for panning out of view).
+//
+// YAML (all under the scenario's `camera:`, `scene:` and `occluders:` keys):
+//   camera: {model: FILE, tags: FILE, look_at_path: [{t, look_at: [x,y,z]}, ...]}
+//   scene: {background: [r,g,b], light_direction: [x,y,z], light_intensity, table_top_z_m}
+//   occluders: [{name, size: [x,y,z] (full extents, m), color: [r,g,b],
+//                path: [{t, position: [x,y,z]}, ...]}]
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camera/camera_model.h"
+#include "camera/tag_layout.h"
+#include "core/config_node.h"
+#include "cosim/keyframes.h"
+#include "cosim/scene_builder.h"
+#include "model/kinematics.h"
+
+namespace vfg::cosim {
+
+/// A box whose centre follows a keyframe path (axes aligned with the world).
+struct OccluderSpec {
+  std::string name;
+  Eigen::Vector3d half_extents_m = Eigen::Vector3d::Constant(0.05);
+  Eigen::Vector3f rgb = Eigen::Vector3f(0.2f, 0.25f, 0.3f);
+  KeyframePath path;
+};
+
+struct CameraSetup {
+  std::filesystem::path model_file;
+  std::filesystem::path tags_file;
+  cam::CameraConfig camera;
+  cam::TagLayout tags;
+  /// When not empty, the camera keeps its position and turns to look at this moving point.
+  KeyframePath look_at_path;
+};
+
+/// Reads `camera:` (required keys model, tags).
+CameraSetup ParseCameraSetup(const vfg::ConfigNode& node);
+/// Reads `scene:` over the defaults.
+SceneLook ParseSceneLook(const vfg::ConfigNode& node);
+/// Reads `occluders:`.
+std::vector<OccluderSpec> ParseOccluders(const vfg::ConfigNode& root);
+
+/// Occluder poses at time t.
+std::vector<OccluderPose> OccludersAt(const std::vector<OccluderSpec>& specs, double t_s);
+
+/// The camera pose X_WC at time t: the mount (world, or a hand-arm body via `kin`), turned to
+/// the look-at path if there is one. `mount_body` is the body index for a link mount (-1: world).
+Eigen::Isometry3d CameraPoseAt(const CameraSetup& setup, int mount_body,
+                               const model::KinematicsData& kin, double t_s);
+
+}  // namespace vfg::cosim

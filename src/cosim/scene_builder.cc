@@ -1,0 +1,130 @@
+#include "cosim/scene_builder.h"
+
+#include <fmt/format.h>
+
+#include <map>
+
+#include "core/error.h"
+
+namespace vfg::cosim {
+namespace {
+
+cam::Material MaterialFrom(const Eigen::Vector4d& rgba) {
+  cam::Material m;
+  m.rgb = rgba.head<3>().cast<float>();
+  return m;
+}
+
+// A URDF mesh visual as the renderer's flat-shaded mesh (loaded once per file).
+std::shared_ptr<const cam::Mesh> RenderMesh(const model::TriangleMesh& mesh) {
+  std::vector<Eigen::Vector3f> positions;
+  for (const Eigen::Vector3d& v : mesh.vertices) positions.push_back(v.cast<float>());
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  for (const auto& t : mesh.triangles)
+    triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
+                         static_cast<std::uint32_t>(t[2])});
+  return std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(positions, triangles));
+}
+
+}  // namespace
+
+SceneBuilder::SceneBuilder(const model::HandArmModel& hand, const model::RigidObjectModel& object,
+                           const cam::TagLayout& tags, const SceneLook& look)
+    : hand_(hand), tags_(tags), look_(look) {
+  // A body belongs to finger f if only f's chain contains it; bodies shared by all are the arm.
+  body_instance_.assign(hand.num_dofs(), instance::kArm);
+  for (int b = 0; b < hand.num_dofs(); ++b) {
+    int owner = -1, count = 0;
+    for (std::size_t f = 0; f < hand.fingertips.size(); ++f) {
+      const auto& chain = hand.fingertips[f].chain;
+      if (std::find(chain.begin(), chain.end(), b) != chain.end()) owner = static_cast<int>(f), ++count;
+    }
+    if (count == 1) body_instance_[b] = static_cast<std::uint16_t>(instance::kFingerBase + owner);
+  }
+  std::map<std::string, std::shared_ptr<const cam::Mesh>> meshes;
+  for (int b = 0; b < hand.num_dofs(); ++b) {
+    for (const model::VisualGeometry& v : hand.bodies[b].visuals) {
+      const cam::Material material = MaterialFrom(v.rgba);
+      const std::uint16_t id = body_instance_[b];
+      cam::SceneShape s;
+      switch (v.kind) {
+        case model::VisualGeometry::Kind::kBox:
+          s = cam::SceneShape::Box(v.size / 2, v.X_BG, material, id);
+          break;
+        case model::VisualGeometry::Kind::kSphere:
+          s = cam::SceneShape::Sphere(v.size.x(), v.X_BG, material, id);
+          break;
+        case model::VisualGeometry::Kind::kCylinder:
+          s = cam::SceneShape::Cylinder(v.size.x(), v.size.y(), v.X_BG, material, id);
+          break;
+        case model::VisualGeometry::Kind::kMesh: {
+          auto& mesh = meshes[v.mesh_file.string()];
+          if (!mesh) mesh = RenderMesh(model::LoadObj(v.mesh_file));
+          s = cam::SceneShape::MeshShape(mesh, v.X_BG, material, id);
+          s.mesh_scale = v.mesh_scale;
+          break;
+        }
+      }
+      body_shapes_.push_back({b, s});
+    }
+  }
+  object_shape_ = cam::SceneShape::MeshShape(RenderMesh(object.mesh), Eigen::Isometry3d::Identity(),
+                                             MaterialFrom(object.rgba), instance::kObject);
+}
+
+std::string SceneBuilder::InstanceName(std::uint16_t id) {
+  switch (id) {
+    case instance::kBackground: return "background";
+    case instance::kObject: return "object";
+    case instance::kFingerBase: return "thumb";
+    case instance::kFingerBase + 1: return "finger2";
+    case instance::kFingerBase + 2: return "finger3";
+    case instance::kArm: return "arm";
+    case instance::kTable: return "table";
+    default: return id >= instance::kOccluderBase
+                        ? fmt::format("occluder{}", id - instance::kOccluderBase)
+                        : fmt::format("instance{}", id);
+  }
+}
+
+void SceneBuilder::Build(const model::KinematicsData& kin, const Eigen::Isometry3d& X_WO,
+                         const std::vector<OccluderPose>& occluders, cam::Scene* scene) const {
+  scene->shapes.clear();
+  scene->tags.clear();
+  scene->background_rgb = look_.background_rgb;
+  scene->light.frame = cam::DirectionalLight::Frame::kWorld;
+  scene->light.direction = look_.light_direction;
+  scene->light.intensity = look_.light_intensity;
+  for (const BodyShape& bs : body_shapes_) {
+    cam::SceneShape s = bs.shape;
+    s.X_WS = kin.X_WB[bs.body] * bs.shape.X_WS;
+    scene->shapes.push_back(std::move(s));
+  }
+  cam::SceneShape object = object_shape_;
+  object.X_WS = X_WO;
+  scene->shapes.push_back(std::move(object));
+  for (const cam::TagPlacement& t : tags_.tags) {
+    cam::SceneTag tag;
+    tag.tag_id = t.id;
+    tag.size_m = t.size_m;
+    tag.X_WT = X_WO * t.X_OT;
+    tag.instance_id = instance::kObject;
+    scene->tags.push_back(tag);
+  }
+  for (std::size_t k = 0; k < occluders.size(); ++k) {
+    cam::Material m;
+    m.rgb = occluders[k].rgb;
+    scene->shapes.push_back(cam::SceneShape::Box(
+        occluders[k].half_extents_m, occluders[k].X_WS, m,
+        static_cast<std::uint16_t>(instance::kOccluderBase + k)));
+  }
+  if (look_.table) {
+    cam::Material m;
+    m.rgb = look_.table_rgb;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(0.2, 0.5, look_.table_top_z_m - 0.02);
+    scene->shapes.push_back(cam::SceneShape::Box(Eigen::Vector3d(1.0, 1.0, 0.02), X, m, instance::kTable));
+  }
+}
+
+}  // namespace vfg::cosim

@@ -1,0 +1,75 @@
+#pragma once
+// Builds the camera's plain scene description from the simulation state: the hand-arm's URDF
+// visuals at their link poses, the prism with its AprilTags, scripted occluders, an optional
+// table. Instance ids say what each pixel of the mask shows.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "camera/render/scene.h"
+#include "camera/tag_layout.h"
+#include "model/hand_arm_model.h"
+#include "model/kinematics.h"
+#include "model/object_model.h"
+
+namespace vfg::cosim {
+
+/// Instance ids in the rendered mask.
+namespace instance {
+inline constexpr std::uint16_t kBackground = 0;
+inline constexpr std::uint16_t kObject = 1;
+inline constexpr std::uint16_t kFingerBase = 2;  ///< thumb = 2, finger 2 = 3, finger 3 = 4
+inline constexpr std::uint16_t kArm = 5;  ///< arm links and palm
+inline constexpr std::uint16_t kTable = 6;
+inline constexpr std::uint16_t kOccluderBase = 10;  ///< occluder k = 10 + k
+}  // namespace instance
+
+/// A box-shaped occluder at one instant.
+struct OccluderPose {
+  Eigen::Vector3d half_extents_m = Eigen::Vector3d::Constant(0.05);
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+  Eigen::Vector3f rgb = Eigen::Vector3f(0.2f, 0.25f, 0.3f);
+};
+
+/// Looks of the scene that the physics does not define.
+struct SceneLook {
+  Eigen::Vector3f background_rgb = Eigen::Vector3f(0.55f, 0.6f, 0.65f);
+  Eigen::Vector3d light_direction = Eigen::Vector3d(-0.4, 0.3, -1.0);
+  float light_intensity = 1.0f;
+  bool table = false;
+  double table_top_z_m = 0.3;  ///< height of the table top
+  Eigen::Vector3f table_rgb = Eigen::Vector3f(0.45f, 0.42f, 0.38f);
+};
+
+class SceneBuilder {
+ public:
+  SceneBuilder(const model::HandArmModel& hand, const model::RigidObjectModel& object,
+               const cam::TagLayout& tags, const SceneLook& look);
+
+  /// The scene for body poses in `kin` (after ComputeKinematics), object pose X_WO and
+  /// occluders. Reuses `scene`'s storage; meshes are shared, so the renderer uploads them once.
+  void Build(const model::KinematicsData& kin, const Eigen::Isometry3d& X_WO,
+             const std::vector<OccluderPose>& occluders, cam::Scene* scene) const;
+
+  /// Instance id of hand-arm body b (arm or finger).
+  std::uint16_t BodyInstance(int b) const { return body_instance_[b]; }
+  /// Human-readable names of the instance ids used (for mask legends).
+  static std::string InstanceName(std::uint16_t id);
+
+ private:
+  struct BodyShape {
+    int body;
+    cam::SceneShape shape;  ///< X_WS holds the pose in the body frame until Build
+  };
+  const model::HandArmModel& hand_;
+  const cam::TagLayout& tags_;
+  SceneLook look_;
+  std::vector<std::uint16_t> body_instance_;
+  std::vector<BodyShape> body_shapes_;
+  cam::SceneShape object_shape_;
+};
+
+}  // namespace vfg::cosim
