@@ -45,12 +45,13 @@ controller:                   # Table 2, with the one deviation marked below
     finger2: [0.468e-2, 0.780e-2, 0.318e-2, 0.099e-2]
     finger3: [0.648e-2, 0.780e-2, 0.318e-2, 0.099e-2]
   finger_damping_scale: 10.0  # DEVIATION from Table 2 (see README, "Deviations")
+  variant: oracle             # the true object pose (the camera below only films the run)
   x_d: [0.100, 0.500, 0.700]
   R_d: [[0.88, -0.32, -0.34], [0.34, 0.94, 0.00], [0.32, -0.12, 0.94]]
 
 termination:
   contact_loss_timeout_s: 0.05
 
-camera:
+camera:                       # films the run (camera.mp4) and serves `vfgrasp render`
   model: ../assets/cameras/default.yaml
   tags: ../assets/prism_tags.yaml

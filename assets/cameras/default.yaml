@@ -4,9 +4,10 @@
 # Chosen by a search over 192 viewpoints (16 azimuths x 6 elevations x 2 distances) at 12
 # instants of paper_ground_truth: most viewpoints lose every tag to the arm or the 0.5 m palm
 # disc at some point; this one kept >= 2 tags at least 90 % visible throughout.
-# 640x480, 30 fps, no distortion, no noise, no latency.
+# 640x480 (fx = 700 px: 49 deg across, the tags 30-50 px wide), 30 fps, no distortion, no noise,
+# no latency.
 name: default
-intrinsics: {width: 640, height: 480, fx: 520.0, fy: 520.0, cx: 319.5, cy: 239.5}
+intrinsics: {width: 640, height: 480, fx: 700.0, fy: 700.0, cx: 319.5, cy: 239.5}
 distortion: {k1: 0.0, k2: 0.0, p1: 0.0, p2: 0.0, k3: 0.0}
 clip: {near: 0.05, far: 10.0}
 mount:

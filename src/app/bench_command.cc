@@ -38,7 +38,7 @@ int BenchSimCommand(const BenchSimOptions& options) {
   std::string last_status;
   for (int r = 0; r < options.repeat; ++r) {
     cosim::Episode episode(scenario);
-    const cosim::EpisodeSummary s = episode.Run(nullptr);
+    const cosim::EpisodeSummary s = episode.Run();
     rtf.push_back(s.real_time_factor);
     steps_per_s.push_back(static_cast<double>(s.physics_steps) / s.wall_time_s);
     last_status = cosim::ToString(s.status);
@@ -74,7 +74,7 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
     throw vfg::ConfigError(scenario.file.string(), 0, "camera", "the scenario has no camera");
   scenario.duration_s = 1e-3;
   cosim::Episode episode(scenario);
-  episode.Run(nullptr);
+  episode.Run();
   model::KinematicsData kin(episode.hand());
   model::ComputeKinematics(episode.hand(), episode.simulation().q(), &kin);
   const cosim::SceneBuilder builder(episode.hand(), episode.object(), scenario.camera->tags,

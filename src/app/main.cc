@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("scenario", run.scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   run_cmd->add_option("--out", run_out, "Output folder (default results/<scenario name>/)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress display or final report");
+  run_cmd->add_flag("--no-video", run.no_video, "Do not write camera.mp4");
   run_cmd->add_option("--set", run.overrides,
                       "Override a scenario field, e.g. --set controller.finger_damping_scale=7 "
                       "(repeatable)");

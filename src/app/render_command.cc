@@ -49,8 +49,9 @@ int RenderCommand(const RenderOptions& options) {
   // Simulate to T (a zero-length run just sets the initial state).
   ProgressLine progress(fmt::format("render {} at {:g} s", scenario.name, t), t,
                         !options.quiet && t >= 2.0);
-  const cosim::EpisodeSummary summary =
-      episode.Run(nullptr, [&](double s) { progress.Update(s, fmt::format("t = {:.1f} s", s)); });
+  cosim::EpisodeOutputs outputs;
+  outputs.progress = [&](double s) { progress.Update(s, fmt::format("t = {:.1f} s", s)); };
+  const cosim::EpisodeSummary summary = episode.Run(outputs);
   progress.Finish();
   if (summary.status != cosim::RunStatus::kOk)
     fmt::print(stderr, "note: the run {} before {:g} s ({}); rendering its last state at {:g} s\n",

@@ -38,8 +38,12 @@ int RunCommand(const RunOptions& options) {
   cosim::Trace trace(cosim::Episode::TraceColumns());
   ProgressLine progress(fmt::format("run {}", scenario.name), scenario.duration_s,
                         !options.quiet && scenario.duration_s >= 2.0);
-  const cosim::EpisodeSummary summary =
-      episode.Run(&trace, [&](double t) { progress.Update(t, fmt::format("t = {:.1f} s", t)); });
+  cosim::EpisodeOutputs outputs;
+  outputs.trace = &trace;
+  outputs.progress = [&](double t) { progress.Update(t, fmt::format("t = {:.1f} s", t)); };
+  const bool video = scenario.camera && scenario.output.video && !options.no_video;
+  if (video) outputs.video_file = staging.path() / "camera.mp4";
+  const cosim::EpisodeSummary summary = episode.Run(outputs);
   progress.Finish();
 
   trace.WriteCsv(staging.path() / "trace.csv");
@@ -59,7 +63,15 @@ int RunCommand(const RunOptions& options) {
                         fmt::format("{}", scenario.termination.attitude_tolerance_deg)});
     summary_json["plot"] = problem.empty() ? "plot.png" : "not written: " + problem;
     if (!problem.empty()) spdlog::warn("plot not written: {}", problem);
+    if (scenario.camera) {
+      const std::string fig4 = RunPlotScript(
+          "plot_fig4.py", {(staging.path() / "trace.csv").string(),
+                           (staging.path() / "fig4.png").string(), scenario.name});
+      summary_json["fig4"] = fig4.empty() ? "fig4.png" : "not written: " + fig4;
+      if (!fig4.empty()) spdlog::warn("fig4 not written: {}", fig4);
+    }
   }
+  if (video) summary_json["video"] = "camera.mp4";
   WriteJson(staging.path() / "summary.json", summary_json);
   staging.Commit();
 

@@ -12,6 +12,7 @@ struct RunOptions {
   std::filesystem::path scenario;
   std::optional<std::filesystem::path> out;  ///< default results/<scenario name>/
   bool quiet = false;
+  bool no_video = false;  ///< skip camera.mp4
   std::vector<std::string> overrides;  ///< "key.path=value" applied to the scenario
 };
 

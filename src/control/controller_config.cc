@@ -77,6 +77,20 @@ ControllerConfig ParseControllerConfig(const vfg::ConfigNode& node, int num_dofs
                fmt::format("is {} (Frobenius) away from the nearest rotation; give it to at least "
                            "two decimals",
                            FormatNumber(c.R_d_projection_residual)));
+  bool ok = true;
+  if (node.Has("variant")) {
+    const std::string v = node.Get<std::string>("variant");
+    c.switching.variant = ParseControllerVariant(v, &ok);
+    node.Require(ok, "variant",
+                 fmt::format("must be paper, hold_last, grasp_only or oracle, got '{}'", v));
+    c.variant_given = true;
+  }
+  const std::string vf = node.Get<std::string>("virtual_frame", ToString(c.switching.virtual_frame));
+  c.switching.virtual_frame = ParseVirtualFrameKind(vf, &ok);
+  node.Require(ok, "virtual_frame", fmt::format("must be attitudes or positions, got '{}'", vf));
+  const std::string vg = node.Get<std::string>("virtual_goal", ToString(c.switching.virtual_goal));
+  c.switching.virtual_goal = ParseVirtualGoalRule(vg, &ok);
+  node.Require(ok, "virtual_goal", fmt::format("must be paper or world_error, got '{}'", vg));
   node.Finish();
   return c;
 }

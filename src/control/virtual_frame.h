@@ -43,4 +43,16 @@ VirtualFrameAnchor AnchorVirtualFrame(const model::KinematicsData& kin);
 Eigen::Matrix3d VirtualAttitude(VirtualFrameKind kind, const model::KinematicsData& kin,
                                 const VirtualFrameAnchor& anchor);
 
+/// The fingertip frames at one instant (what pose propagation remembers).
+struct FingertipSnapshot {
+  std::vector<Eigen::Isometry3d> X_WT;
+};
+
+/// How the virtual frame moved from `then` to `now`: its origin's displacement and its rotation
+/// (option A: the change of the position-only frame; option B: the mean fingertip rotation).
+/// Used to carry a camera measurement from its capture time to the present.
+void VirtualFrameMotion(VirtualFrameKind kind, const FingertipSnapshot& then,
+                        const std::vector<Eigen::Isometry3d>& now, Eigen::Vector3d* displacement,
+                        Eigen::Matrix3d* rotation);
+
 }  // namespace vfg::control

@@ -4,12 +4,15 @@
 
 #include <Eigen/SVD>
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <limits>
 
-#include "control/grasp_controller.h"
+#include "control/switching_controller.h"
 #include "core/error.h"
 #include "core/rotation.h"
+#include "cosim/camera_video.h"
+#include "cosim/scene_builder.h"
 #include "model/kinematics.h"
 #include "sim/simulation.h"
 
@@ -25,10 +28,29 @@ const char* ToString(RunStatus s) {
   return "?";
 }
 
+std::map<int, std::string> ReasonCodeLegend() {
+  std::map<int, std::string> legend = {{reason_code::kAvailable, "available"},
+                                       {reason_code::kNoMeasurementYet, "no_measurement_yet"},
+                                       {reason_code::kStale, "stale"},
+                                       {reason_code::kRecovering, "recovering"}};
+  for (int r = 0; r <= static_cast<int>(cam::UnavailableReason::kInconsistentJump); ++r)
+    legend[reason_code::kVisionBase + r] = cam::ToString(static_cast<cam::UnavailableReason>(r));
+  return legend;
+}
+
 namespace {
 
+using Clock = std::chrono::steady_clock;
 constexpr double kMaxAllowedDr = 0.03;  // grasp_kept needs 0 < dr < 3 cm throughout
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+int VisionReasonCode(const std::string& name) {
+  for (int r = 0; r <= static_cast<int>(cam::UnavailableReason::kInconsistentJump); ++r)
+    if (name == cam::ToString(static_cast<cam::UnavailableReason>(r))) return reason_code::kVisionBase + r;
+  return reason_code::kVisionBase;
+}
 
 // Potential and kinetic energy terms of the closed loop (shared model.md section 4.3).
 struct EnergyTerms {
@@ -89,6 +111,78 @@ EquilibriumCheck CheckEquilibrium(const sim::Simulation& sim) {
   return eq;
 }
 
+// Where the controller's object pose comes from, and whether it counts as available.
+class PoseSource {
+ public:
+  PoseSource(const Scenario& sc, CameraRig* rig) : sc_(sc), rig_(rig) {}
+
+  // Pose for the control update at t, or nullopt when unavailable (`code` says why). `kin`
+  // holds the hand's kinematics at t (for carrying a measurement to t along the fingertips).
+  std::optional<control::PoseMeasurement> At(TimeUs t, const sim::ObjectState& truth,
+                                             const model::KinematicsData& kin, int* code) {
+    if (sc_.estimation.propagate_with_fingertips) Remember(t, kin);
+    if (sc_.controller.switching.variant == control::ControllerVariant::kOracle) {
+      *code = reason_code::kAvailable;
+      return control::PoseMeasurement{truth.X_WO.translation(), truth.X_WO.linear()};
+    }
+    if (std::optional<CameraMeasurement> m = rig_->TakeReleased(t)) {
+      consecutive_valid_ = m->valid ? consecutive_valid_ + 1 : 0;
+      latest_ = std::move(m);
+    }
+    if (!latest_) {
+      *code = reason_code::kNoMeasurementYet;
+      available_ = false;
+    } else if (!latest_->valid) {
+      *code = VisionReasonCode(latest_->reason);
+      available_ = false;
+    } else if (UsToSeconds(t - latest_->t_capture_us) > sc_.estimation.max_measurement_age_s) {
+      *code = reason_code::kStale;
+      available_ = false;
+    } else if (!available_ && consecutive_valid_ < sc_.estimation.recovery_frames) {
+      *code = reason_code::kRecovering;
+    } else {
+      *code = reason_code::kAvailable;
+      available_ = true;
+    }
+    if (!available_) return std::nullopt;
+    control::PoseMeasurement m{latest_->X_WO.translation(), latest_->X_WO.linear()};
+    if (sc_.estimation.propagate_with_fingertips) Propagate(latest_->t_capture_us, kin, &m);
+    return m;
+  }
+
+  // The newest released measurement (valid or not), for logging.
+  const std::optional<CameraMeasurement>& latest() const { return latest_; }
+
+ private:
+  // Fingertip frames at each control update, kept as long as a measurement may be used.
+  void Remember(TimeUs t, const model::KinematicsData& kin) {
+    history_.push_back({t, {kin.X_WT}});
+    const TimeUs keep = SecondsToUs(sc_.estimation.max_measurement_age_s) + 100000;
+    while (!history_.empty() && history_.front().first < t - keep) history_.pop_front();
+  }
+  // Carries a measurement from its capture time to now with the virtual frame's motion since.
+  void Propagate(TimeUs t_capture, const model::KinematicsData& kin, control::PoseMeasurement* m) {
+    const control::FingertipSnapshot* then = nullptr;
+    for (const auto& [t, snapshot] : history_) {
+      if (t > t_capture) break;
+      then = &snapshot;
+    }
+    if (!then) return;
+    Eigen::Vector3d d;
+    Eigen::Matrix3d dR;
+    control::VirtualFrameMotion(sc_.controller.switching.virtual_frame, *then, kin.X_WT, &d, &dR);
+    m->x += d;
+    m->R = dR * m->R;
+  }
+
+  const Scenario& sc_;
+  CameraRig* rig_;
+  std::optional<CameraMeasurement> latest_;
+  std::deque<std::pair<TimeUs, control::FingertipSnapshot>> history_;
+  int consecutive_valid_ = 0;
+  bool available_ = false;
+};
+
 }  // namespace
 
 std::vector<std::string> Episode::TraceColumns() {
@@ -98,8 +192,14 @@ std::vector<std::string> Episode::TraceColumns() {
   for (int i = 1; i <= 3; ++i) c.push_back(fmt::format("dr_{}", i));
   for (int i = 1; i <= 3; ++i) c.push_back(fmt::format("fn_{}", i));
   for (int i = 1; i <= 3; ++i) c.push_back(fmt::format("ft_{}", i));
-  for (const char* s : {"u_s_norm", "u_p_norm", "u_o_norm", "u_norm", "E_kinetic", "P_elastic",
-                        "V_grasp", "V_position", "V_attitude", "E_total"})
+  for (const char* s :
+       {"u_s_norm", "u_p_norm", "u_o_norm", "u_norm", "E_kinetic", "P_elastic", "V_grasp",
+        "V_position", "V_attitude", "E_total",
+        // The pose-availability side.
+        "available", "mode", "unavailable_reason", "measurement_age_s", "est_x", "est_y",
+        "est_z", "est_qw", "est_qx", "est_qy", "est_qz", "est_rx_x", "est_rx_y", "est_rx_z",
+        "rvir_x_x", "rvir_x_y", "rvir_x_z", "xdvir_x", "xdvir_y", "xdvir_z", "rdvir_x_x",
+        "rdvir_x_y", "rdvir_x_z", "target_x", "target_y", "target_z"})
     c.push_back(s);
   return c;
 }
@@ -122,8 +222,8 @@ Episode::Episode(const Scenario& scenario)
 
 Episode::~Episode() = default;
 
-EpisodeSummary Episode::Run(Trace* trace, const ProgressCallback& progress) {
-  const auto wall_start = std::chrono::steady_clock::now();
+EpisodeSummary Episode::Run(const EpisodeOutputs& outputs) {
+  const auto wall_start = Clock::now();
   sim::Simulation& sim = *sim_;
   const Scenario& sc = scenario_;
   sim::ObjectState object0;
@@ -131,12 +231,27 @@ EpisodeSummary Episode::Run(Trace* trace, const ProgressCallback& progress) {
   object0.X_WO.translation() = sc.initial.object_position;
   sim.Reset(sc.initial.q, Eigen::VectorXd::Zero(hand_.num_dofs()), object0);
 
+  // The controller and, with a camera, the camera rig and its video.
   const control::GraspGains gains = sc.controller.Gains(hand_);
+  const control::SwitchingController controller(gains, sc.controller.switching, sc.controller.x_d,
+                                                sc.controller.R_d);
+  control::SwitchingState state;
+  control::SwitchingOutput out;
+  control::ControlTorques torques, alternative;
+  std::unique_ptr<SceneBuilder> scenes;
+  std::unique_ptr<CameraRig> rig;
+  std::unique_ptr<CameraVideo> video;
+  // The oracle needs no camera: it runs only if someone wants its frames.
+  const bool oracle = sc.controller.switching.variant == control::ControllerVariant::kOracle;
+  if (sc.camera && (!oracle || !outputs.video_file.empty() || outputs.on_frame)) {
+    scenes = std::make_unique<SceneBuilder>(hand_, object_, sc.camera->tags, sc.look);
+    rig = std::make_unique<CameraRig>(*sc.camera, sc.estimation.vision, *scenes, hand_,
+                                      camera_mount_body_, outputs.depth_and_mask);
+    if (!outputs.video_file.empty())
+      video = std::make_unique<CameraVideo>(outputs.video_file, sc.camera->camera);
+  }
+  PoseSource poses(sc, rig.get());
   model::KinematicsData kin(hand_);
-  control::ControlTorques torques;
-  control::ControlTarget target;
-  target.goal_position = sc.controller.x_d;
-  target.goal_attitude = sc.controller.R_d;
 
   const int steps_per_control =
       static_cast<int>(std::lround(1.0 / (sc.controller.rate_hz * sc.physics.dt_s)));
@@ -148,17 +263,21 @@ EpisodeSummary Episode::Run(Trace* trace, const ProgressCallback& progress) {
   std::vector<TimeUs> lost_since(num_tips, -1);
 
   EpisodeSummary s;
+  s.controller = control::ToString(sc.controller.switching.variant);
   s.min_dr_m = std::numeric_limits<double>::infinity();
   s.max_dr_m = -std::numeric_limits<double>::infinity();
   double last_out_of_tolerance = 0.0;
   TimeUs last_logged_us = -1;
   auto last_progress = wall_start;
+  OutageTracker outages;
+  int code = reason_code::kNoMeasurementYet;
+  bool available = false;
 
   const auto log_row = [&]() {
     const sim::ObjectState& o = sim.object();
     const Eigen::Quaterniond quat(o.X_WO.linear());
     const Eigen::Vector3d x = o.X_WO.translation();
-    const EnergyTerms e = ComputeEnergy(hand_, object_, kin, sim, gains, target, torques.x_c);
+    const EnergyTerms e = ComputeEnergy(hand_, object_, kin, sim, gains, out.target, torques.x_c);
     std::vector<double> row = {UsToSeconds(sim.time_us()), x.x(), x.y(), x.z(), quat.w(), quat.x(),
                                quat.y(), quat.z(), o.X_WO(0, 0), o.X_WO(1, 0), o.X_WO(2, 0),
                                (x - sc.controller.x_d).norm(),
@@ -170,18 +289,75 @@ EpisodeSummary Episode::Run(Trace* trace, const ProgressCallback& progress) {
     for (double v : {torques.u_s.norm(), torques.u_p.norm(), torques.u_o.norm(), torques.u.norm(),
                      e.kinetic, e.elastic, e.grasp, e.position, e.attitude, e.total()})
       row.push_back(v);
-    if (trace) trace->AddRow(row);
+    row.push_back(available ? 1.0 : 0.0);
+    row.push_back(static_cast<double>(out.mode));
+    row.push_back(code);
+    const auto& latest = poses.latest();
+    if (latest && latest->valid) {
+      const Eigen::Quaterniond qe(latest->X_WO.linear());
+      const Eigen::Vector3d xe = latest->X_WO.translation();
+      const Eigen::Matrix3d Re = latest->X_WO.linear();
+      for (double v : {UsToSeconds(sim.time_us() - latest->t_capture_us), xe.x(), xe.y(), xe.z(),
+                       qe.w(), qe.x(), qe.y(), qe.z(), Re(0, 0), Re(1, 0), Re(2, 0)})
+        row.push_back(v);
+    } else {
+      row.push_back(latest ? UsToSeconds(sim.time_us() - latest->t_capture_us) : kNaN);
+      for (int i = 0; i < 10; ++i) row.push_back(kNaN);
+    }
+    for (int i = 0; i < 3; ++i) row.push_back(out.R_vir(i, 0));
+    const bool latched = state.switches > 0 || out.mode == control::ControlMode::kVirtualFrame;
+    for (int i = 0; i < 3; ++i) row.push_back(latched ? state.x_d_vir[i] : kNaN);
+    for (int i = 0; i < 3; ++i) row.push_back(latched ? state.R_d_vir(i, 0) : kNaN);
+    for (int i = 0; i < 3; ++i) row.push_back(out.target.position[i]);
+    if (outputs.trace) outputs.trace->AddRow(row);
     last_logged_us = sim.time_us();
   };
 
   long long step = 0;
   while (true) {
+    const TimeUs t = sim.time_us();
+    // The camera sees the state at t (renders when an exposure completes).
+    if (rig) {
+      const auto t0 = Clock::now();
+      const bool completed = rig->Observe(t, sim.q(), sim.object().X_WO,
+                                          OccludersAt(sc.occluders, UsToSeconds(t)));
+      if (completed) {
+        const CapturedFrame& f = rig->last_frame();
+        ++s.camera_frames;
+        if (cam::Measurement(f.result)) ++s.valid_frames;
+        else ++s.unavailable_reasons[cam::ToString(std::get<cam::Unavailable>(f.result).reason)];
+        const auto tv = Clock::now();
+        if (video) video->Add(f, control::ToString(state.mode));
+        if (outputs.on_frame) outputs.on_frame(f, control::ToString(state.mode));
+        s.stage_times.video += Since(tv);
+      }
+      s.stage_times.scene += Since(t0);  // minus render and vision below
+    }
     // Control update at the control rate (zero-order hold between updates).
     if (step % steps_per_control == 0) {
+      const auto t0 = Clock::now();
       model::ComputeKinematics(hand_, sim.q(), &kin);
-      target.position = sim.object().X_WO.translation();
-      target.attitude = sim.object().X_WO.linear();
-      control::ComputeGraspTorques(gains, kin, sim.qd(), target, &torques);
+      const std::optional<control::PoseMeasurement> pose = poses.At(t, sim.object(), kin, &code);
+      available = pose.has_value();
+      const control::SwitchingState before = state;
+      controller.Update(kin, sim.qd(), pose, &state, &torques, &out);
+      // Torque jump at an object <-> virtual-frame switch: the other mode's torque, same state.
+      const bool loss = before.mode == control::ControlMode::kObject &&
+                        state.mode == control::ControlMode::kVirtualFrame;
+      const bool recovery = before.mode == control::ControlMode::kVirtualFrame &&
+                            state.mode == control::ControlMode::kObject;
+      if (loss || recovery) {
+        control::SwitchingState alt_state = before;
+        control::SwitchingOutput alt_out;
+        const std::optional<control::PoseMeasurement> old_input =
+            loss ? before.last : std::optional<control::PoseMeasurement>();
+        controller.Update(kin, sim.qd(), old_input, &alt_state, &alternative, &alt_out);
+        outages.RecordSwitch(loss, (torques.u - alternative.u).norm() / alternative.u.norm());
+      }
+      s.stage_times.control += Since(t0);
+      const double pe = (sim.object().X_WO.translation() - sc.controller.x_d).norm();
+      const double ae = Degrees(RotationDistance(sim.object().X_WO.linear(), sc.controller.R_d));
+      outages.Update(UsToSeconds(t), available, pe);
       if (s.control_steps % controls_per_trace == 0) log_row();
       ++s.control_steps;
       if (!torques.u.allFinite()) {
@@ -190,15 +366,14 @@ EpisodeSummary Episode::Run(Trace* trace, const ProgressCallback& progress) {
         break;
       }
       sim.SetJointTorques(torques.u);
-      // Convergence bookkeeping at the control rate.
-      const double pe = (target.position - sc.controller.x_d).norm();
-      const double ae = Degrees(RotationDistance(target.attitude, sc.controller.R_d));
       if (pe > sc.termination.position_tolerance_m || ae > sc.termination.attitude_tolerance_deg)
-        last_out_of_tolerance = UsToSeconds(sim.time_us());
+        last_out_of_tolerance = UsToSeconds(t);
     }
-    if (sim.time_us() >= t_end) break;
+    if (t >= t_end) break;
 
+    const auto tp = Clock::now();
     sim.Step();
+    s.stage_times.physics += Since(tp);
     ++step;
 
     // Health of the state and of each contact.
@@ -236,10 +411,10 @@ EpisodeSummary Episode::Run(Trace* trace, const ProgressCallback& progress) {
     }
     if (stop) break;
 
-    if (progress && step % 4000 == 0) {
-      const auto now = std::chrono::steady_clock::now();
+    if (outputs.progress && step % 2000 == 0) {
+      const auto now = Clock::now();
       if (now - last_progress > std::chrono::milliseconds(200)) {
-        progress(UsToSeconds(sim.time_us()));
+        outputs.progress(UsToSeconds(sim.time_us()));
         last_progress = now;
       }
     }
@@ -253,7 +428,7 @@ EpisodeSummary Episode::Run(Trace* trace, const ProgressCallback& progress) {
   s.physics_steps = step;
   s.slip_steps = sim.slip_steps();
   s.sim_time_s = UsToSeconds(sim.time_us());
-  s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  s.wall_time_s = Since(wall_start);
   s.real_time_factor = s.wall_time_s > 0 ? s.sim_time_s / s.wall_time_s : 0.0;
   const sim::ObjectState& o = sim.object();
   s.final_position_error_m = (o.X_WO.translation() - sc.controller.x_d).norm();
@@ -264,7 +439,15 @@ EpisodeSummary Episode::Run(Trace* trace, const ProgressCallback& progress) {
   s.time_to_converge_s = converged ? last_out_of_tolerance : kNaN;
   s.grasp_kept = s.status == RunStatus::kOk && s.min_dr_m > 0.0 && s.max_dr_m < kMaxAllowedDr;
   s.equilibrium = CheckEquilibrium(sim);
-  if (progress) progress(s.sim_time_s);
+  s.outage = outages.Finish(s.sim_time_s);
+  s.switch_count = state.switches;
+  if (rig) {
+    const CameraTimings& ct = rig->timings();
+    s.stage_times.render = ct.render;
+    s.stage_times.vision = ct.vision;
+    s.stage_times.scene -= ct.render + ct.vision + s.stage_times.video;
+  }
+  if (outputs.progress) outputs.progress(s.sim_time_s);
   return s;
 }
 

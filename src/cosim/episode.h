@@ -1,16 +1,21 @@
 #pragma once
-// One run of a scenario: Bullet physics and the paper's controller in a multi-rate loop
-// (physics every dt, control at rate_hz with torques held in between), with ground truth,
-// divergence/drop detection, a trace and a summary.
+// One run of a scenario: Bullet physics, the camera (render -> AprilTag pose, with latency) and
+// the paper's controller in a multi-rate loop (physics every dt, camera at its frame times,
+// control at rate_hz with torques held in between), with ground truth, divergence/drop
+// detection, the availability bookkeeping, a trace and a summary.
 
 #include <Eigen/Core>
 #include <array>
+#include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "cosim/camera_rig.h"
+#include "cosim/outage_tracker.h"
 #include "cosim/scenario.h"
 #include "cosim/trace.h"
 #include "model/hand_arm_model.h"
@@ -36,6 +41,11 @@ struct EquilibriumCheck {
   double max_balance_error = 0.0;  ///< max_i |f_i - balance_i| / balance_i
 };
 
+/// Wall-clock time per stage of the loop [s].
+struct StageTimes {
+  double physics = 0, control = 0, scene = 0, render = 0, vision = 0, video = 0;
+};
+
 struct EpisodeSummary {
   RunStatus status = RunStatus::kOk;
   std::string status_detail;
@@ -49,10 +59,37 @@ struct EpisodeSummary {
   long long physics_steps = 0, control_steps = 0, slip_steps = 0;
   double max_tangential_over_normal = 0.0;
   EquilibriumCheck equilibrium;
+  // The pose-availability side (camera runs; the oracle is always available).
+  std::string controller;  ///< variant
+  OutageStats outage;
+  int switch_count = 0;  ///< object <-> virtual-frame switches
+  std::int64_t camera_frames = 0, valid_frames = 0;
+  std::map<std::string, int> unavailable_reasons;  ///< vision's reasons, per frame
+  StageTimes stage_times;
 };
 
-/// Called now and then with the simulated time reached.
-using ProgressCallback = std::function<void(double sim_time_s)>;
+/// What a run writes besides its summary (all optional).
+struct EpisodeOutputs {
+  Trace* trace = nullptr;
+  std::filesystem::path video_file;  ///< camera.mp4 (empty: none)
+  /// Called with each completed camera frame and the controller's mode name.
+  std::function<void(const CapturedFrame&, const std::string& mode)> on_frame;
+  /// Called now and then with the simulated time reached.
+  std::function<void(double)> progress;
+  /// Render depth and instance masks for each frame (datasets).
+  bool depth_and_mask = false;
+};
+
+/// Codes of the trace's `unavailable_reason` column.
+namespace reason_code {
+inline constexpr int kAvailable = 0;
+inline constexpr int kNoMeasurementYet = 1;
+inline constexpr int kStale = 2;
+inline constexpr int kRecovering = 3;
+inline constexpr int kVisionBase = 10;  ///< 10 + cam::UnavailableReason
+}  // namespace reason_code
+/// Legend of the reason codes (for summary.json).
+std::map<int, std::string> ReasonCodeLegend();
 
 class Episode {
  public:
@@ -60,8 +97,9 @@ class Episode {
   explicit Episode(const Scenario& scenario);
   ~Episode();
 
-  /// Runs to the scenario's duration or to the first failure, appending rows to `trace`.
-  EpisodeSummary Run(Trace* trace, const ProgressCallback& progress = {});
+  /// Runs to the scenario's duration or to the first failure. With the oracle controller the
+  /// camera runs only when `outputs` asks for a video or frames.
+  EpisodeSummary Run(const EpisodeOutputs& outputs = {});
 
   const Scenario& scenario() const { return scenario_; }
   const model::HandArmModel& hand() const { return hand_; }
@@ -71,7 +109,7 @@ class Episode {
   /// Body the camera rides on, or -1 for a camera fixed in the world (or no camera).
   int camera_mount_body() const { return camera_mount_body_; }
 
-  /// The trace's column names (fixed for a scenario).
+  /// The trace's column names (fixed).
   static std::vector<std::string> TraceColumns();
 
  private:

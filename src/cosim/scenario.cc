@@ -104,12 +104,36 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
     o->Require(sc.output.trace_rate_hz > 0.0 && sc.output.trace_rate_hz <= sc.controller.rate_hz,
                "trace_rate_hz", "must be in (0, controller.rate_hz]");
     sc.output.plot = o->Get<bool>("plot", sc.output.plot);
+    sc.output.video = o->Get<bool>("video", sc.output.video);
     o->Finish();
   }
   if (auto cam_node = root.MaybeChild("camera")) sc.camera = ParseCameraSetup(*cam_node);
   if (auto look = root.MaybeChild("scene")) sc.look = ParseSceneLook(*look);
   sc.occluders = ParseOccluders(root);
   root.Require(sc.occluders.empty() || sc.camera, "occluders", "occluders need a camera");
+  if (auto e = root.MaybeChild("estimation")) {
+    EstimationOptions& est = sc.estimation;
+    if (e->Has("vision")) {
+      est.vision_file = e->GetExistingPath("vision");
+      est.vision = cam::LoadVisionConfig(est.vision_file);
+    }
+    est.max_measurement_age_s = e->Get<double>("max_measurement_age_s", est.max_measurement_age_s);
+    e->Require(est.max_measurement_age_s > 0.0, "max_measurement_age_s", "must be > 0 s");
+    est.recovery_frames = e->Get<int>("recovery_frames", est.recovery_frames);
+    e->Require(est.recovery_frames >= 1 && est.recovery_frames <= 1000, "recovery_frames",
+               "must be in [1, 1000]");
+    est.propagate_with_fingertips =
+        e->Get<bool>("propagate_with_fingertips", est.propagate_with_fingertips);
+    e->Finish();
+  }
+  // Without a camera only the oracle can know the pose; with one, the paper's scheme is default.
+  using control::ControllerVariant;
+  if (!sc.controller.variant_given)
+    sc.controller.switching.variant = sc.camera ? ControllerVariant::kPaper : ControllerVariant::kOracle;
+  root.Require(sc.camera || sc.controller.switching.variant == ControllerVariant::kOracle,
+               "controller",
+               fmt::format("variant '{}' needs the pose from a camera: add a camera: section",
+                           control::ToString(sc.controller.switching.variant)));
   root.Finish();
   return sc;
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "control/controller_config.h"
+#include "camera/vision/vision_pipeline.h"
 #include "cosim/camera_setup.h"
 #include "core/config_node.h"
 #include "sim/physics_config.h"
@@ -42,7 +43,22 @@ struct Termination {
 
 struct OutputOptions {
   double trace_rate_hz = 100.0;  ///< rows per simulated second in trace.csv
-  bool plot = true;  ///< write plot.png (needs /usr/bin/python3 with matplotlib)
+  bool plot = true;  ///< write plot.png (and fig4.png with a camera; /usr/bin/python3 + matplotlib)
+  bool video = true;  ///< write camera.mp4 when there is a camera
+};
+
+/// How camera measurements become "available" to the controller.
+struct EstimationOptions {
+  std::filesystem::path vision_file;  ///< detector and gates (empty: built-in defaults)
+  cam::VisionConfig vision;
+  /// A valid measurement older than this (since its capture) no longer counts as available [s].
+  double max_measurement_age_s = 0.1;
+  /// After a loss, this many consecutive valid measurements are needed before switching back.
+  int recovery_frames = 1;
+  /// Carry each measurement from its capture time to the present with the virtual frame's motion
+  /// since (x + dx_c, dR_vir R). Not in the paper: it removes the camera's sample-and-hold delay
+  /// that makes the printed gains ring at 30 fps (README, "Vision in the loop").
+  bool propagate_with_fingertips = false;
 };
 
 struct Scenario {
@@ -61,6 +77,7 @@ struct Scenario {
   std::optional<CameraSetup> camera;
   SceneLook look;
   std::vector<OccluderSpec> occluders;
+  EstimationOptions estimation;
 };
 
 /// Loads and validates a scenario file, after applying "key.path=value" overrides (as given to

@@ -45,6 +45,29 @@ nlohmann::json SummaryToJson(const EpisodeSummary& s) {
   j["control_steps"] = s.control_steps;
   j["slip_steps"] = s.slip_steps;
   j["max_tangential_over_normal"] = s.max_tangential_over_normal;
+  j["controller"] = s.controller;
+  nlohmann::json intervals = nlohmann::json::array();
+  for (const auto& [t0, t1] : s.outage.unavailable_intervals) intervals.push_back({t0, t1});
+  j["unavailable_intervals"] = intervals;
+  j["longest_outage_s"] = s.outage.longest_outage_s;
+  j["switch_count"] = s.switch_count;
+  j["max_switch_torque_jump_ratio"] = NumberOrNull(s.outage.max_loss_torque_jump_ratio);
+  j["max_recovery_torque_jump_ratio"] = NumberOrNull(s.outage.max_recovery_torque_jump_ratio);
+  j["position_error_at_loss_m"] = NumberOrNull(s.outage.position_error_at_loss_m);
+  j["position_error_at_recovery_m"] = NumberOrNull(s.outage.position_error_at_recovery_m);
+  j["max_position_error_during_outage_m"] = NumberOrNull(s.outage.max_position_error_during_outage_m);
+  j["camera_frames"] = s.camera_frames;
+  j["valid_frames"] = s.valid_frames;
+  j["unavailable_reasons"] = s.unavailable_reasons;
+  nlohmann::json legend;
+  for (const auto& [code, name] : ReasonCodeLegend()) legend[std::to_string(code)] = name;
+  j["trace_unavailable_reason_codes"] = legend;
+  j["trace_mode_codes"] = {{"0", "object"}, {"1", "virtual_frame"}, {"2", "stale_object"},
+                           {"3", "grasp_only"}};
+  const StageTimes& st = s.stage_times;
+  j["stage_wall_time_s"] = {{"physics", st.physics}, {"control", st.control},
+                            {"scene", st.scene},     {"render", st.render},
+                            {"vision", st.vision},   {"video", st.video}};
   const EquilibriumCheck& e = s.equilibrium;
   j["equilibrium"] = {{"normal_force_N", Numbers(e.normal_force_N)},
                       {"k_dr2_N", Numbers(e.k_dr2_N)},
@@ -89,11 +112,19 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
                      {"x_d", Vec(k.x_d)},
                      {"R_d_given", Mat(k.R_d_given)},
                      {"R_d", Mat(k.R_d)},
-                     {"R_d_projection_residual", k.R_d_projection_residual}};
+                     {"R_d_projection_residual", k.R_d_projection_residual},
+                     {"variant", control::ToString(k.switching.variant)},
+                     {"virtual_frame", control::ToString(k.switching.virtual_frame)},
+                     {"virtual_goal", control::ToString(k.switching.virtual_goal)}};
+  j["estimation"] = {{"vision", s.estimation.vision_file.string()},
+                     {"max_measurement_age_s", s.estimation.max_measurement_age_s},
+                     {"recovery_frames", s.estimation.recovery_frames},
+                     {"propagate_with_fingertips", s.estimation.propagate_with_fingertips}};
   j["termination"] = {{"contact_loss_timeout_s", s.termination.contact_loss_timeout_s},
                       {"position_tolerance_m", s.termination.position_tolerance_m},
                       {"attitude_tolerance_deg", s.termination.attitude_tolerance_deg}};
-  j["output"] = {{"trace_rate_hz", s.output.trace_rate_hz}, {"plot", s.output.plot}};
+  j["output"] = {{"trace_rate_hz", s.output.trace_rate_hz}, {"plot", s.output.plot},
+                 {"video", s.output.video}};
   if (s.camera) {
     const cam::CameraConfig& c = s.camera->camera;
     const cam::Intrinsics& k = c.intrinsics;

@@ -1,0 +1,114 @@
+#include "cosim/camera_rig.h"
+
+#include <chrono>
+
+#include "camera/render/image_noise.h"
+
+namespace vfg::cosim {
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+CameraRig::CameraRig(const CameraSetup& setup, const cam::VisionConfig& vision,
+                     const SceneBuilder& scenes, const model::HandArmModel& hand, int mount_body,
+                     bool keep_depth_mask)
+    : setup_(setup),
+      scenes_(scenes),
+      hand_(hand),
+      mount_body_(mount_body),
+      keep_depth_mask_(keep_depth_mask),
+      renderer_(setup.camera),
+      vision_(vision, setup.camera, setup.tags),
+      kin_(hand) {
+  StartCapture();
+}
+
+CameraRig::~CameraRig() = default;
+
+void CameraRig::StartCapture() {
+  const cam::CameraTiming& timing = setup_.camera.timing;
+  t_capture_us_ = timing.CaptureTime(capture_index_);
+  subframe_times_ = cam::ExposureSubframeTimes(t_capture_us_, timing.exposure_us,
+                                               setup_.camera.realism.blur_subframes);
+  subframe_scenes_.resize(subframe_times_.size());
+  subframe_X_WC_.resize(subframe_times_.size());
+  subframe_X_WO_.resize(subframe_times_.size());
+  collected_ = 0;
+}
+
+bool CameraRig::Observe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WO,
+                        const std::vector<OccluderPose>& occluders) {
+  bool completed = false;
+  // Several sub-frames (or even captures) may fall inside one physics step: take each at the
+  // first physics time at or after it.
+  while (collected_ < subframe_times_.size() && t_us >= subframe_times_[collected_]) {
+    const auto t0 = std::chrono::steady_clock::now();
+    model::ComputeKinematics(hand_, q, &kin_);
+    scenes_.Build(kin_, X_WO, occluders, &subframe_scenes_[collected_]);
+    subframe_X_WC_[collected_] = CameraPoseAt(setup_, mount_body_, kin_, UsToSeconds(t_us));
+    subframe_X_WO_[collected_] = X_WO;
+    timings_.scene += SecondsSince(t0);
+    if (++collected_ == subframe_times_.size()) {
+      Finish();
+      completed = true;
+    }
+  }
+  return completed;
+}
+
+void CameraRig::Finish() {
+  const cam::RenderOutputs outputs =
+      keep_depth_mask_ ? cam::RenderOutputs::kRgbDepthMask : cam::RenderOutputs::kRgb;
+  auto t0 = std::chrono::steady_clock::now();
+  if (subframe_scenes_.size() == 1)
+    renderer_.Render(subframe_scenes_[0], subframe_X_WC_[0], outputs, &frame_.image);
+  else
+    renderer_.RenderExposure(subframe_scenes_, subframe_X_WC_, outputs, &frame_.image);
+  cam::AddCameraNoise(setup_.camera.realism, capture_index_, &frame_.image.rgb);
+  timings_.render += SecondsSince(t0);
+
+  const std::size_t mid = subframe_scenes_.size() / 2;
+  frame_.index = capture_index_;
+  frame_.t_capture_us = t_capture_us_;
+  frame_.X_WC = subframe_X_WC_[mid];
+  frame_.X_WO_true = subframe_X_WO_[mid];
+  t0 = std::chrono::steady_clock::now();
+  frame_.result = vision_.Process(frame_.image.rgb, t_capture_us_, frame_.X_WC, &vision_state_);
+  frame_.detections = vision_.detections();
+  timings_.vision += SecondsSince(t0);
+  ++timings_.frames;
+
+  CameraMeasurement m;
+  m.frame = capture_index_;
+  m.t_capture_us = t_capture_us_;
+  m.t_release_us =
+      t_capture_us_ + setup_.camera.timing.exposure_us + setup_.camera.timing.latency_us;
+  if (const cam::ObjectPoseMeasurement* pose = cam::Measurement(frame_.result)) {
+    m.valid = true;
+    m.X_WO = pose->X_WO ? *pose->X_WO : frame_.X_WC * pose->X_CO;
+    m.tag_ids = pose->tag_ids;
+    m.reprojection_rms_px = pose->reprojection_rms_px;
+  } else {
+    const cam::Unavailable& u = std::get<cam::Unavailable>(frame_.result);
+    m.reason = cam::ToString(u.reason);
+    m.detail = u.detail;
+  }
+  queue_.push_back(std::move(m));
+  ++capture_index_;
+  StartCapture();
+}
+
+std::optional<CameraMeasurement> CameraRig::TakeReleased(TimeUs t_us) {
+  std::optional<CameraMeasurement> newest;
+  while (!queue_.empty() && queue_.front().t_release_us <= t_us) {
+    newest = std::move(queue_.front());
+    queue_.pop_front();
+  }
+  return newest;
+}
+
+}  // namespace vfg::cosim
