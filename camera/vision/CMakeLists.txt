@@ -3,6 +3,7 @@
 # private dependency: no public header includes it.
 add_library(vfgrasp_camera_vision
   tag_detector.cc
+  tag_verifier.cc
   pose_estimator.cc
   vision_pipeline.cc
   vision_benchmark.cc

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -22,18 +23,33 @@ void CheckPoseConfig(const PoseEstimatorConfig& c, const FailFn& fail) {
                         std::string_view range) {
     if (!ok) fail(group, key, fmt::format("must be {}, got {}", range, vfg::FormatNumber(value)));
   };
-  need(c.max_hamming >= 0 && c.max_hamming <= 3, false, "max_hamming", c.max_hamming,
-       "in [0, 3]");
-  need(c.min_decision_margin >= 0.0 && c.min_decision_margin <= 255.0, false,
-       "min_decision_margin", c.min_decision_margin, "in [0, 255] grey levels");
+  need(c.max_hamming >= 0 && c.max_hamming <= 3, false, "max_hamming", c.max_hamming, "in [0, 3]");
+  need(c.min_decision_margin >= 0.0 && c.min_decision_margin <= 255.0, false, "min_decision_margin",
+       c.min_decision_margin, "in [0, 255] grey levels");
   need(c.min_tag_side_px >= 4.0 && c.min_tag_side_px <= 4096.0, false, "min_tag_side_px",
        c.min_tag_side_px, "in [4, 4096] px");
   need(c.min_border_distance_px >= 0.0 && c.min_border_distance_px <= 100.0, false,
        "min_border_distance_px", c.min_border_distance_px, "in [0, 100] px");
+  need(c.min_edge_support >= 0.0 && c.min_edge_support <= 1.0, false, "min_edge_support",
+       c.min_edge_support, "in [0, 1]");
+  need(c.min_edge_contrast >= 0.0 && c.min_edge_contrast <= 255.0, false, "min_edge_contrast",
+       c.min_edge_contrast, "in [0, 255] grey levels");
+  need(c.max_edge_offset_px > 0.0 && c.max_edge_offset_px <= 20.0, false, "max_edge_offset_px",
+       c.max_edge_offset_px, "in (0, 20] px");
+  need(c.max_edge_residual_px > 0.0 && c.max_edge_residual_px <= 20.0, false,
+       "max_edge_residual_px", c.max_edge_residual_px, "in (0, 20] px");
+  need(c.edge_noise_sigmas >= 0.0 && c.edge_noise_sigmas <= 20.0, false, "edge_noise_sigmas",
+       c.edge_noise_sigmas, "in [0, 20]");
+  need(c.max_cell_mismatches >= 0 && c.max_cell_mismatches <= 100, false, "max_cell_mismatches",
+       c.max_cell_mismatches, "in [0, 100]");
   need(c.max_tag_reprojection_rms_px > 0.0 && c.max_tag_reprojection_rms_px <= 50.0, false,
        "max_tag_reprojection_rms_px", c.max_tag_reprojection_rms_px, "in (0, 50] px");
   need(c.max_reprojection_rms_px > 0.0 && c.max_reprojection_rms_px <= 50.0, false,
        "max_reprojection_rms_px", c.max_reprojection_rms_px, "in (0, 50] px");
+  need(c.max_translation_sigma_m > 0.0 && c.max_translation_sigma_m <= 10.0, false,
+       "max_translation_sigma_m", c.max_translation_sigma_m, "in (0, 10] m");
+  need(c.max_rotation_sigma_deg > 0.0 && c.max_rotation_sigma_deg <= 180.0, false,
+       "max_rotation_sigma_deg", c.max_rotation_sigma_deg, "in (0, 180] deg");
   need(c.ambiguity_ratio >= 1.0 && c.ambiguity_ratio <= 100.0, false, "ambiguity_ratio",
        c.ambiguity_ratio, "in [1, 100]");
   need(c.corner_noise_px > 0.0 && c.corner_noise_px <= 10.0, false, "corner_noise_px",
@@ -45,8 +61,8 @@ void CheckPoseConfig(const PoseEstimatorConfig& c, const FailFn& fail) {
        "in [0, 60] s (0 turns the check off)");
   need(k.max_translation_m > 0.0 && k.max_translation_m <= 10.0, true, "max_translation_m",
        k.max_translation_m, "in (0, 10] m");
-  need(k.max_speed_m_s >= 0.0 && k.max_speed_m_s <= 100.0, true, "max_speed_m_s",
-       k.max_speed_m_s, "in [0, 100] m/s");
+  need(k.max_speed_m_s >= 0.0 && k.max_speed_m_s <= 100.0, true, "max_speed_m_s", k.max_speed_m_s,
+       "in [0, 100] m/s");
   need(k.max_rotation_deg > 0.0 && k.max_rotation_deg <= 180.0, true, "max_rotation_deg",
        k.max_rotation_deg, "in (0, 180] deg");
   need(k.max_angular_speed_deg_s >= 0.0 && k.max_angular_speed_deg_s <= 36000.0, true,
@@ -57,6 +73,7 @@ void CheckPoseConfig(const PoseEstimatorConfig& c, const FailFn& fail) {
 struct UsableTag {
   const TagPlacement* placement = nullptr;
   double decision_margin = 0.0;
+  double edge_noise_px = 0.0;        // the verifier's spread of edge positions (0 if not verified)
   std::array<cv::Point2d, 4> ideal;  // undistorted pixels
   std::array<cv::Point3d, 4> p_O;    // corners in the object frame
 };
@@ -92,8 +109,7 @@ void ToRvecTvec(const Eigen::Isometry3d& X, cv::Vec3d* rvec, cv::Vec3d* tvec) {
 double SquaredError(const Eigen::Isometry3d& X_CO, const UsableTag& tag, const Intrinsics& k) {
   double sum = 0.0;
   for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector3d p =
-        X_CO * Eigen::Vector3d(tag.p_O[i].x, tag.p_O[i].y, tag.p_O[i].z);
+    const Eigen::Vector3d p = X_CO * Eigen::Vector3d(tag.p_O[i].x, tag.p_O[i].y, tag.p_O[i].z);
     if (p.z() <= 1e-9) return 1e12;
     const double du = k.fx * p.x() / p.z() + k.cx - tag.ideal[i].x;
     const double dv = k.fy * p.y() / p.z() + k.cy - tag.ideal[i].y;
@@ -113,8 +129,7 @@ cv::Mat CameraMatrix(const Intrinsics& k) {
 }
 
 // The two IPPE_SQUARE solutions for one tag, as object poses.
-std::vector<Candidate> TagCandidates(const UsableTag& tag, const cv::Mat& K,
-                                     const Intrinsics& k) {
+std::vector<Candidate> TagCandidates(const UsableTag& tag, const cv::Mat& K, const Intrinsics& k) {
   const std::array<Eigen::Vector3d, 4> c_T = TagCornersInTag(tag.placement->size_m);
   std::array<cv::Point3d, 4> object;
   for (int i = 0; i < 4; ++i) object[i] = {c_T[i].x(), c_T[i].y(), 0.0};
@@ -145,8 +160,9 @@ Candidate Refine(const Eigen::Isometry3d& X_CO, std::span<const UsableTag> tags,
   }
   cv::Vec3d rvec, tvec;
   ToRvecTvec(X_CO, &rvec, &tvec);
-  cv::solvePnPRefineLM(object, image, K, cv::noArray(), rvec, tvec,
-                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-10));
+  cv::solvePnPRefineLM(
+      object, image, K, cv::noArray(), rvec, tvec,
+      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-10));
   Candidate c;
   c.X_CO = FromRvecTvec(rvec, tvec);
   c.rms = Rms(c.X_CO, tags, k);
@@ -162,13 +178,12 @@ Candidate Refine(const Eigen::Isometry3d& X_CO, std::span<const UsableTag> tags,
 // Best and (if distinct) second-best object pose over all corners of `tags`: every tag's two
 // IPPE solutions seed a candidate; the best seed and the best seed that differs from it are
 // refined by LM.
-std::vector<Candidate> ObjectCandidates(std::span<const UsableTag> tags, const cv::Mat& K,
-                                        const Intrinsics& k) {
+std::vector<Candidate> ObjectCandidatesOrThrow(std::span<const UsableTag> tags, const cv::Mat& K,
+                                               const Intrinsics& k) {
   if (tags.size() == 1) {
     std::vector<Candidate> c = TagCandidates(tags[0], K, k);
-    std::sort(c.begin(), c.end(), [](const Candidate& a, const Candidate& b) {
-      return a.rms < b.rms;
-    });
+    std::sort(c.begin(), c.end(),
+              [](const Candidate& a, const Candidate& b) { return a.rms < b.rms; });
     return c;
   }
   std::vector<Candidate> seeds;
@@ -180,6 +195,7 @@ std::vector<Candidate> ObjectCandidates(std::span<const UsableTag> tags, const c
   std::sort(seeds.begin(), seeds.end(),
             [](const Candidate& a, const Candidate& b) { return a.rms < b.rms; });
   std::vector<Candidate> out;
+  if (seeds.empty()) return out;
   out.push_back(Refine(seeds.front().X_CO, tags, K, k));
   // Distinct: rotated by more than 1 degree from the refined best.
   for (std::size_t i = 1; i < seeds.size(); ++i) {
@@ -192,6 +208,63 @@ std::vector<Candidate> ObjectCandidates(std::span<const UsableTag> tags, const c
     break;
   }
   return out;
+}
+
+// The measure that fails the photometric gates, tested in this order, or none.
+struct EdgeFailure {
+  const char* measure = nullptr;
+  double value = 0.0;
+};
+EdgeFailure FailedEdgeCheck(const EdgeCheck& e, const PoseEstimatorConfig& g) {
+  if (!e.verified) return {"edges not verified", 0.0};
+  if (e.support < g.min_edge_support) return {"edge support", e.support};
+  if (e.contrast < g.min_edge_contrast) return {"edge contrast", e.contrast};
+  const double sigma = e.residual_sigma_px;
+  if (e.max_offset_px > std::max(g.max_edge_offset_px, 0.5 * g.edge_noise_sigmas * sigma))
+    return {"edge offset px", e.max_offset_px};
+  if (e.max_residual_px > std::max(g.max_edge_residual_px, g.edge_noise_sigmas * sigma))
+    return {"edge residual px", e.max_residual_px};
+  if (e.cell_mismatches > g.max_cell_mismatches)
+    return {"mismatched cells", static_cast<double>(e.cell_mismatches)};
+  return {};
+}
+
+// Predicted 1-sigma errors of the object origin [m] and orientation [rad], worst direction:
+// covariance sigma_px^2 (J^T J)^-1 of the perturbation p_C = Exp(w) R p_O + t + v, with J the
+// Jacobian of all corners' pixels with respect to (w, v).
+std::pair<double, double> PoseSigma(const Eigen::Isometry3d& X_CO, std::span<const UsableTag> tags,
+                                    const Intrinsics& k, double sigma_px) {
+  Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
+  for (const UsableTag& tag : tags) {
+    for (const cv::Point3d& c : tag.p_O) {
+      const Eigen::Vector3d r = X_CO.linear() * Eigen::Vector3d(c.x, c.y, c.z);
+      const Eigen::Vector3d p = r + X_CO.translation();
+      // d(pixel)/d(p_C), then d(p_C)/d(w) = -[r]x and d(p_C)/d(v) = I.
+      Eigen::Matrix<double, 2, 3> P;
+      P << k.fx / p.z(), 0.0, -k.fx * p.x() / (p.z() * p.z()), 0.0, k.fy / p.z(),
+          -k.fy * p.y() / (p.z() * p.z());
+      Eigen::Matrix<double, 2, 6> J;
+      J.leftCols<3>() = -P * Skew(r);
+      J.rightCols<3>() = P;
+      JtJ += J.transpose() * J;
+    }
+  }
+  const Eigen::Matrix<double, 6, 6> cov =
+      sigma_px * sigma_px * JtJ.completeOrthogonalDecomposition().pseudoInverse();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> rot(cov.topLeftCorner<3, 3>());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pos(cov.bottomRightCorner<3, 3>());
+  return {std::sqrt(std::max(0.0, pos.eigenvalues().maxCoeff())),
+          std::sqrt(std::max(0.0, rot.eigenvalues().maxCoeff()))};
+}
+
+// The same, with OpenCV's failures on degenerate corners (thrown) turned into "no candidate".
+std::vector<Candidate> ObjectCandidates(std::span<const UsableTag> tags, const cv::Mat& K,
+                                        const Intrinsics& k) {
+  try {
+    return ObjectCandidatesOrThrow(tags, K, k);
+  } catch (const cv::Exception&) {
+    return {};
+  }
 }
 
 std::string TagList(std::span<const UsableTag> tags) {
@@ -214,10 +287,20 @@ PoseEstimatorConfig ParsePoseEstimatorConfig(const vfg::ConfigNode& node) {
   c.min_decision_margin = node.Get<double>("min_decision_margin", c.min_decision_margin);
   c.min_tag_side_px = node.Get<double>("min_tag_side_px", c.min_tag_side_px);
   c.min_border_distance_px = node.Get<double>("min_border_distance_px", c.min_border_distance_px);
+  c.verify_edges = node.Get<bool>("verify_edges", c.verify_edges);
+  c.min_edge_support = node.Get<double>("min_edge_support", c.min_edge_support);
+  c.min_edge_contrast = node.Get<double>("min_edge_contrast", c.min_edge_contrast);
+  c.max_edge_offset_px = node.Get<double>("max_edge_offset_px", c.max_edge_offset_px);
+  c.max_edge_residual_px = node.Get<double>("max_edge_residual_px", c.max_edge_residual_px);
+  c.edge_noise_sigmas = node.Get<double>("edge_noise_sigmas", c.edge_noise_sigmas);
+  c.max_cell_mismatches = node.Get<int>("max_cell_mismatches", c.max_cell_mismatches);
   c.max_tag_reprojection_rms_px =
       node.Get<double>("max_tag_reprojection_rms_px", c.max_tag_reprojection_rms_px);
   c.max_reprojection_rms_px =
       node.Get<double>("max_reprojection_rms_px", c.max_reprojection_rms_px);
+  c.max_translation_sigma_m =
+      node.Get<double>("max_translation_sigma_m", c.max_translation_sigma_m);
+  c.max_rotation_sigma_deg = node.Get<double>("max_rotation_sigma_deg", c.max_rotation_sigma_deg);
   c.ambiguity_ratio = node.Get<double>("ambiguity_ratio", c.ambiguity_ratio);
   c.corner_noise_px = node.Get<double>("corner_noise_px", c.corner_noise_px);
   c.max_unresolved_ambiguity_deg =
@@ -243,16 +326,30 @@ PoseEstimatorConfig ParsePoseEstimatorConfig(const vfg::ConfigNode& node) {
 
 const char* ToString(UnavailableReason reason) {
   switch (reason) {
-    case UnavailableReason::kDetectorFailure: return "detector_failure";
-    case UnavailableReason::kNoTag: return "no_tag";
-    case UnavailableReason::kDuplicateTag: return "duplicate_tag";
-    case UnavailableReason::kHamming: return "hamming";
-    case UnavailableReason::kDecisionMargin: return "decision_margin";
-    case UnavailableReason::kImageBorder: return "image_border";
-    case UnavailableReason::kTooFewPixels: return "too_few_pixels";
-    case UnavailableReason::kReprojectionError: return "reprojection_error";
-    case UnavailableReason::kAmbiguous: return "ambiguous";
-    case UnavailableReason::kInconsistentJump: return "inconsistent_jump";
+    case UnavailableReason::kDetectorFailure:
+      return "detector_failure";
+    case UnavailableReason::kNoTag:
+      return "no_tag";
+    case UnavailableReason::kDuplicateTag:
+      return "duplicate_tag";
+    case UnavailableReason::kHamming:
+      return "hamming";
+    case UnavailableReason::kDecisionMargin:
+      return "decision_margin";
+    case UnavailableReason::kImageBorder:
+      return "image_border";
+    case UnavailableReason::kTooFewPixels:
+      return "too_few_pixels";
+    case UnavailableReason::kEdgeCheck:
+      return "edge_check";
+    case UnavailableReason::kReprojectionError:
+      return "reprojection_error";
+    case UnavailableReason::kImprecise:
+      return "imprecise";
+    case UnavailableReason::kAmbiguous:
+      return "ambiguous";
+    case UnavailableReason::kInconsistentJump:
+      return "inconsistent_jump";
   }
   return "unknown";
 }
@@ -265,7 +362,8 @@ PoseEstimator::PoseEstimator(const PoseEstimatorConfig& config, const CameraConf
       layout_(layout) {
   config_.Validate();
   if (layout_.family != "tag36h11")
-    throw vfg::Error(fmt::format("PoseEstimator: tag family '{}' is not supported", layout_.family));
+    throw vfg::Error(
+        fmt::format("PoseEstimator: tag family '{}' is not supported", layout_.family));
   if (layout_.tags.empty()) throw vfg::Error("PoseEstimator: the tag layout has no tags");
 }
 
@@ -286,20 +384,22 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
   for (const TagDetection& d : detections) {
     if (layout_.FindTag(d.id) == nullptr) continue;
     ++layout_tags_seen;
-    const auto reject = [&](UnavailableReason r, double v) { rejected.push_back({d.id, r, v}); };
+    const auto reject = [&](UnavailableReason r, double v, const char* what) {
+      rejected.push_back({d.id, r, v, what});
+    };
     const long copies = std::count_if(detections.begin(), detections.end(),
                                       [&](const TagDetection& o) { return o.id == d.id; });
     double border = std::numeric_limits<double>::infinity();
     for (const cv::Point2d& p : d.corners)
       border = std::min({border, p.x, p.y, k.width - 1 - p.x, k.height - 1 - p.y});
     if (copies > 1) {
-      reject(UnavailableReason::kDuplicateTag, static_cast<double>(copies));
+      reject(UnavailableReason::kDuplicateTag, static_cast<double>(copies), "detections");
     } else if (d.hamming > g.max_hamming) {
-      reject(UnavailableReason::kHamming, d.hamming);
+      reject(UnavailableReason::kHamming, d.hamming, "corrected bits");
     } else if (d.decision_margin < g.min_decision_margin) {
-      reject(UnavailableReason::kDecisionMargin, d.decision_margin);
+      reject(UnavailableReason::kDecisionMargin, d.decision_margin, "decision margin");
     } else if (border < g.min_border_distance_px) {
-      reject(UnavailableReason::kImageBorder, border);
+      reject(UnavailableReason::kImageBorder, border, "px from the border");
     } else {
       passed.push_back(&d);
     }
@@ -308,13 +408,15 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
   // 2. Undistort the corners of the tags that passed (P = K: ideal pixels), then gate on size.
   std::vector<cv::Point2d> distorted, ideal;
   distorted.reserve(4 * passed.size());
-  for (const TagDetection* d : passed) distorted.insert(distorted.end(), d->corners.begin(), d->corners.end());
+  for (const TagDetection* d : passed)
+    distorted.insert(distorted.end(), d->corners.begin(), d->corners.end());
   const cv::Mat K = CameraMatrix(k);
   if (!distorted.empty() && !distortion_.IsZero()) {
     const Eigen::Matrix<double, 5, 1> dc = distortion_.Coefficients();
     const cv::Mat D = (cv::Mat_<double>(1, 5) << dc[0], dc[1], dc[2], dc[3], dc[4]);
-    cv::undistortPoints(distorted, ideal, K, D, cv::noArray(), K,
-                        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 1e-6));
+    cv::undistortPoints(
+        distorted, ideal, K, D, cv::noArray(), K,
+        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 1e-6));
   } else {
     ideal = distorted;
   }
@@ -324,6 +426,7 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
     UsableTag t;
     t.placement = layout_.FindTag(passed[i]->id);
     t.decision_margin = passed[i]->decision_margin;
+    if (passed[i]->edge.verified) t.edge_noise_px = passed[i]->edge.residual_sigma_px;
     double side = std::numeric_limits<double>::infinity();
     for (int c = 0; c < 4; ++c) {
       t.ideal[c] = ideal[4 * i + c];
@@ -332,8 +435,16 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
     const std::array<Eigen::Vector3d, 4> p_O = TagCornersInObject(*t.placement);
     for (int c = 0; c < 4; ++c) t.p_O[c] = {p_O[c].x(), p_O[c].y(), p_O[c].z()};
     if (side < g.min_tag_side_px) {
-      rejected.push_back({t.placement->id, UnavailableReason::kTooFewPixels, side});
+      rejected.push_back({t.placement->id, UnavailableReason::kTooFewPixels, side, "px edge"});
       continue;
+    }
+    if (g.verify_edges) {
+      const EdgeFailure failed = FailedEdgeCheck(passed[i]->edge, g);
+      if (failed.measure != nullptr) {
+        rejected.push_back(
+            {t.placement->id, UnavailableReason::kEdgeCheck, failed.value, failed.measure});
+        continue;
+      }
     }
     tags.push_back(t);
   }
@@ -341,22 +452,29 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
   const auto reject_summary = [&]() {
     std::string s;
     for (const TagRejection& r : rejected)
-      s += fmt::format("{}tag {}: {} ({})", s.empty() ? "" : "; ", r.id, ToString(r.reason),
-                       vfg::FormatNumber(r.value));
+      s += fmt::format("{}tag {}: {} ({} {})", s.empty() ? "" : "; ", r.id, ToString(r.reason),
+                       r.measure, vfg::FormatNumber(r.value));
     return s;
   };
   if (tags.empty()) {
     if (layout_tags_seen == 0)
-      return unavailable(UnavailableReason::kNoTag,
-                         fmt::format("no tag of the layout among {} detections", detections.size()));
+      return unavailable(
+          UnavailableReason::kNoTag,
+          fmt::format("no tag of the layout among {} detections", detections.size()));
     // Report the gate that the most promising tag failed (the latest in gate order).
     UnavailableReason worst = rejected.front().reason;
     for (const TagRejection& r : rejected) worst = std::max(worst, r.reason);
     return unavailable(worst, reject_summary());
   }
 
-  // 3. Pose over all usable tags; drop tags that disagree with the others and refit.
+  // 3. Pose over all usable tags. While the fit is poor (one tag, or all corners together, above
+  // its gate), drop the tag that disagrees most with the others and refit.
   std::vector<Candidate> candidates = ObjectCandidates(tags, K, k);
+  const auto no_fit = [&]() {
+    return unavailable(UnavailableReason::kReprojectionError,
+                       fmt::format("tags [{}]: no pose fits their corners", TagList(tags)));
+  };
+  if (candidates.empty()) return no_fit();
   while (tags.size() > 1) {
     std::size_t worst = 0;
     double worst_rms = -1.0;
@@ -364,15 +482,20 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
       const double rms = std::sqrt(SquaredError(candidates[0].X_CO, tags[i], k) / 4.0);
       if (rms > worst_rms) worst_rms = rms, worst = i;
     }
-    if (worst_rms <= g.max_tag_reprojection_rms_px) break;
-    rejected.push_back({tags[worst].placement->id, UnavailableReason::kReprojectionError, worst_rms});
+    if (worst_rms <= g.max_tag_reprojection_rms_px &&
+        candidates[0].rms <= g.max_reprojection_rms_px)
+      break;
+    rejected.push_back({tags[worst].placement->id, UnavailableReason::kReprojectionError, worst_rms,
+                        "px RMS against the other tags"});
     tags.erase(tags.begin() + static_cast<std::ptrdiff_t>(worst));
     candidates = ObjectCandidates(tags, K, k);
+    if (candidates.empty()) return no_fit();
   }
   if (tags.size() == 1) {
     const double rms = candidates[0].rms;
     if (rms > g.max_tag_reprojection_rms_px) {
-      rejected.push_back({tags[0].placement->id, UnavailableReason::kReprojectionError, rms});
+      rejected.push_back(
+          {tags[0].placement->id, UnavailableReason::kReprojectionError, rms, "px RMS"});
       return unavailable(UnavailableReason::kReprojectionError,
                          fmt::format("tag {}: corners fit no square pose (RMS {} px > {} px)",
                                      tags[0].placement->id, vfg::FormatNumber(rms),
@@ -403,25 +526,37 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
       if (d1 < d0) chosen = candidates[1];
       resolution = AmbiguityResolution::kPreviousEstimate;
     } else {
-      const double apart = Degrees(
-          RotationDistance(candidates[0].X_CO.linear(), candidates[1].X_CO.linear()));
+      const double apart =
+          Degrees(RotationDistance(candidates[0].X_CO.linear(), candidates[1].X_CO.linear()));
       if (apart > g.max_unresolved_ambiguity_deg)
         return unavailable(
             UnavailableReason::kAmbiguous,
             fmt::format("tags [{}]: two poses {} deg apart fit equally well (RMS {} vs {} px) "
                         "and there is no previous estimate",
                         TagList(tags), vfg::FormatNumber(apart),
-                        vfg::FormatNumber(candidates[0].rms), vfg::FormatNumber(candidates[1].rms)));
+                        vfg::FormatNumber(candidates[0].rms),
+                        vfg::FormatNumber(candidates[1].rms)));
       resolution = AmbiguityResolution::kUnresolved;
     }
   }
 
-  // 5. Overall fit and consistency with the previous estimate.
+  // 5. Overall fit, predicted precision and consistency with the previous estimate.
   if (chosen.rms > g.max_reprojection_rms_px)
-    return unavailable(UnavailableReason::kReprojectionError,
-                       fmt::format("tags [{}]: RMS reprojection error {} px > {} px", TagList(tags),
-                                   vfg::FormatNumber(chosen.rms),
-                                   vfg::FormatNumber(g.max_reprojection_rms_px)));
+    return unavailable(
+        UnavailableReason::kReprojectionError,
+        fmt::format("tags [{}]: RMS reprojection error {} px > {} px", TagList(tags),
+                    vfg::FormatNumber(chosen.rms), vfg::FormatNumber(g.max_reprojection_rms_px)));
+  double corner_noise = std::max(g.corner_noise_px, chosen.rms);
+  for (const UsableTag& t : tags) corner_noise = std::max(corner_noise, t.edge_noise_px);
+  const auto [sigma_t, sigma_r] = PoseSigma(chosen.X_CO, tags, k, corner_noise);
+  if (sigma_t > g.max_translation_sigma_m || Degrees(sigma_r) > g.max_rotation_sigma_deg)
+    return unavailable(
+        UnavailableReason::kImprecise,
+        fmt::format("tags [{}]: predicted 1-sigma error {} mm, {} deg (allowed {} mm, {} deg)",
+                    TagList(tags), vfg::FormatNumber(1000.0 * sigma_t),
+                    vfg::FormatNumber(Degrees(sigma_r)),
+                    vfg::FormatNumber(1000.0 * g.max_translation_sigma_m),
+                    vfg::FormatNumber(g.max_rotation_sigma_deg)));
   if (prev != nullptr) {
     const Eigen::Isometry3d now = compared(chosen.X_CO), before = previous();
     const double moved = (now.translation() - before.translation()).norm();
@@ -451,6 +586,8 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
     m.decision_margins.push_back(t.decision_margin);
   }
   m.reprojection_rms_px = chosen.rms;
+  m.translation_sigma_m = sigma_t;
+  m.rotation_sigma_deg = Degrees(sigma_r);
   m.ambiguous = ambiguous;
   m.resolution = resolution;
   m.rejected = std::move(rejected);

@@ -11,7 +11,9 @@
 // wins, and without one the measurement is only accepted when the two solutions differ little.
 // Several tags: every tag's two IPPE solutions seed candidates for the object pose, each scored
 // on all corners; the best is refined by Levenberg-Marquardt over all corners, tags that disagree
-// with the others are dropped and the fit repeated.
+// with the others are dropped and the fit repeated. Before the pose, each tag must pass image
+// gates and the photometric check of tag_verifier.h; after it, the predicted precision (pose
+// covariance) and the consistency with the previous estimate are gated. See README.md.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -43,15 +45,38 @@ struct PoseEstimatorConfig {
   /// Tags with a corner closer than this to the image border are rejected [px] (a tag cut by
   /// the border can still decode, with wrong corners).
   double min_border_distance_px = 3.0;
+  /// Photometric check of each tag (EdgeCheck, filled by TagEdgeVerifier): with `verify_edges`
+  /// a tag is used only if it was verified and passes all of the following.
+  bool verify_edges = true;
+  /// Smallest fraction of samples along every edge that show a clear black-to-white step.
+  double min_edge_support = 0.9;
+  /// Smallest median step height [grey levels].
+  double min_edge_contrast = 20.0;
+  /// Largest distance of a detected edge from the image's step, at its ends [px].
+  double max_edge_offset_px = 0.5;
+  /// Largest distance of one edge sample's step from the straight line along its edge [px].
+  double max_edge_residual_px = 0.6;
+  /// The two tolerances above grow with the image noise measured on the tag (the spread sigma of
+  /// the samples' steps): to this many sigma for a sample, half as many for an edge's end.
+  double edge_noise_sigmas = 5.0;
+  /// Largest number of pattern cells that do not read clearly as the decoded id's pattern.
+  int max_cell_mismatches = 0;
   /// Largest RMS reprojection error of one tag's corners under the object pose [px]; in a
   /// multi-tag fit, tags above it are dropped as inconsistent with the others.
   double max_tag_reprojection_rms_px = 1.0;
   /// Largest RMS reprojection error over all corners used [px].
   double max_reprojection_rms_px = 0.8;
+  /// Predicted precision: the pose covariance from the corners' Jacobian with a corner noise of
+  /// the largest of corner_noise_px, the RMS reprojection error and the edge-noise spread the
+  /// verifier measured on the tags used (EdgeCheck::residual_sigma_px: grows with pixel noise
+  /// and blur). A measurement whose 1-sigma error of the object origin (worst direction) or
+  /// orientation exceeds these is "imprecise".
+  double max_translation_sigma_m = 0.0025;
+  double max_rotation_sigma_deg = 1.5;
   /// Two candidate poses are "ambiguous" when the second's RMS error is below this multiple of
   /// max(best RMS, corner_noise_px).
   double ambiguity_ratio = 3.0;
-  /// Corner noise floor used in the ambiguity test [px].
+  /// Corner noise floor used in the ambiguity test and the predicted precision [px].
   double corner_noise_px = 0.1;
   /// Without a previous estimate an ambiguous pose is accepted (and flagged) only if the two
   /// candidates' rotations differ by at most this [deg]; otherwise it is "unavailable".
@@ -85,7 +110,9 @@ enum class UnavailableReason {
   kDecisionMargin,     ///< decision margin below the gate
   kImageBorder,        ///< tag touches the image border
   kTooFewPixels,       ///< tag too small in the image
+  kEdgeCheck,          ///< the image does not show the tag where its corners say (occluded?)
   kReprojectionError,  ///< corners do not fit the pose (per tag or overall)
+  kImprecise,          ///< the tags seen cannot give the pose precisely enough (predicted)
   kAmbiguous,          ///< two poses fit and nothing tells them apart
   kInconsistentJump,   ///< the pose jumped too far from the previous estimate
 };
@@ -97,7 +124,9 @@ const char* ToString(UnavailableReason reason);
 struct TagRejection {
   int id = -1;
   UnavailableReason reason = UnavailableReason::kNoTag;
+  /// The measured value and what it is ("decision margin", "edge support", ...).
   double value = 0.0;
+  const char* measure = "";
 };
 
 /// How the planar-pose ambiguity was settled.
@@ -118,6 +147,9 @@ struct ObjectPoseMeasurement {
   std::vector<double> decision_margins;
   /// RMS reprojection error over all corners used [px, undistorted image].
   double reprojection_rms_px = 0.0;
+  /// Predicted 1-sigma error (worst direction) of the object origin [m] and orientation [deg].
+  double translation_sigma_m = 0.0;
+  double rotation_sigma_deg = 0.0;
   /// True when two poses explained the corners about equally well (see `resolution`).
   bool ambiguous = false;
   AmbiguityResolution resolution = AmbiguityResolution::kNone;

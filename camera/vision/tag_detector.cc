@@ -9,8 +9,8 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
-#include <string_view>
 #include <opencv2/imgproc.hpp>
+#include <string_view>
 
 #include "core/error.h"
 
@@ -29,7 +29,8 @@ bool IsSupportedDecimation(double d) {
 // Every range check of the config, shared by Validate() and the YAML parser.
 void CheckDetectorConfig(const DetectorConfig& c,
                          const std::function<void(std::string_view, std::string)>& fail) {
-  if (c.family != "tag36h11") fail("family", fmt::format("only 'tag36h11' is supported, got '{}'", c.family));
+  if (c.family != "tag36h11")
+    fail("family", fmt::format("only 'tag36h11' is supported, got '{}'", c.family));
   if (c.threads < 1 || c.threads > 64)
     fail("threads", fmt::format("must be in [1, 64], got {}", c.threads));
   if (!IsSupportedDecimation(c.decimate))
@@ -88,8 +89,8 @@ TagDetector::TagDetector(const DetectorConfig& config) : config_(config) {
   errno = 0;
   apriltag_detector_add_family_bits(impl_->detector, impl_->family, config_.max_bits_corrected);
   if (errno != 0)
-    throw vfg::Error(fmt::format("TagDetector: adding family tag36h11 failed: {}",
-                                 std::strerror(errno)));
+    throw vfg::Error(
+        fmt::format("TagDetector: adding family tag36h11 failed: {}", std::strerror(errno)));
   apriltag_detector_t* td = impl_->detector;
   td->nthreads = config_.threads;
   td->quad_decimate = static_cast<float>(config_.decimate);
@@ -106,14 +107,14 @@ TagDetector& TagDetector::operator=(TagDetector&&) noexcept = default;
 DetectStatus TagDetector::Detect(const cv::Mat& image, std::vector<TagDetection>* detections) {
   detections->clear();
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
-    throw vfg::Error(fmt::format("TagDetector: expected an 8-bit grey or RGB image, got type {}",
-                                 image.type()));
+    throw vfg::Error(
+        fmt::format("TagDetector: expected an 8-bit grey or BGR image, got type {}", image.type()));
 
   // The library blurs its input in place when it does not decimate first: never let it touch
   // the caller's pixels.
   const cv::Mat* grey = &image;
   if (image.channels() == 3) {
-    cv::cvtColor(image, impl_->grey, cv::COLOR_RGB2GRAY);
+    cv::cvtColor(image, impl_->grey, cv::COLOR_BGR2GRAY);
     grey = &impl_->grey;
   } else if (config_.sigma != 0.0 && config_.decimate <= 1.0) {
     image.copyTo(impl_->grey);

@@ -39,6 +39,30 @@ struct DetectorConfig {
 /// Reads `detector` settings; unknown keys and out-of-range values are ConfigErrors.
 DetectorConfig ParseDetectorConfig(const vfg::ConfigNode& node);
 
+/// Photometric check of a detected quad against the image (TagEdgeVerifier, tag_verifier.h):
+/// does the image show the tag's black-to-white step all along each detected edge? Occluders
+/// and the image border make the library report quads whose corners are not the tag's.
+struct EdgeCheck {
+  /// False until a TagEdgeVerifier has filled the fields below.
+  bool verified = false;
+  /// Smallest fraction, over the four edges, of edge samples showing the expected step.
+  double support = 0.0;
+  /// Largest distance [px, undistorted] between a detected edge and the step the image shows,
+  /// at the edge's ends (a straight line fitted to the step along the edge).
+  double max_offset_px = 0.0;
+  /// Largest distance [px] of one edge sample's step from the straight line fitted along its
+  /// edge: a dark occluder merged with the black border bends the visible edge.
+  double max_residual_px = 0.0;
+  /// Robust spread of those distances (1.4826 x median absolute deviation) [px]: image noise.
+  double residual_sigma_px = 0.0;
+  /// Median height of the step (white minus black) [grey levels].
+  double contrast = 0.0;
+  /// Cells of the printed pattern (quiet zone, black border and code: 10 x 10 for tag36h11)
+  /// that do not read clearly as the decoded id's pattern says: on the wrong side of the
+  /// black/white midpoint, or within a quarter of the contrast of it.
+  int cell_mismatches = 0;
+};
+
 /// One decoded tag. Corners are in the library's order p[0..3] (see tag_layout.h: bottom-left,
 /// bottom-right, top-right, top-left of the printed tag), in distorted image pixels with
 /// OpenCV's convention (pixel centres at integers).
@@ -51,6 +75,7 @@ struct TagDetection {
   double decision_margin = 0.0;
   std::array<cv::Point2d, 4> corners;
   cv::Point2d centre;
+  EdgeCheck edge;
 };
 
 /// Outcome of one detection call. `ok == false` means the library failed (e.g. its worker
@@ -74,7 +99,7 @@ class TagDetector {
   TagDetector(TagDetector&&) noexcept;
   TagDetector& operator=(TagDetector&&) noexcept;
 
-  /// Detects tags in an 8-bit grey (CV_8UC1) or RGB (CV_8UC3) image. Fills `detections`
+  /// Detects tags in an 8-bit grey (CV_8UC1) or colour (CV_8UC3, B G R) image. Fills `detections`
   /// (cleared first; its capacity is reused) sorted by id. Throws vfg::Error for an image of
   /// another type; library failures are returned, not thrown.
   DetectStatus Detect(const cv::Mat& image, std::vector<TagDetection>* detections);

@@ -10,6 +10,7 @@
 #include <random>
 #include <string_view>
 
+#include "camera/vision/tag_verifier.h"
 #include "core/error.h"
 #include "core/rotation.h"
 
@@ -92,11 +93,10 @@ std::vector<TagTruth> Truth(const CameraConfig& camera, const TagLayout& layout,
     std::copy(px.begin(), px.end(), t.corners.begin());
     const Polygon quad(px.begin(), px.end());
     t.size_px = std::sqrt(Area(quad));
-    const bool inside =
-        std::all_of(px.begin(), px.end(), [&](const cv::Point2d& c) {
-          return c.x >= 4 && c.y >= 4 && c.x <= camera.intrinsics.width - 5 &&
-                 c.y <= camera.intrinsics.height - 5;
-        });
+    const bool inside = std::all_of(px.begin(), px.end(), [&](const cv::Point2d& c) {
+      return c.x >= 4 && c.y >= 4 && c.x <= camera.intrinsics.width - 5 &&
+             c.y <= camera.intrinsics.height - 5;
+    });
     t.in_view = inside && cos_view > std::cos(Radians(max_view_angle_deg));
     out.push_back(t);
   }
@@ -207,6 +207,14 @@ void PaintOccluder(cv::Mat* image, const Polygon& region, double grey) {
   cv::fillConvexPoly(*image, pts, cv::Scalar::all(grey), cv::LINE_AA, kShift);
 }
 
+// A pose as 4 rows of 4 numbers.
+nlohmann::json MatrixJson(const Eigen::Isometry3d& X) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r)
+    rows.push_back({X.matrix()(r, 0), X.matrix()(r, 1), X.matrix()(r, 2), X.matrix()(r, 3)});
+  return rows;
+}
+
 nlohmann::json StatsJson(const ErrorStats& s) {
   return {{"images", s.images},
           {"accepted", s.accepted},
@@ -255,17 +263,51 @@ cv::Mat AddMotionBlur(const cv::Mat& image, double length_px, double angle_rad) 
   return out;
 }
 
+void VisionBenchmarkConfig::Validate() const {
+  const auto fail = [](const std::string& what) {
+    throw vfg::Error("vision benchmark config: " + what);
+  };
+  const auto positive = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return x > 0.05 && x < 100.0; });
+  };
+  if (distances_m.empty() || !positive(distances_m))
+    fail("distances_m must be non-empty, each in (0.05, 100) m");
+  if (!positive(far_distances_m)) fail("far_distances_m must each be in (0.05, 100) m");
+  if (robustness_distances_m.empty() || !positive(robustness_distances_m))
+    fail("robustness_distances_m must be non-empty, each in (0.05, 100) m");
+  if (poses_per_distance < 1 || occlusion_trials < 1 || degradation_trials < 1 ||
+      timing_repeats < 1)
+    fail(
+        "poses_per_distance, occlusion_trials, degradation_trials and timing_repeats must be >= 1");
+  if (!(max_view_angle_deg > 0.0 && max_view_angle_deg < 90.0))
+    fail("max_view_angle_deg must be in (0, 90)");
+  if (tag_size_bins_px.size() < 2 ||
+      !std::is_sorted(tag_size_bins_px.begin(), tag_size_bins_px.end()))
+    fail("tag_size_bins_px must be at least two ascending edges");
+  for (double f : occluded_fractions)
+    if (!(f >= 0.0 && f <= 0.95)) fail("occluded_fractions must each be in [0, 0.95]");
+  for (double x : noise_sigmas)
+    if (!(x >= 0.0 && x <= 128.0)) fail("noise_sigmas must each be in [0, 128]");
+  for (double x : blur_lengths_px)
+    if (!(x >= 0.0 && x <= 100.0)) fail("blur_lengths_px must each be in [0, 100]");
+  if (!(false_accept_translation_mm > 0.0 && false_accept_rotation_deg > 0.0))
+    fail("false-accept thresholds must be > 0");
+}
+
 VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
                                          const VisionConfig& vision, const CameraConfig& camera,
                                          const TagLayout& layout,
                                          const BenchmarkImageSource& source,
                                          const std::function<void(const std::string&)>& progress) {
+  config.Validate();
   const auto say = [&](const std::string& s) {
     if (progress) progress(s);
   };
   // Detector and estimator as VisionPipeline combines them, kept apart to time each.
   TagDetector detector(vision.detector);
+  const TagEdgeVerifier verifier(camera);
   const PoseEstimator estimator(vision.pose, camera, layout);
+  cv::Mat grey;
   std::vector<TagDetection> detections;
   std::mt19937_64 rng(config.seed);
   VisionBenchmarkResult result;
@@ -273,10 +315,10 @@ VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
   const auto render = [&](const Eigen::Isometry3d& X_CO) {
     cv::Mat img = source(X_CO);
     if (img.cols != camera.intrinsics.width || img.rows != camera.intrinsics.height)
-      throw vfg::Error(fmt::format("vision benchmark: the image source returned {}x{}, the camera "
-                                   "is {}x{}",
-                                   img.cols, img.rows, camera.intrinsics.width,
-                                   camera.intrinsics.height));
+      throw vfg::Error(
+          fmt::format("vision benchmark: the image source returned {}x{}, the camera "
+                      "is {}x{}",
+                      img.cols, img.rows, camera.intrinsics.width, camera.intrinsics.height));
     return img;
   };
   // Runs detection and pose on a fresh state (every image on its own, no previous estimate).
@@ -287,10 +329,17 @@ VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
     using Clock = std::chrono::steady_clock;
     PoseEstimatorState state;
     const auto t0 = Clock::now();
-    const DetectStatus status = detector.Detect(img, &detections);
-    const auto t1 = Clock::now();
+    const cv::Mat* g = &img;
+    if (img.channels() == 3) {
+      cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+      g = &grey;
+    }
+    const DetectStatus status = detector.Detect(*g, &detections);
     if (!status.ok)
       throw vfg::Error(fmt::format("vision benchmark: the detector failed: {}", status.message));
+    if (vision.pose.verify_edges)
+      for (TagDetection& d : detections) verifier.Verify(*g, &d);
+    const auto t1 = Clock::now();
     PoseResult r = estimator.Estimate(detections, 0, std::nullopt, &state);
     const auto t2 = Clock::now();
     if (timing != nullptr) {
@@ -298,6 +347,25 @@ VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
       timing->pose_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
     }
     return r;
+  };
+
+  // Keeps the particulars of every false accept.
+  const auto record = [&](const std::string& sweep, double level, const ObjectPoseMeasurement& m,
+                          const Eigen::Isometry3d& X_CO, const cv::Mat& image) {
+    FalseAccept fa;
+    fa.sweep = sweep;
+    fa.level = level;
+    fa.tag_ids = m.tag_ids;
+    fa.decision_margins = m.decision_margins;
+    fa.reprojection_rms_px = m.reprojection_rms_px;
+    fa.ambiguous = m.ambiguous;
+    fa.translation_error_mm = 1000.0 * (m.X_CO.translation() - X_CO.translation()).norm();
+    fa.rotation_error_deg = Degrees(RotationDistance(m.X_CO.linear(), X_CO.linear()));
+    fa.distance_m = X_CO.translation().z();
+    fa.X_CO_true = X_CO;
+    fa.X_CO_measured = m.X_CO;
+    fa.image = image.clone();
+    result.false_accepts.push_back(fa);
   };
 
   std::vector<SizeBin> bins;
@@ -316,27 +384,34 @@ VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
 
   // 1. Clean images over the working range (accuracy, timing) and far away (detection only).
   ErrorAccumulator clean, single, multi;
-  std::vector<double> times, detect_times, pose_times, warm_times;
+  std::vector<double> times, detect_times, pose_times, first_times;
   for (double z : config.distances_m) {
     ErrorAccumulator here;
     for (int i = 0; i < config.poses_per_distance; ++i) {
       const Eigen::Isometry3d X_CO = RandomPose(rng, z, camera, layout, view);
       const cv::Mat img = render(X_CO);
-      Timing timing;
+      // Timed three times; the fastest run is the cost of the work, the first one also carries
+      // whatever the rendering left behind (cold caches, renderer threads winding down).
+      Timing timing, best;
       const PoseResult r = process(img, &timing);
-      times.push_back(timing.detect_ms + timing.pose_ms);
-      detect_times.push_back(timing.detect_ms);
-      pose_times.push_back(timing.pose_ms);
-      // The same image again, with the caches warm (no rendering in between).
-      const PoseResult again = process(img, &timing);
-      (void)again;
-      warm_times.push_back(timing.detect_ms + timing.pose_ms);
+      first_times.push_back(timing.detect_ms + timing.pose_ms);
+      best = timing;
+      for (int repeat = 0; repeat < config.timing_repeats - 1; ++repeat) {
+        const PoseResult again = process(img, &timing);
+        (void)again;
+        if (timing.detect_ms + timing.pose_ms < best.detect_ms + best.pose_ms) best = timing;
+      }
+      times.push_back(best.detect_ms + best.pose_ms);
+      detect_times.push_back(best.detect_ms);
+      pose_times.push_back(best.pose_ms);
       here.AddImage();
       clean.AddImage();
       if (const ObjectPoseMeasurement* m = Measurement(r)) {
         here.Add(*m, X_CO, config);
-        clean.Add(*m, X_CO, config);
+        if (clean.Add(*m, X_CO, config)) record("clean", z, *m, X_CO, img);
         (m->tag_ids.size() == 1 ? single : multi).Add(*m, X_CO, config);
+      } else {
+        ++result.clean_unavailable[ToString(std::get<Unavailable>(r).reason)];
       }
       count_sizes(Truth(camera, layout, X_CO, view));
     }
@@ -362,7 +437,7 @@ VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
   result.timed_calls = static_cast<int>(times.size());
   result.median_detect_ms = Percentile(detect_times, 0.5);
   result.median_pose_ms = Percentile(pose_times, 0.5);
-  result.median_warm_detect_and_pose_ms = Percentile(warm_times, 0.5);
+  result.median_first_call_ms = Percentile(first_times, 0.5);
 
   // Poses for the robustness sweeps, each with one in-view tag to occlude (seen well enough to
   // be detected when clean: within 60 degrees of frontal and at least 20 px).
@@ -415,7 +490,8 @@ VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
             const double a = std::uniform_real_distribution<double>(0.0, 2.0 * M_PI)(rng);
             const cv::Point2d n(std::cos(a), std::sin(a));
             double lo = 1e300, hi = -1e300;
-            for (const cv::Point2d& p : quad) lo = std::min(lo, n.dot(p)), hi = std::max(hi, n.dot(p));
+            for (const cv::Point2d& p : quad)
+              lo = std::min(lo, n.dot(p)), hi = std::max(hi, n.dot(p));
             for (int it = 0; it < 60; ++it) {
               const double mid = 0.5 * (lo + hi);
               (CoveredFraction(quad, n, mid) > f ? lo : hi) = mid;
@@ -483,9 +559,11 @@ VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
         ErrorAccumulator acc_all, acc_alone;
         if (const ObjectPoseMeasurement* m = Measurement(all)) {
           ++row.accepted_all;
-          row.used_occluded_tag +=
-              std::count(m->tag_ids.begin(), m->tag_ids.end(), target.id) > 0;
-          row.false_accepts_all += acc_all.Add(*m, X_CO, config);
+          row.used_occluded_tag += std::count(m->tag_ids.begin(), m->tag_ids.end(), target.id) > 0;
+          if (acc_all.Add(*m, X_CO, config)) {
+            ++row.false_accepts_all;
+            record(fmt::format("{}_all_tags", kind), f, *m, X_CO, img);
+          }
         }
         std::vector<TagDetection> alone;
         for (const TagDetection& d : detections)
@@ -494,7 +572,10 @@ VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
         const PoseResult one = estimator.Estimate(alone, 0, std::nullopt, &state);
         if (const ObjectPoseMeasurement* m = Measurement(one)) {
           ++row.accepted_alone;
-          row.false_accepts_alone += acc_alone.Add(*m, X_CO, config);
+          if (acc_alone.Add(*m, X_CO, config)) {
+            ++row.false_accepts_alone;
+            record(fmt::format("{}_alone", kind), f, *m, X_CO, img);
+          }
         }
         if (f > 0.0) ++occluded_trials;
       }
@@ -521,12 +602,15 @@ VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
       for (int i = 0; i < config.degradation_trials; ++i) {
         const Base& base = pool[static_cast<std::size_t>(i) % pool.size()];
         const cv::Mat img =
-            noise ? AddPixelNoise(base.image, level, config.seed * 7919 + static_cast<std::uint64_t>(i))
+            noise ? AddPixelNoise(base.image, level,
+                                  config.seed * 7919 + static_cast<std::uint64_t>(i))
                   : AddMotionBlur(base.image, level,
                                   std::uniform_real_distribution<double>(0.0, M_PI)(rng));
         const PoseResult r = process(img, nullptr);
         acc.AddImage();
-        if (const ObjectPoseMeasurement* m = Measurement(r)) acc.Add(*m, base.X_CO, config);
+        if (const ObjectPoseMeasurement* m = Measurement(r))
+          if (acc.Add(*m, base.X_CO, config))
+            record(noise ? "noise" : "blur", level, *m, base.X_CO, img);
         for (const TagTruth& t : base.truth) {
           if (!t.in_view) continue;
           ++row.tags;
@@ -558,9 +642,10 @@ nlohmann::json ToJson(const VisionBenchmarkResult& r) {
   j["timed_calls"] = r.timed_calls;
   j["median_detect_ms"] = r.median_detect_ms;
   j["median_pose_ms"] = r.median_pose_ms;
-  j["median_warm_detect_and_pose_ms"] = r.median_warm_detect_and_pose_ms;
+  j["median_first_call_ms"] = r.median_first_call_ms;
   j["clean"] = StatsJson(r.clean);
   j["clean_single_tag"] = StatsJson(r.clean_single_tag);
+  j["clean_unavailable"] = r.clean_unavailable;
   j["clean_multi_tag"] = StatsJson(r.clean_multi_tag);
   j["per_distance"] = nlohmann::json::array();
   for (std::size_t i = 0; i < r.per_distance.size(); ++i) {
@@ -599,6 +684,19 @@ nlohmann::json ToJson(const VisionBenchmarkResult& r) {
     }
     return a;
   };
+  j["false_accept_cases"] = nlohmann::json::array();
+  for (const FalseAccept& f : r.false_accepts)
+    j["false_accept_cases"].push_back({{"sweep", f.sweep},
+                                       {"level", f.level},
+                                       {"distance_m", f.distance_m},
+                                       {"tag_ids", f.tag_ids},
+                                       {"decision_margins", f.decision_margins},
+                                       {"reprojection_rms_px", f.reprojection_rms_px},
+                                       {"ambiguous", f.ambiguous},
+                                       {"translation_error_mm", f.translation_error_mm},
+                                       {"rotation_error_deg", f.rotation_error_deg},
+                                       {"X_CO_true", MatrixJson(f.X_CO_true)},
+                                       {"X_CO_measured", MatrixJson(f.X_CO_measured)}});
   j["noise"] = rows(r.noise, "sigma");
   j["blur"] = rows(r.blur, "length_px");
   return j;

@@ -9,12 +9,12 @@
 // quantity the controller consumes. A "false accept" is an accepted measurement whose error
 // exceeds false_accept_translation_mm or false_accept_rotation_deg.
 
-#include <nlohmann/json.hpp>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -26,8 +26,8 @@
 namespace vfg::cam {
 
 /// Renders the tagged object at X_CO (camera frame C of the benchmark's camera, OpenCV
-/// convention) and nothing else in front of it; returns an 8-bit grey or RGB image of the
-/// camera's size, distorted as the camera model says.
+/// convention) and nothing else in front of it; returns an 8-bit grey or BGR (OpenCV order, as the
+/// renderer) image of the camera's size, distorted as the camera model says.
 using BenchmarkImageSource = std::function<cv::Mat(const Eigen::Isometry3d& X_CO)>;
 
 /// What to sweep. Distances are the depth z of the object origin in the camera frame.
@@ -45,8 +45,8 @@ struct VisionBenchmarkConfig {
   /// Occluded fractions of one tag's black square, by each kind of occlusion: "card" (a
   /// straight-edged occluder from a random side), "disc" (a round occluder centred on the tag,
   /// like a fingertip) and "border" (the object slid partly out of the image).
-  std::vector<double> occluded_fractions = {0.0,  0.02, 0.05, 0.1, 0.2, 0.3,
-                                            0.4,  0.5,  0.6,  0.7, 0.8, 0.9};
+  std::vector<double> occluded_fractions = {0.0, 0.02, 0.05, 0.1, 0.2, 0.3,
+                                            0.4, 0.5,  0.6,  0.7, 0.8, 0.9};
   /// Trials per fraction and kind.
   int occlusion_trials = 12;
   /// Distances for the occlusion, noise and blur sweeps [m].
@@ -59,7 +59,12 @@ struct VisionBenchmarkConfig {
   /// Error above which an accepted measurement is a false accept.
   double false_accept_translation_mm = 5.0;
   double false_accept_rotation_deg = 3.0;
+  /// Runs per clean image for timing (the fastest counts).
+  int timing_repeats = 3;
   std::uint64_t seed = 1;
+
+  /// Throws vfg::Error naming the first unusable field.
+  void Validate() const;
 };
 
 /// Error statistics of accepted measurements over a set of images.
@@ -102,6 +107,22 @@ struct DegradationRow {
   ErrorStats errors;
 };
 
+/// An accepted measurement that was wrong, and what it looked like.
+struct FalseAccept {
+  std::string sweep;   ///< "clean", "card_alone", "border_all_tags", "noise", ...
+  double level = 0.0;  ///< distance [m], occluded fraction, noise sigma or blur length
+  double distance_m = 0.0;
+  std::vector<int> tag_ids;
+  std::vector<double> decision_margins;
+  double reprojection_rms_px = 0.0;
+  bool ambiguous = false;
+  double translation_error_mm = 0.0, rotation_error_deg = 0.0;
+  Eigen::Isometry3d X_CO_true = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_CO_measured = Eigen::Isometry3d::Identity();
+  /// The image that fooled the pipeline (as processed: occluder, noise, blur included).
+  cv::Mat image;
+};
+
 struct VisionBenchmarkResult {
   /// Clean images over the working range.
   ErrorStats clean;
@@ -110,6 +131,8 @@ struct VisionBenchmarkResult {
   std::vector<ErrorStats> per_distance;
   /// Measurements from one tag / several tags (clean, working range).
   ErrorStats clean_single_tag, clean_multi_tag;
+  /// Why clean working-range images had no measurement: reason name -> images.
+  std::map<std::string, int> clean_unavailable;
   std::vector<SizeBin> detection_vs_size;
   std::vector<OcclusionRow> occlusion;
   std::vector<DegradationRow> noise, blur;
@@ -117,24 +140,25 @@ struct VisionBenchmarkResult {
   /// occluded tag alone, and the whole image.
   double false_accept_rate = 0.0;
   double false_accept_rate_all_tags = 0.0;
-  /// Wall time of detection + pose on the clean working-range images, each timed right after it
-  /// was rendered (as in the simulation loop), and its two parts.
+  /// Wall time of one image's detection (grey conversion, apriltag, edge verification) + pose
+  /// over the clean working-range images: per image the fastest of timing_repeats runs, then the
+  /// median (and p95) over images, and its two parts.
   double median_detect_and_pose_ms = 0.0;
   double p95_detect_and_pose_ms = 0.0;
   double median_detect_ms = 0.0;
   double median_pose_ms = 0.0;
-  /// The same images processed a second time, caches warm.
-  double median_warm_detect_and_pose_ms = 0.0;
+  /// Median of the first run on each image, right after it was rendered.
+  double median_first_call_ms = 0.0;
+  /// Images timed.
   int timed_calls = 0;
+  std::vector<FalseAccept> false_accepts;
 };
 
 /// Runs every sweep; `progress`, if given, receives short status lines.
-VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
-                                         const VisionConfig& vision, const CameraConfig& camera,
-                                         const TagLayout& layout,
-                                         const BenchmarkImageSource& source,
-                                         const std::function<void(const std::string&)>& progress =
-                                             nullptr);
+VisionBenchmarkResult RunVisionBenchmark(
+    const VisionBenchmarkConfig& config, const VisionConfig& vision, const CameraConfig& camera,
+    const TagLayout& layout, const BenchmarkImageSource& source,
+    const std::function<void(const std::string&)>& progress = nullptr);
 
 /// The result as JSON (the fields `vfgrasp bench vision` writes to vision.json).
 nlohmann::json ToJson(const VisionBenchmarkResult& result);

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <opencv2/imgproc.hpp>
+
 namespace vfg::cam {
 
 VisionConfig ParseVisionConfig(const vfg::ConfigNode& node) {
@@ -20,18 +22,27 @@ VisionConfig LoadVisionConfig(const std::filesystem::path& file) {
 
 VisionPipeline::VisionPipeline(const VisionConfig& config, const CameraConfig& camera,
                                const TagLayout& layout)
-    : detector_(config.detector), estimator_(config.pose, camera, layout) {
+    : detector_(config.detector), verifier_(camera), estimator_(config.pose, camera, layout) {
   detections_.reserve(16);
 }
 
 PoseResult VisionPipeline::Process(const cv::Mat& image, TimeUs t_capture_us,
                                    const std::optional<Eigen::Isometry3d>& X_WC,
                                    PoseEstimatorState* state) {
-  const DetectStatus status = detector_.Detect(image, &detections_);
+  // One grey image for the detector and the verifier (colour comes in B G R order, as the renderer
+  // gives it).
+  const cv::Mat* grey = &image;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, grey_, cv::COLOR_BGR2GRAY);
+    grey = &grey_;
+  }
+  const DetectStatus status = detector_.Detect(*grey, &detections_);
   if (!status.ok) {
     ++state->images;
     return Unavailable{t_capture_us, UnavailableReason::kDetectorFailure, status.message, {}};
   }
+  if (estimator_.config().verify_edges)
+    for (TagDetection& d : detections_) verifier_.Verify(*grey, &d);
   return estimator_.Estimate(detections_, t_capture_us, X_WC, state);
 }
 

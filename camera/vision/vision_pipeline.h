@@ -19,6 +19,7 @@
 #include "camera/tag_layout.h"
 #include "camera/vision/pose_estimator.h"
 #include "camera/vision/tag_detector.h"
+#include "camera/vision/tag_verifier.h"
 #include "core/config_node.h"
 
 namespace vfg::cam {
@@ -35,14 +36,16 @@ VisionConfig ParseVisionConfig(const vfg::ConfigNode& node);
 /// Loads and validates a vision config file.
 VisionConfig LoadVisionConfig(const std::filesystem::path& file);
 
-/// Detector + pose estimator for one camera and one tagged object. Not thread-safe.
+/// Detector, photometric verifier and pose estimator for one camera and one tagged object.
+/// Not thread-safe.
 class VisionPipeline {
  public:
   VisionPipeline(const VisionConfig& config, const CameraConfig& camera, const TagLayout& layout);
 
-  /// Object pose in `image` (8-bit grey or RGB, as rendered: distorted by the camera model)
-  /// captured at `t_capture_us`; X_WC, when given, adds X_WO. A detector failure comes back as
-  /// Unavailable{kDetectorFailure}. Updates `state` as PoseEstimator::Estimate does.
+  /// Object pose in `image` (8-bit grey, or B G R colour as the renderer gives it; distorted by
+  /// the camera model) captured at `t_capture_us`; X_WC, when given, adds X_WO. A detector
+  /// failure comes back as Unavailable{kDetectorFailure}. Updates `state` as
+  /// PoseEstimator::Estimate does.
   [[nodiscard]] PoseResult Process(const cv::Mat& image, TimeUs t_capture_us,
                                    const std::optional<Eigen::Isometry3d>& X_WC,
                                    PoseEstimatorState* state);
@@ -53,8 +56,10 @@ class VisionPipeline {
 
  private:
   TagDetector detector_;
+  TagEdgeVerifier verifier_;
   PoseEstimator estimator_;
   std::vector<TagDetection> detections_;
+  cv::Mat grey_;
 };
 
 }  // namespace vfg::cam

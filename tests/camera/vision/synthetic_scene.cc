@@ -18,6 +18,20 @@ cv::Mat DistortionVector(const Distortion& d) {
   return (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
 }
 
+// Whether p lies inside the convex polygon (either winding).
+bool InsideConvex(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
+  int sign = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d a = poly[i], b = poly[(i + 1) % poly.size()];
+    const double cross = (b - a).x() * (p - a).y() - (b - a).y() * (p - a).x();
+    const int s = cross > 0 ? 1 : (cross < 0 ? -1 : 0);
+    if (s == 0) continue;
+    if (sign == 0) sign = s;
+    if (s != sign) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 void AddTag(SyntheticScene* scene, int id, double size_m, const Eigen::Isometry3d& X_CT,
@@ -38,8 +52,8 @@ void AddTag(SyntheticScene* scene, int id, double size_m, const Eigen::Isometry3
   scene->quads.push_back(q);
 }
 
-SyntheticScene ObjectScene(const TagLayout& layout, const Eigen::Isometry3d& X_CO,
-                           double face_grey, TagShade shade) {
+SyntheticScene ObjectScene(const TagLayout& layout, const Eigen::Isometry3d& X_CO, double face_grey,
+                           TagShade shade) {
   SyntheticScene scene;
   for (const ObjectFace& f : layout.faces) {
     // Face frame with z into the solid: x = u, y = z x x, so y = -v.
@@ -53,6 +67,17 @@ SyntheticScene ObjectScene(const TagLayout& layout, const Eigen::Isometry3d& X_C
     q.X_CQ = X_CO * X_OQ;
     q.x_range = f.u_range;
     q.y_range = {-f.v_range[1], -f.v_range[0]};
+    if (!f.outline.empty()) {
+      // Polygonal face (an end cap): its outline, and ranges that bound it.
+      q.x_range = {1e9, -1e9};
+      q.y_range = {1e9, -1e9};
+      for (const Eigen::Vector2d& uv : f.outline) {
+        const Eigen::Vector2d xy(uv.x(), -uv.y());
+        q.outline.push_back(xy);
+        q.x_range = {std::min(q.x_range[0], xy.x()), std::max(q.x_range[1], xy.x())};
+        q.y_range = {std::min(q.y_range[0], xy.y()), std::max(q.y_range[1], xy.y())};
+      }
+    }
     q.grey = face_grey;
     scene.quads.push_back(q);
   }
@@ -69,8 +94,7 @@ SyntheticCamera::SyntheticCamera(const CameraConfig& camera, int supersample)
   std::vector<cv::Point2d> samples;
   samples.reserve(static_cast<std::size_t>(w) * h);
   for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i)
-      samples.emplace_back((i + 0.5) / s_ - 0.5, (j + 0.5) / s_ - 0.5);
+    for (int i = 0; i < w; ++i) samples.emplace_back((i + 0.5) / s_ - 0.5, (j + 0.5) / s_ - 0.5);
   std::vector<cv::Point2d> ideal;
   cv::undistortPoints(samples, ideal, CameraMatrix(camera_.intrinsics),
                       DistortionVector(camera_.distortion), cv::noArray(), cv::noArray(),
@@ -156,16 +180,17 @@ cv::Mat SyntheticCamera::Render(const SyntheticScene& scene) const {
         if (t <= 0.0 || t >= depth[idx]) continue;
         const Eigen::Vector3d p_Q = R.transpose() * (t * d - o);
         if (p_Q.x() < xs[0] || p_Q.x() >= xs[1] || p_Q.y() < ys[0] || p_Q.y() >= ys[1]) continue;
+        if (!q.outline.empty() && !InsideConvex(q.outline, p_Q.head<2>())) continue;
         float v = static_cast<float>(scene.back_face_grey);
         if (denom > 0.0) {
           v = static_cast<float>(q.grey);
           if (!q.texture.empty()) {
-            const int c = std::min(q.texture.cols - 1,
-                                   static_cast<int>((p_Q.x() - xs[0]) / (xs[1] - xs[0]) *
-                                                    q.texture.cols));
-            const int rr = std::min(q.texture.rows - 1,
-                                    static_cast<int>((p_Q.y() - ys[0]) / (ys[1] - ys[0]) *
-                                                     q.texture.rows));
+            const int c =
+                std::min(q.texture.cols - 1,
+                         static_cast<int>((p_Q.x() - xs[0]) / (xs[1] - xs[0]) * q.texture.cols));
+            const int rr =
+                std::min(q.texture.rows - 1,
+                         static_cast<int>((p_Q.y() - ys[0]) / (ys[1] - ys[0]) * q.texture.rows));
             v = q.texture.at<uchar>(rr, c);
           }
         }

@@ -21,6 +21,8 @@ struct SyntheticQuad {
   Eigen::Isometry3d X_CQ = Eigen::Isometry3d::Identity();
   Eigen::Vector2d x_range{-0.05, 0.05};  ///< extent along x_Q [m]
   Eigen::Vector2d y_range{-0.05, 0.05};  ///< extent along y_Q [m]
+  /// Optional convex outline (x_Q, y_Q) inside the ranges, either winding; empty: the rectangle.
+  std::vector<Eigen::Vector2d> outline;
   /// Optional CV_8UC1 texture stretched over the extent, column 0 at x_range[0], row 0 at
   /// y_range[0], sampled nearest (cells stay sharp). Empty: the quad is a uniform `grey`.
   cv::Mat texture;
