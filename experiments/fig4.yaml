@@ -44,7 +44,7 @@ controller:                   # Table 2, with the one deviation marked below
     finger3: [0.648e-2, 0.780e-2, 0.318e-2, 0.099e-2]
   finger_damping_scale: 10.0  # DEVIATION from Table 2 (see README, "Deviations")
   variant: paper              # eqs. 11-15 while the tags are seen, eqs. 16-20 while not
-  virtual_frame: attitudes    # option B of shared model.md 4.3 (README, "Virtual frame")
+  virtual_frame: attitudes_from_object  # option B, starting at the last measured attitude (README)
   virtual_goal: paper         # R_d,vir = R_vir R^T R_d (eq. 20)
   x_d: [0.100, 0.500, 0.700]
   R_d: [[0.88, -0.32, -0.34], [0.34, 0.94, 0.00], [0.32, -0.12, 0.94]]

@@ -2,7 +2,7 @@
 """The paper's Fig. 4 for one vfgrasp run with a camera: x-position and attitude (components of
 the x axis r_x) of the real object and of the virtual frame against time, an Available /
 Unavailable band and a Control Target row; the quantity under control is drawn solid, the other
-dashed. Usage: plot_fig4.py trace.csv out.png [title]
+dashed. Usage: plot_fig4.py trace.csv out.png [title] [x_d_x] [r_xd_x,r_xd_y,r_xd_z]
 """
 import csv
 import math
@@ -49,6 +49,8 @@ def spans(t, flags):
 def main():
     trace, out = sys.argv[1], sys.argv[2]
     title = sys.argv[3] if len(sys.argv) > 3 else trace
+    x_d = float(sys.argv[4]) if len(sys.argv) > 4 else 0.100
+    r_xd = [float(v) for v in sys.argv[5].split(",")] if len(sys.argv) > 5 else [0.88, 0.34, 0.32]
     c = read_trace(trace)
     t = c["t"]
     mode = [int(m) for m in c["mode"]]
@@ -76,7 +78,7 @@ def main():
                 label="virtual frame x_c (controlled)")
     ax_pos.plot(t, masked(c["xc_x"], [not f for f in on_virtual]), color=vir, lw=1, ls="--",
                 label="virtual frame x_c")
-    ax_pos.axhline(0.100, color="k", lw=0.8, ls=":", label="x_d")
+    ax_pos.axhline(x_d, color="k", lw=0.8, ls=":", label="x_d")
     ax_pos.plot(t, masked(c["xdvir_x"], on_virtual), color=vir, lw=0.8, ls=":", label="x_d,vir")
     ax_pos.set_ylabel("x-position [m]")
     ax_pos.legend(ncol=3, fontsize=7, loc="upper right")
@@ -89,7 +91,7 @@ def main():
         ax_att.plot(t, masked(c["rvir_x_" + k], grow(on_virtual)), color=colour, lw=2, alpha=0.55)
         ax_att.plot(t, masked(c["rvir_x_" + k], [not f for f in on_virtual]), color=colour, lw=1,
                     ls=(0, (1, 2)), alpha=0.55)
-    for value, colour in zip((0.88, 0.34, 0.32), colours):
+    for value, colour in zip(r_xd, colours):
         ax_att.axhline(value, color=colour, lw=0.6, ls=":")
     ax_att.set_ylabel("attitude: r_x\n(object dark, virtual light)")
     ax_att.legend(handles=[Patch(color=col, label=f"r_x,{k}") for k, col in zip("xyz", colours)],
