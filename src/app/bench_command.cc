@@ -11,7 +11,10 @@
 #include "app/machine.h"
 #include "app/output_dir.h"
 #include "app/version.h"
+#include "app/plot.h"
 #include "camera/render/render_benchmark.h"
+#include "camera/vision/vision_benchmark.h"
+#include "model/object_model.h"
 #include "core/error.h"
 #include "cosim/episode.h"
 #include "cosim/scene_builder.h"
@@ -117,6 +120,74 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
     std::ofstream(staging.path() / "bench_render.json") << j.dump(2) << '\n';
     staging.Commit();
   }
+  return 0;
+}
+
+int BenchVisionCommand(const BenchVisionOptions& options) {
+  const cam::CameraConfig camera = cam::LoadCameraConfig(options.camera);
+  const cam::VisionConfig vision = cam::LoadVisionConfig(options.vision);
+  const cam::TagLayout tags = cam::LoadTagLayout(options.tags);
+  const model::RigidObjectModel object = model::LoadObjectUrdf(options.object);
+  cam::VisionBenchmarkConfig config;
+  config.poses_per_distance = options.poses_per_distance;
+  config.Validate();
+
+  // The tagged prism alone at X_CO, lit from the camera (the benchmark's poses face any way).
+  std::vector<Eigen::Vector3f> positions;
+  for (const Eigen::Vector3d& v : object.mesh.vertices) positions.push_back(v.cast<float>());
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  for (const auto& t : object.mesh.triangles)
+    triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
+                         static_cast<std::uint32_t>(t[2])});
+  const auto mesh = std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(positions, triangles));
+  cam::Renderer renderer(camera);
+  cam::RenderedFrame frame;
+  cam::Scene scene;
+  const cam::BenchmarkImageSource source = [&](const Eigen::Isometry3d& X_CO) -> cv::Mat {
+    scene.shapes.clear();
+    scene.tags.clear();
+    scene.background_rgb = Eigen::Vector3f(0.25f, 0.25f, 0.27f);
+    scene.light.frame = cam::DirectionalLight::Frame::kCamera;
+    scene.light.direction = Eigen::Vector3d(0.3, 0.4, 1.0);
+    cam::Material m;
+    m.rgb = object.rgba.head<3>().cast<float>();
+    scene.shapes.push_back(cam::SceneShape::MeshShape(mesh, X_CO, m, 1));
+    for (const cam::TagPlacement& t : tags.tags) {
+      cam::SceneTag tag;
+      tag.tag_id = t.id;
+      tag.size_m = t.size_m;
+      tag.X_WT = X_CO * t.X_OT;
+      scene.tags.push_back(tag);
+    }
+    renderer.Render(scene, Eigen::Isometry3d::Identity(), cam::RenderOutputs::kRgb, &frame);
+    return frame.rgb.clone();
+  };
+  const cam::VisionBenchmarkResult r = cam::RunVisionBenchmark(
+      config, vision, camera, tags, source,
+      [&](const std::string& line) { if (!options.quiet) fmt::print(stderr, "{}\n", line); });
+
+  StagedOutputDir staging(options.out);
+  nlohmann::json j = cam::ToJson(r);
+  j["machine"] = MachineDescription();
+  j["camera"] = options.camera.string();
+  j["vision"] = options.vision.string();
+  j["vfgrasp_version"] = VersionString();
+  std::ofstream(staging.path() / "vision.json") << j.dump(2) << '\n';
+  const std::string problem = RunPlotScript(
+      "plot_vision_benchmark.py",
+      {staging.path().string(), "renders=" + (staging.path() / "vision.json").string()});
+  if (!problem.empty()) fmt::print(stderr, "warning: figures not written: {}\n", problem);
+  staging.Commit();
+  fmt::print("bench vision ({} images, {}):\n", r.clean.images, MachineDescription());
+  fmt::print("  clean: median {:.2f} mm / {:.3f} deg, p95 {:.2f} mm / {:.3f} deg, {} of {} measured\n",
+             r.clean.median_translation_mm, r.clean.median_rotation_deg, r.clean.p95_translation_mm,
+             r.clean.p95_rotation_deg, r.clean.accepted, r.clean.images);
+  fmt::print("  false-accept rate under occlusion: {:.4f} (tag alone), {:.4f} (all tags)\n",
+             r.false_accept_rate, r.false_accept_rate_all_tags);
+  fmt::print("  detect + pose: median {:.2f} ms (detect {:.2f}, pose {:.2f}), p95 {:.2f} ms\n",
+             r.median_detect_and_pose_ms, r.median_detect_ms, r.median_pose_ms,
+             r.p95_detect_and_pose_ms);
+  fmt::print("  results in {}\n", staging.target().string());
   return 0;
 }
 

@@ -27,4 +27,18 @@ struct BenchRenderOptions {
 /// 1280x720 (intrinsics scaled), RGB only and RGB + depth + mask.
 int BenchRenderCommand(const BenchRenderOptions& options);
 
+struct BenchVisionOptions {
+  std::filesystem::path camera;  ///< default assets/cameras/default.yaml
+  std::filesystem::path vision;  ///< default assets/vision/default.yaml
+  std::filesystem::path object;  ///< default assets/prism.urdf
+  std::filesystem::path tags;    ///< default assets/prism_tags.yaml
+  int poses_per_distance = 30;
+  std::filesystem::path out = "results/bench_vision";  ///< vision.json and figures
+  bool quiet = false;
+};
+
+/// Accuracy, robustness (occlusion, image border, noise, blur) and speed of the vision pipeline
+/// on OSMesa renders of the tagged prism with ground truth; writes vision.json and plots.
+int BenchVisionCommand(const BenchVisionOptions& options);
+
 }  // namespace vfg::app

@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <malloc.h>
+
 #include <cstdio>
 
 #include "app/bench_command.h"
@@ -14,6 +16,11 @@
 #include "core/error.h"
 
 int main(int argc, char** argv) {
+  // Keep freed heap memory mapped: otherwise glibc returns the renderer's buffers to the kernel
+  // and the tag detector's allocations page-fault again after every render (measured 3.5 ms
+  // instead of 1.0 ms per detection).
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{"vfgrasp: vision-in-the-loop grasping and manipulation simulator\n"
                "(Kawamura, Tahara, Kurazume, Hasegawa: robust grasping against lack of real-time "
                "object information)"};
@@ -69,6 +76,30 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000))->capture_default_str();
   bench_render_cmd->add_option("--out", bench_render_out, "Folder for bench_render.json");
 
+  vfg::app::BenchVisionOptions bench_vision;
+  const auto assets = vfg::app::SourceRoot() / "assets";
+  bench_vision.camera = assets / "cameras" / "default.yaml";
+  bench_vision.vision = assets / "vision" / "default.yaml";
+  bench_vision.object = assets / "prism.urdf";
+  bench_vision.tags = assets / "prism_tags.yaml";
+  std::string bench_vision_out = bench_vision.out.string();
+  CLI::App* bench_vision_cmd = bench_cmd->add_subcommand(
+      "vision", "Pose accuracy, occlusion/noise/blur robustness and speed on renders");
+  bench_vision_cmd->add_option("--camera", bench_vision.camera, "Camera YAML")
+      ->check(CLI::ExistingFile)->capture_default_str();
+  bench_vision_cmd->add_option("--vision", bench_vision.vision, "Detector and gates YAML")
+      ->check(CLI::ExistingFile)->capture_default_str();
+  bench_vision_cmd->add_option("--object", bench_vision.object, "Object URDF")
+      ->check(CLI::ExistingFile)->capture_default_str();
+  bench_vision_cmd->add_option("--tags", bench_vision.tags, "Tag layout YAML")
+      ->check(CLI::ExistingFile)->capture_default_str();
+  bench_vision_cmd->add_option("--poses", bench_vision.poses_per_distance,
+                               "Object orientations per distance")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  bench_vision_cmd->add_option("--out", bench_vision_out, "Folder for vision.json and figures")
+      ->capture_default_str();
+  bench_vision_cmd->add_flag("--quiet,-q", bench_vision.quiet, "No progress lines");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -83,6 +114,10 @@ int main(int argc, char** argv) {
     if (*render_cmd) {
       if (!render_out.empty()) render.out = render_out;
       return vfg::app::RenderCommand(render);
+    }
+    if (*bench_vision_cmd) {
+      bench_vision.out = bench_vision_out;
+      return vfg::app::BenchVisionCommand(bench_vision);
     }
     if (*bench_render_cmd) {
       if (!bench_render_out.empty()) bench_render.out = bench_render_out;

@@ -66,7 +66,10 @@ int RunCommand(const RunOptions& options) {
     if (scenario.camera) {
       const std::string fig4 = RunPlotScript(
           "plot_fig4.py", {(staging.path() / "trace.csv").string(),
-                           (staging.path() / "fig4.png").string(), scenario.name});
+                           (staging.path() / "fig4.png").string(), scenario.name,
+                           fmt::format("{}", scenario.controller.x_d.x()),
+                           fmt::format("{},{},{}", scenario.controller.R_d(0, 0),
+                                       scenario.controller.R_d(1, 0), scenario.controller.R_d(2, 0))});
       summary_json["fig4"] = fig4.empty() ? "fig4.png" : "not written: " + fig4;
       if (!fig4.empty()) spdlog::warn("fig4 not written: {}", fig4);
     }

@@ -87,7 +87,8 @@ ControllerConfig ParseControllerConfig(const vfg::ConfigNode& node, int num_dofs
   }
   const std::string vf = node.Get<std::string>("virtual_frame", ToString(c.switching.virtual_frame));
   c.switching.virtual_frame = ParseVirtualFrameKind(vf, &ok);
-  node.Require(ok, "virtual_frame", fmt::format("must be attitudes or positions, got '{}'", vf));
+  node.Require(ok, "virtual_frame",
+               fmt::format("must be attitudes, attitudes_from_object or positions, got '{}'", vf));
   const std::string vg = node.Get<std::string>("virtual_goal", ToString(c.switching.virtual_goal));
   c.switching.virtual_goal = ParseVirtualGoalRule(vg, &ok);
   node.Require(ok, "virtual_goal", fmt::format("must be paper or world_error, got '{}'", vg));

@@ -78,6 +78,8 @@ void SwitchingController::Update(const model::KinematicsData& kin, const Eigen::
     // The paper: on entering, latch the virtual targets from the last valid measurement.
     if (previous != ControlMode::kVirtualFrame) {
       state->anchor = AnchorVirtualFrame(kin);
+      if (config_.virtual_frame == VirtualFrameKind::kFingertipAttitudesFromObject)
+        state->anchor.R_vir = state->last->R;
       const Eigen::Matrix3d& R = state->last->R;
       const Eigen::Matrix3d& R_vir = state->anchor.R_vir;
       state->x_d_vir = x_c + (x_d_ - state->last->x);  // eq. 18

@@ -8,12 +8,18 @@ VirtualFrameKind ParseVirtualFrameKind(const std::string& name, bool* ok) {
   *ok = true;
   if (name == "positions") return VirtualFrameKind::kFingertipPositions;
   if (name == "attitudes") return VirtualFrameKind::kFingertipAttitudes;
+  if (name == "attitudes_from_object") return VirtualFrameKind::kFingertipAttitudesFromObject;
   *ok = false;
   return VirtualFrameKind::kFingertipPositions;
 }
 
 const char* ToString(VirtualFrameKind kind) {
-  return kind == VirtualFrameKind::kFingertipPositions ? "positions" : "attitudes";
+  switch (kind) {
+    case VirtualFrameKind::kFingertipPositions: return "positions";
+    case VirtualFrameKind::kFingertipAttitudes: return "attitudes";
+    case VirtualFrameKind::kFingertipAttitudesFromObject: return "attitudes_from_object";
+  }
+  return "?";
 }
 
 namespace {

@@ -6,9 +6,11 @@
 // Option A (positions only, Tahara/Wimbock style):
 //   r_x = (x_02 - x_03)/|.|,  r_y = ((x_03 - x_01) x (x_02 - x_01))/|.|,  r_z = r_x x r_y
 // Option B (positions and fingertip attitudes, the paper's wording):
-//   R_vir(t) = Proj_SO3( (1/N) sum_i R_0i(t) R_0i(t_s)^T ) R_vir^A(t_s)
-//   i.e. the frame starts as option A at the switching instant t_s and then turns with the mean
-//   rotation of the fingertips since t_s (closed form: no integration drift).
+//   R_vir(t) = Proj_SO3( (1/N) sum_i R_0i(t) R_0i(t_s)^T ) R_vir(t_s)
+//   i.e. the frame turns with the mean rotation of the fingertips since the switching instant t_s
+//   (closed form: no integration drift). It starts either as option A (kFingertipAttitudes, as in
+//   shared model.md) or as the last measured object attitude (kFingertipAttitudesFromObject):
+//   then eq. 20 gives R_d,vir = R_d and the attitude torque does not jump at the switch.
 
 #include <Eigen/Core>
 #include <string>
@@ -19,11 +21,12 @@
 namespace vfg::control {
 
 enum class VirtualFrameKind {
-  kFingertipPositions,  ///< option A
-  kFingertipAttitudes,  ///< option B
+  kFingertipPositions,            ///< option A
+  kFingertipAttitudes,            ///< option B, starting as option A
+  kFingertipAttitudesFromObject,  ///< option B, starting as the last measured attitude
 };
 
-/// "positions" (A) | "attitudes" (B).
+/// "positions" (A) | "attitudes" (B) | "attitudes_from_object" (B anchored at the measurement).
 VirtualFrameKind ParseVirtualFrameKind(const std::string& name, bool* ok);
 const char* ToString(VirtualFrameKind kind);
 

@@ -1,3 +1,4 @@
 vfgrasp_add_test(cosim_test
   SOURCES scenario_test.cc episode_test.cc trace_test.cc scene_builder_test.cc keyframes_test.cc
+    vision_loop_test.cc
   LIBS vfgrasp_cosim)

@@ -18,7 +18,9 @@ Scenario Shipped(const std::string& name, double duration) {
 TEST(Episode, GroundTruthGraspHoldsAndMovesTowardTheTarget) {
   Episode episode(Shipped("paper_ground_truth.yaml", 12.0));
   Trace trace(Episode::TraceColumns());
-  const EpisodeSummary s = episode.Run(&trace);
+  EpisodeOutputs outputs;
+  outputs.trace = &trace;
+  const EpisodeSummary s = episode.Run(outputs);
   EXPECT_EQ(s.status, RunStatus::kOk) << s.status_detail;
   EXPECT_TRUE(s.grasp_kept);
   EXPECT_GT(s.min_dr_m, 0.004);
@@ -44,7 +46,7 @@ TEST(Episode, GroundTruthGraspHoldsAndMovesTowardTheTarget) {
 
 TEST(Episode, PrintedTable2DropsThePrism) {
   Episode episode(Shipped("paper_table2.yaml", 4.0));
-  const EpisodeSummary s = episode.Run(nullptr);
+  const EpisodeSummary s = episode.Run();
   EXPECT_EQ(s.status, RunStatus::kDropped);
   EXPECT_FALSE(s.grasp_kept);
   EXPECT_LT(s.sim_time_s, 3.0);
@@ -55,7 +57,7 @@ TEST(Episode, ExplodingContactStiffnessIsReportedAsDiverged) {
   Scenario s = Shipped("paper_ground_truth.yaml", 1.0);
   s.physics.contact.stiffness_k = 1e9;  // far too stiff for dt: the integration blows up
   Episode episode(s);
-  const EpisodeSummary summary = episode.Run(nullptr);
+  const EpisodeSummary summary = episode.Run();
   EXPECT_NE(summary.status, RunStatus::kOk);
   EXPECT_FALSE(summary.grasp_kept);
 }
