@@ -1,7 +1,8 @@
 # Detector settings and pose gates of vfgrasp's camera loop (camera/vision/vision_pipeline.h).
-# The prism's tags are 30-50 px wide in the default camera: quads are detected on the full image
-# (decimate 1; at 2 many tags under 35 px are missed). Every other value is the library default
-# documented in camera/vision/pose_estimator.h and tag_detector.h.
+# With the default camera (fx = 700 px) the prism's tags are 40-60 px wide, where quad detection
+# on the half-resolution image (decimate 2) finds 95-100 % of them (bench vision) at half the
+# cost of decimate 1. Every other value is the library default documented in
+# camera/vision/pose_estimator.h and tag_detector.h.
 detector:
-  decimate: 1.0
+  decimate: 2.0
   threads: 1

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <opencv2/imgproc.hpp>
 
 namespace vfg::cam {
@@ -29,6 +30,8 @@ VisionPipeline::VisionPipeline(const VisionConfig& config, const CameraConfig& c
 PoseResult VisionPipeline::Process(const cv::Mat& image, TimeUs t_capture_us,
                                    const std::optional<Eigen::Isometry3d>& X_WC,
                                    PoseEstimatorState* state) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   // One grey image for the detector and the verifier (colour comes in B G R order, as the renderer
   // gives it).
   const cv::Mat* grey = &image;
@@ -39,11 +42,17 @@ PoseResult VisionPipeline::Process(const cv::Mat& image, TimeUs t_capture_us,
   const DetectStatus status = detector_.Detect(*grey, &detections_);
   if (!status.ok) {
     ++state->images;
+    detect_s_ = std::chrono::duration<double>(Clock::now() - t0).count();
+    pose_s_ = 0.0;
     return Unavailable{t_capture_us, UnavailableReason::kDetectorFailure, status.message, {}};
   }
   if (estimator_.config().verify_edges)
     for (TagDetection& d : detections_) verifier_.Verify(*grey, &d);
-  return estimator_.Estimate(detections_, t_capture_us, X_WC, state);
+  const auto t1 = Clock::now();
+  PoseResult result = estimator_.Estimate(detections_, t_capture_us, X_WC, state);
+  detect_s_ = std::chrono::duration<double>(t1 - t0).count();
+  pose_s_ = std::chrono::duration<double>(Clock::now() - t1).count();
+  return result;
 }
 
 }  // namespace vfg::cam

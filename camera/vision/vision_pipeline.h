@@ -52,6 +52,10 @@ class VisionPipeline {
 
   /// Detections of the last Process call (empty after a detector failure).
   const std::vector<TagDetection>& detections() const { return detections_; }
+  /// Wall time of the last Process call: detection (grey conversion, apriltag, edge
+  /// verification) and pose estimation [s].
+  double last_detect_seconds() const { return detect_s_; }
+  double last_pose_seconds() const { return pose_s_; }
   const PoseEstimator& estimator() const { return estimator_; }
 
  private:
@@ -60,6 +64,7 @@ class VisionPipeline {
   PoseEstimator estimator_;
   std::vector<TagDetection> detections_;
   cv::Mat grey_;
+  double detect_s_ = 0.0, pose_s_ = 0.0;
 };
 
 }  // namespace vfg::cam

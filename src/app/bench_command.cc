@@ -123,6 +123,54 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
   return 0;
 }
 
+int BenchLoopCommand(const BenchLoopOptions& options) {
+  cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
+  scenario.duration_s = options.duration_s;
+  if (!scenario.camera)
+    throw vfg::ConfigError(scenario.file.string(), 0, "camera", "the loop benchmark needs a camera");
+  cosim::Episode episode(scenario);
+  const cosim::EpisodeSummary s = episode.Run();
+  const cosim::StageTimes& st = s.stage_times;
+  const double other = s.wall_time_s - st.physics - st.control - st.scene - st.render - st.detect -
+                       st.pose - st.video;
+  const cam::Intrinsics& k = scenario.camera->camera.intrinsics;
+  fmt::print("bench loop: {} for {:.1f} s simulated, {}x{} at {:g} fps, dt {} s, control {} Hz ({})\n",
+             scenario.name, s.sim_time_s, k.width, k.height, scenario.camera->camera.timing.fps,
+             scenario.physics.dt_s, scenario.controller.rate_hz, cosim::ToString(s.status));
+  fmt::print("  real-time factor {:.2f} ({:.1f} s wall, {} frames)\n", s.real_time_factor,
+             s.wall_time_s, s.camera_frames);
+  const auto row = [&](const char* name, double t) {
+    fmt::print("  {:<9} {:7.2f} s  {:5.1f} %  {:7.3f} ms per {}\n", name, t,
+               100 * t / s.wall_time_s,
+               1e3 * t / (std::string(name) == "physics" ? s.physics_steps
+                          : std::string(name) == "control" ? s.control_steps
+                                                           : std::max<std::int64_t>(1, s.camera_frames)),
+               std::string(name) == "physics" ? "step" : std::string(name) == "control" ? "update" : "frame");
+  };
+  row("physics", st.physics);
+  row("control", st.control);
+  row("scene", st.scene);
+  row("render", st.render);
+  row("detect", st.detect);
+  row("pose", st.pose);
+  fmt::print("  other     {:7.2f} s  {:5.1f} %\n", other, 100 * other / s.wall_time_s);
+  fmt::print("machine: {}\n", MachineDescription());
+  if (options.out) {
+    StagedOutputDir staging(*options.out);
+    const nlohmann::json j = {
+        {"benchmark", "loop"}, {"scenario", scenario.name}, {"sim_time_s", s.sim_time_s},
+        {"wall_time_s", s.wall_time_s}, {"real_time_factor", s.real_time_factor},
+        {"camera_frames", s.camera_frames},
+        {"stage_wall_time_s", {{"physics", st.physics}, {"control", st.control}, {"scene", st.scene},
+                               {"render", st.render}, {"detect", st.detect}, {"pose", st.pose},
+                               {"other", other}}},
+        {"machine", MachineDescription()}, {"vfgrasp_version", VersionString()}};
+    std::ofstream(staging.path() / "bench_loop.json") << j.dump(2) << '\n';
+    staging.Commit();
+  }
+  return 0;
+}
+
 int BenchVisionCommand(const BenchVisionOptions& options) {
   const cam::CameraConfig camera = cam::LoadCameraConfig(options.camera);
   const cam::VisionConfig vision = cam::LoadVisionConfig(options.vision);

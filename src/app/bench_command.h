@@ -27,6 +27,16 @@ struct BenchRenderOptions {
 /// 1280x720 (intrinsics scaled), RGB only and RGB + depth + mask.
 int BenchRenderCommand(const BenchRenderOptions& options);
 
+struct BenchLoopOptions {
+  std::filesystem::path scenario;  ///< default experiments/fig4.yaml
+  double duration_s = 20.0;
+  std::optional<std::filesystem::path> out;  ///< writes bench_loop.json there
+};
+
+/// Real-time factor of the whole closed loop (physics, camera render, detection, pose, control;
+/// no trace or video) and the wall time of each stage.
+int BenchLoopCommand(const BenchLoopOptions& options);
+
 struct BenchVisionOptions {
   std::filesystem::path camera;  ///< default assets/cameras/default.yaml
   std::filesystem::path vision;  ///< default assets/vision/default.yaml

@@ -76,6 +76,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000))->capture_default_str();
   bench_render_cmd->add_option("--out", bench_render_out, "Folder for bench_render.json");
 
+  vfg::app::BenchLoopOptions bench_loop;
+  bench_loop.scenario = vfg::app::SourceRoot() / "experiments" / "fig4.yaml";
+  std::string bench_loop_out;
+  CLI::App* bench_loop_cmd = bench_cmd->add_subcommand(
+      "loop", "Real-time factor of the closed vision loop, split by stage");
+  bench_loop_cmd->add_option("--scenario", bench_loop.scenario, "Scenario with a camera")
+      ->check(CLI::ExistingFile)->capture_default_str();
+  bench_loop_cmd->add_option("--duration", bench_loop.duration_s, "Simulated seconds")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  bench_loop_cmd->add_option("--out", bench_loop_out, "Folder for bench_loop.json");
+
   vfg::app::BenchVisionOptions bench_vision;
   const auto assets = vfg::app::SourceRoot() / "assets";
   bench_vision.camera = assets / "cameras" / "default.yaml";
@@ -114,6 +125,10 @@ int main(int argc, char** argv) {
     if (*render_cmd) {
       if (!render_out.empty()) render.out = render_out;
       return vfg::app::RenderCommand(render);
+    }
+    if (*bench_loop_cmd) {
+      if (!bench_loop_out.empty()) bench_loop.out = bench_loop_out;
+      return vfg::app::BenchLoopCommand(bench_loop);
     }
     if (*bench_vision_cmd) {
       bench_vision.out = bench_vision_out;

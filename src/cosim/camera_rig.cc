@@ -76,10 +76,10 @@ void CameraRig::Finish() {
   frame_.t_capture_us = t_capture_us_;
   frame_.X_WC = subframe_X_WC_[mid];
   frame_.X_WO_true = subframe_X_WO_[mid];
-  t0 = std::chrono::steady_clock::now();
   frame_.result = vision_.Process(frame_.image.rgb, t_capture_us_, frame_.X_WC, &vision_state_);
   frame_.detections = vision_.detections();
-  timings_.vision += SecondsSince(t0);
+  timings_.detect += vision_.last_detect_seconds();
+  timings_.pose += vision_.last_pose_seconds();
   ++timings_.frames;
 
   CameraMeasurement m;

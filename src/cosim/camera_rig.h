@@ -52,7 +52,7 @@ struct CapturedFrame {
 
 /// Wall-clock time spent per stage [s].
 struct CameraTimings {
-  double scene = 0.0, render = 0.0, vision = 0.0;
+  double scene = 0.0, render = 0.0, detect = 0.0, pose = 0.0;
   std::int64_t frames = 0;
 };
 

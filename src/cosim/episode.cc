@@ -444,8 +444,9 @@ EpisodeSummary Episode::Run(const EpisodeOutputs& outputs) {
   if (rig) {
     const CameraTimings& ct = rig->timings();
     s.stage_times.render = ct.render;
-    s.stage_times.vision = ct.vision;
-    s.stage_times.scene -= ct.render + ct.vision + s.stage_times.video;
+    s.stage_times.detect = ct.detect;
+    s.stage_times.pose = ct.pose;
+    s.stage_times.scene -= ct.render + ct.detect + ct.pose + s.stage_times.video;
   }
   if (outputs.progress) outputs.progress(s.sim_time_s);
   return s;

@@ -43,7 +43,7 @@ struct EquilibriumCheck {
 
 /// Wall-clock time per stage of the loop [s].
 struct StageTimes {
-  double physics = 0, control = 0, scene = 0, render = 0, vision = 0, video = 0;
+  double physics = 0, control = 0, scene = 0, render = 0, detect = 0, pose = 0, video = 0;
 };
 
 struct EpisodeSummary {

@@ -67,7 +67,8 @@ nlohmann::json SummaryToJson(const EpisodeSummary& s) {
   const StageTimes& st = s.stage_times;
   j["stage_wall_time_s"] = {{"physics", st.physics}, {"control", st.control},
                             {"scene", st.scene},     {"render", st.render},
-                            {"vision", st.vision},   {"video", st.video}};
+                            {"detect", st.detect},   {"pose", st.pose},
+                            {"video", st.video}};
   const EquilibriumCheck& e = s.equilibrium;
   j["equilibrium"] = {{"normal_force_N", Numbers(e.normal_force_N)},
                       {"k_dr2_N", Numbers(e.k_dr2_N)},
