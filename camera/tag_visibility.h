@@ -24,6 +24,9 @@ struct TagVisibility {
   double area_px = 0.0;  ///< projected area of the black square (whole, also off-image) [px]
   double in_frame_fraction = 0.0;  ///< part of that area inside the image
   double visible_fraction = 0.0;  ///< part showing the object's instance id in the mask
+  /// The same for the whole printed tag, white quiet zone included (edge size * 10 / 8): the
+  /// detector needs that white ring to find the black square.
+  double visible_fraction_with_quiet_zone = 0.0;
 };
 
 /// Visibility of every tag of `layout` for the object at X_CO (object in camera frame).

@@ -13,12 +13,15 @@ namespace {
 
 struct FrameTruth {
   double t_s;
-  bool tags_covered;  // no tag of the layout is fully in view and unoccluded
+  bool tags_covered;  // no tag of the layout (with its white quiet zone) is in view and unoccluded
 };
 
 TEST(VisionLoop, UnavailableIntervalMatchesTheFramesWhoseMaskShowsTheTagsCovered) {
   Scenario s = LoadScenario(testing::SourceRoot() / "experiments" / "fig4.yaml");
   s.duration_s = 8.0;  // the plate crosses the line of sight between ~3.5 s and ~7 s
+  // Quads on the full image: at decimate 2 the foreshortened bottom-face tag (~50 x 30 px) is
+  // missed in every other frame even when fully visible, which would blur the comparison.
+  s.estimation.vision.detector.decimate = 1.0;
   Episode episode(s);
   std::vector<FrameTruth> frames;
   EpisodeOutputs out;
@@ -29,7 +32,8 @@ TEST(VisionLoop, UnavailableIntervalMatchesTheFramesWhoseMaskShowsTheTagsCovered
                                   f.image.mask, instance::kObject);
     bool any_clear = false;
     for (const cam::TagVisibility& v : visibility)
-      any_clear = any_clear || (v.faces_camera && v.in_frame_fraction > 0.999 && v.visible_fraction > 0.98);
+      any_clear = any_clear || (v.faces_camera && v.in_frame_fraction > 0.999 &&
+                               v.visible_fraction_with_quiet_zone > 0.98);
     frames.push_back({UsToSeconds(f.t_capture_us), !any_clear});
   };
   const EpisodeSummary summary = episode.Run(out);
