@@ -1,5 +1,7 @@
 #include "camera/render/mesh.h"
 
+#include "core/obj_file.h"
+
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
@@ -57,62 +59,14 @@ Mesh FlatShadedMesh(const std::vector<Eigen::Vector3f>& positions,
   return mesh;
 }
 
-namespace {
-
-// One index of an OBJ face corner ("7", "7/1", "7//3", "-1/..."), resolved to 0-based.
-std::uint32_t ParseObjIndex(const std::string& token, std::size_t vertex_count,
-                            const std::string& where) {
-  const std::string number = token.substr(0, token.find('/'));
-  std::size_t used = 0;
-  long value = 0;
-  try {
-    value = std::stol(number, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != number.size() || value == 0)
-    throw vfg::Error(fmt::format("{}: bad face index '{}'", where, token));
-  const long count = static_cast<long>(vertex_count);
-  const long resolved = value > 0 ? value - 1 : count + value;
-  if (resolved < 0 || resolved >= count)
-    throw vfg::Error(fmt::format("{}: face index {} refers to a vertex not yet defined ({} so far)",
-                                 where, value, count));
-  return static_cast<std::uint32_t>(resolved);
-}
-
-}  // namespace
-
 Mesh LoadObjMesh(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw vfg::Error(fmt::format("{}: cannot open mesh file", file.string()));
+  const vfg::ObjGeometry obj = vfg::ReadObjFile(file);
   std::vector<Eigen::Vector3f> positions;
+  for (const Eigen::Vector3d& v : obj.vertices) positions.push_back(v.cast<float>());
   std::vector<std::array<std::uint32_t, 3>> triangles;
-  std::string line;
-  int line_number = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string where = fmt::format("{}:{}", file.string(), line_number);
-    std::istringstream words(line);
-    std::string keyword;
-    if (!(words >> keyword) || keyword[0] == '#') continue;
-    if (keyword == "v") {
-      // Position: three numbers (an optional w is ignored).
-      double x, y, z;
-      if (!(words >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-        throw vfg::Error(fmt::format("{}: 'v' needs three finite numbers", where));
-      positions.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
-    } else if (keyword == "f") {
-      // Polygon: fan it into triangles around its first corner.
-      std::vector<std::uint32_t> corners;
-      std::string token;
-      while (words >> token) corners.push_back(ParseObjIndex(token, positions.size(), where));
-      if (corners.size() < 3)
-        throw vfg::Error(fmt::format("{}: a face needs at least three corners", where));
-      for (std::size_t i = 1; i + 1 < corners.size(); ++i)
-        triangles.push_back({corners[0], corners[i], corners[i + 1]});
-    }
-  }
-  if (triangles.empty()) throw vfg::Error(fmt::format("{}: mesh has no faces", file.string()));
+  for (const auto& t : obj.triangles)
+    triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
+                         static_cast<std::uint32_t>(t[2])});
   return FlatShadedMesh(positions, triangles);
 }
 

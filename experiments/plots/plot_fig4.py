@@ -4,7 +4,6 @@ the x axis r_x) of the real object and of the virtual frame against time, an Ava
 Unavailable band and a Control Target row; the quantity under control is drawn solid, the other
 dashed. Usage: plot_fig4.py trace.csv out.png [title] [x_d_x] [r_xd_x,r_xd_y,r_xd_z]
 """
-import csv
 import math
 import sys
 
@@ -12,20 +11,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from trace_io import read_trace  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 MODE_OBJECT, MODE_VIRTUAL, MODE_STALE, MODE_GRASP = 0, 1, 2, 3
-
-
-def read_trace(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    header, body = rows[0], rows[1:]
-    cols = {name: [] for name in header}
-    for row in body:
-        for name, value in zip(header, row):
-            cols[name].append(float(value))
-    return cols
 
 
 def masked(values, keep):

@@ -2,7 +2,6 @@
 """Plot one vfgrasp run: object position and attitude against time, errors, fingertip
 deformation and normal forces. Usage: plot_run.py trace.csv out.png [title] [pos_tol_m] [att_tol_deg]
 """
-import csv
 import sys
 
 import matplotlib
@@ -10,16 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def read_trace(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    header, body = rows[0], rows[1:]
-    cols = {name: [] for name in header}
-    for row in body:
-        for name, value in zip(header, row):
-            cols[name].append(float(value))
-    return cols
+from trace_io import read_trace  # noqa: E402
 
 
 def main():

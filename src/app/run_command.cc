@@ -30,7 +30,7 @@ int RunCommand(const RunOptions& options) {
   cosim::Episode episode(scenario);
   const std::filesystem::path out =
       options.out ? *options.out : std::filesystem::path("results") / scenario.name;
-  if (scenario.controller.R_d_projection_residual > 0.0)
+  if (!options.quiet && scenario.controller.R_d_projection_residual > 0.0)
     spdlog::info("R_d projected onto SO(3) by SVD (the given matrix was {:.2e} from a rotation)",
                  scenario.controller.R_d_projection_residual);
 

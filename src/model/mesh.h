@@ -19,8 +19,8 @@ struct TriangleMesh {
   Eigen::Vector3d TriangleNormal(int t) const;
 };
 
-/// Reads an OBJ file (v and f records; polygons are fanned into triangles; texture/normal indices
-/// ignored). Throws vfg::Error naming the file and line on malformed input.
+/// Reads an OBJ file with vfg::ReadObjFile (core/obj_file.h). Throws vfg::Error naming the file
+/// and line on malformed input.
 TriangleMesh LoadObj(const std::filesystem::path& file);
 
 }  // namespace vfg::model
