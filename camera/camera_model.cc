@@ -110,36 +110,46 @@ CameraConfig ParseCameraConfig(const vfg::ConfigNode& node) {
   c.mount.pose = ParsePose(mount.Child("pose"));
   mount.Finish();
 
-  if (auto t = node.MaybeChild("timing")) {
-    c.timing.fps = t->Get<double>("fps", c.timing.fps);
-    t->Require(c.timing.fps > 0.0 && c.timing.fps <= 1000.0, "fps", "must be in (0, 1000]");
-    const double offset = t->Get<double>("capture_offset_s", 0.0);
-    const double latency = t->Get<double>("latency_s", 0.0);
-    const double exposure = t->Get<double>("exposure_s", 0.0);
-    t->Require(offset >= 0.0, "capture_offset_s", "must be >= 0");
-    t->Require(latency >= 0.0, "latency_s", "must be >= 0");
-    t->Require(exposure >= 0.0 && exposure < 1.0 / c.timing.fps, "exposure_s",
-               "must be >= 0 and shorter than one frame period");
-    c.timing.capture_offset_us = SecondsToUs(offset);
-    c.timing.latency_us = SecondsToUs(latency);
-    c.timing.exposure_us = SecondsToUs(exposure);
-    t->Finish();
-  }
-
-  if (auto r = node.MaybeChild("realism")) {
-    c.realism.noise_sigma = r->Get<double>("noise_sigma", 0.0);
-    r->Require(c.realism.noise_sigma >= 0.0 && c.realism.noise_sigma <= 128.0, "noise_sigma",
-               "must be in [0, 128] grey levels");
-    c.realism.blur_subframes = r->Get<int>("blur_subframes", 1);
-    r->Require(c.realism.blur_subframes >= 1 && c.realism.blur_subframes <= 64, "blur_subframes",
-               "must be in [1, 64]");
-    c.realism.seed = static_cast<std::uint64_t>(r->Get<std::int64_t>("seed", 1));
-    r->Finish();
-  }
-  node.Require(c.realism.blur_subframes == 1 || c.timing.exposure_us > 0, "realism",
-               "blur_subframes > 1 needs timing.exposure_s > 0");
+  if (auto t = node.MaybeChild("timing")) c.timing = ParseCameraTiming(*t, c.timing);
+  if (auto r = node.MaybeChild("realism"))
+    c.realism = ParseImageRealism(*r, c.realism, c.timing.exposure_us);
   node.Finish();
   return c;
+}
+
+CameraTiming ParseCameraTiming(const vfg::ConfigNode& t, const CameraTiming& base) {
+  CameraTiming timing = base;
+  timing.fps = t.Get<double>("fps", timing.fps);
+  t.Require(timing.fps > 0.0 && timing.fps <= 1000.0, "fps", "must be in (0, 1000]");
+  const double offset = t.Get<double>("capture_offset_s", UsToSeconds(timing.capture_offset_us));
+  const double latency = t.Get<double>("latency_s", UsToSeconds(timing.latency_us));
+  const double exposure = t.Get<double>("exposure_s", UsToSeconds(timing.exposure_us));
+  t.Require(offset >= 0.0, "capture_offset_s", "must be >= 0");
+  t.Require(latency >= 0.0, "latency_s", "must be >= 0");
+  t.Require(exposure >= 0.0 && exposure < 1.0 / timing.fps, "exposure_s",
+            "must be >= 0 and shorter than one frame period");
+  timing.capture_offset_us = SecondsToUs(offset);
+  timing.latency_us = SecondsToUs(latency);
+  timing.exposure_us = SecondsToUs(exposure);
+  t.Finish();
+  return timing;
+}
+
+ImageRealism ParseImageRealism(const vfg::ConfigNode& r, const ImageRealism& base,
+                               TimeUs exposure_us) {
+  ImageRealism realism = base;
+  realism.noise_sigma = r.Get<double>("noise_sigma", realism.noise_sigma);
+  r.Require(realism.noise_sigma >= 0.0 && realism.noise_sigma <= 128.0, "noise_sigma",
+            "must be in [0, 128] grey levels");
+  realism.blur_subframes = r.Get<int>("blur_subframes", realism.blur_subframes);
+  r.Require(realism.blur_subframes >= 1 && realism.blur_subframes <= 64, "blur_subframes",
+            "must be in [1, 64]");
+  realism.seed = static_cast<std::uint64_t>(
+      r.Get<std::int64_t>("seed", static_cast<std::int64_t>(realism.seed)));
+  r.Require(realism.blur_subframes == 1 || exposure_us > 0, "blur_subframes",
+            "blur_subframes > 1 needs timing.exposure_s > 0");
+  r.Finish();
+  return realism;
 }
 
 CameraConfig LoadCameraConfig(const std::filesystem::path& file) {

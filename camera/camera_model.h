@@ -84,6 +84,12 @@ struct CameraConfig {
 /// Reads and validates a camera from a YAML mapping (fields documented in camera/README.md).
 CameraConfig ParseCameraConfig(const vfg::ConfigNode& node);
 
+/// Reads a `timing:` mapping over `base` (keys not given keep their value).
+CameraTiming ParseCameraTiming(const vfg::ConfigNode& node, const CameraTiming& base);
+/// Reads a `realism:` mapping over `base`; `exposure_us` is the camera's (for the blur check).
+ImageRealism ParseImageRealism(const vfg::ConfigNode& node, const ImageRealism& base,
+                               TimeUs exposure_us);
+
 /// Loads and validates a camera YAML file.
 CameraConfig LoadCameraConfig(const std::filesystem::path& file);
 

@@ -9,6 +9,12 @@ CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
   s.model_file = node.GetExistingPath("model");
   s.tags_file = node.GetExistingPath("tags");
   s.camera = cam::LoadCameraConfig(s.model_file);
+  // The scenario may change the camera file's timing and image realism (sweeps vary them).
+  if (auto t = node.MaybeChild("timing")) s.camera.timing = cam::ParseCameraTiming(*t, s.camera.timing);
+  if (auto r = node.MaybeChild("realism"))
+    s.camera.realism = cam::ParseImageRealism(*r, s.camera.realism, s.camera.timing.exposure_us);
+  node.Require(s.camera.realism.blur_subframes == 1 || s.camera.timing.exposure_us > 0, "realism",
+               "blur_subframes > 1 needs an exposure (timing.exposure_s > 0)");
   s.tags = cam::LoadTagLayout(s.tags_file);
   if (node.Has("look_at_path")) {
     s.look_at_path = ParseKeyframePath(node, "look_at_path", "look_at");

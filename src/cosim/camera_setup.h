@@ -3,7 +3,8 @@
 // scripted occluders and an optional camera look-at path (for panning out of view).
 //
 // YAML (all under the scenario's `camera:`, `scene:` and `occluders:` keys):
-//   camera: {model: FILE, tags: FILE, look_at_path: [{t, look_at: [x,y,z]}, ...]}
+//   camera: {model: FILE, tags: FILE, look_at_path: [{t, look_at: [x,y,z]}, ...],
+//            timing: {...}, realism: {...}}   (timing/realism change the camera file's values)
 //   scene: {background: [r,g,b], light_direction: [x,y,z], light_intensity, table_top_z_m}
 //   occluders: [{name, size: [x,y,z] (full extents, m), color: [r,g,b],
 //                path: [{t, position: [x,y,z]}, ...]}]
