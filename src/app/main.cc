@@ -12,6 +12,7 @@
 #include "app/plot.h"
 #include "app/render_command.h"
 #include "app/run_command.h"
+#include "app/sweep_command.h"
 #include "app/version.h"
 #include "core/error.h"
 
@@ -49,6 +50,25 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--out", render_out, "Output folder (default results/<name>/render_<T>s/)");
   render_cmd->add_option("--set", render.overrides, "Override a scenario field (repeatable)");
   render_cmd->add_flag("--quiet,-q", render.quiet, "No progress display");
+
+  vfg::app::SweepOptions sweep;
+  std::string sweep_out;
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep", "Run a sweep of episodes (parallel, resumable, shardable) and report on it");
+  sweep_cmd->add_option("sweep", sweep.sweep, "Sweep YAML file")->required()->check(CLI::ExistingFile);
+  sweep_cmd->add_option("--out", sweep_out, "Output folder (default results/<sweep name>/)");
+  sweep_cmd->add_option("--workers", sweep.workers, "Episodes run at once")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+  sweep_cmd->add_option("--shard", sweep.shard, "Run every N-th episode: i/N with 0 <= i < N");
+  sweep_cmd->add_flag("--smoke", sweep.smoke, "A few short episodes, to check the sweep end to end");
+  sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "No progress display");
+
+  vfg::app::MergeOptions merge;
+  std::string merge_out;
+  CLI::App* merge_cmd = app.add_subcommand("merge", "Join the shard folders of one sweep");
+  merge_cmd->add_option("shards", merge.shards, "Shard folders")->required()->check(CLI::ExistingDirectory);
+  merge_cmd->add_option("--out", merge_out, "Merged folder (default: the first shard folder)");
+  merge_cmd->add_flag("--quiet,-q", merge.quiet, "No summary line");
 
   CLI::App* bench_cmd = app.add_subcommand("bench", "Benchmarks that print their figures");
   bench_cmd->require_subcommand(1);
@@ -125,6 +145,14 @@ int main(int argc, char** argv) {
     if (*render_cmd) {
       if (!render_out.empty()) render.out = render_out;
       return vfg::app::RenderCommand(render);
+    }
+    if (*sweep_cmd) {
+      if (!sweep_out.empty()) sweep.out = sweep_out;
+      return vfg::app::SweepCommand(sweep);
+    }
+    if (*merge_cmd) {
+      if (!merge_out.empty()) merge.out = merge_out;
+      return vfg::app::MergeCommand(merge);
     }
     if (*bench_loop_cmd) {
       if (!bench_loop_out.empty()) bench_loop.out = bench_loop_out;

@@ -258,6 +258,20 @@ std::filesystem::path ConfigNode::GetExistingPath(std::string_view key) const {
   return resolved;
 }
 
+std::vector<std::string> ConfigNode::Keys() const {
+  std::vector<std::string> keys;
+  for (const auto& entry : node_) keys.push_back(entry.first.as<std::string>());
+  return keys;
+}
+
+YAML::Node ConfigNode::GetRaw(std::string_view key) const { return Raw(key); }
+
+std::string ConfigNode::ToFlowYaml(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
 void ConfigNode::Finish() const {
   for (const auto& entry : node_) {
     const std::string key = entry.first.as<std::string>();

@@ -65,6 +65,14 @@ class ConfigNode {
   /// Required sequence of mappings.
   std::vector<ConfigNode> Children(std::string_view key) const;
 
+  /// The keys of this mapping, in file order (for mappings whose keys are data, like a sweep's
+  /// parameter names).
+  std::vector<std::string> Keys() const;
+  /// The raw YAML value of a required key (marks it used).
+  YAML::Node GetRaw(std::string_view key) const;
+  /// A YAML value written back in flow style ("[1, 2]", "paper", "{a: 1}").
+  static std::string ToFlowYaml(const YAML::Node& node);
+
   /// A path value resolved relative to this file's directory; must exist.
   std::filesystem::path GetExistingPath(std::string_view key) const;
 

@@ -1,0 +1,115 @@
+#include "app/sweep_command.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <memory>
+#include <sstream>
+
+#include "app/plot.h"
+#include "app/progress.h"
+#include "app/version.h"
+#include "core/error.h"
+#include "sweep/sweep_config.h"
+#include "sweep/sweep_results.h"
+#include "sweep/sweep_runner.h"
+
+namespace vfg::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// "i/N" -> (i, N).
+std::pair<int, int> ParseShard(const std::string& text) {
+  if (text.empty()) return {0, 1};
+  int i = -1, n = 0;
+  char slash = 0;
+  std::istringstream s(text);
+  if (!(s >> i >> slash >> n) || slash != '/' || !s.eof() || n < 1 || i < 0 || i >= n)
+    throw vfg::Error(fmt::format("--shard '{}': expected i/N with 0 <= i < N", text));
+  return {i, n};
+}
+
+// results.csv from every finished episode, and the report once all of them are finished.
+int WriteResults(const fs::path& out, const sweep::SweepConfig& config,
+                 const std::vector<sweep::EpisodeSpec>& episodes, bool quiet) {
+  const std::vector<sweep::EpisodeResult> results = sweep::CollectResults(out, episodes);
+  sweep::WriteResultsCsv(out / "results.csv", sweep::ParameterNames(episodes), results);
+  int failed = 0;
+  for (const auto& r : results) failed += r.status == "error";
+  if (results.size() == episodes.size()) {
+    const std::string problem = RunPlotScript("sweep_report.py", {out.string(), config.name});
+    if (!problem.empty()) fmt::print(stderr, "warning: report not written: {}\n", problem);
+  } else if (!quiet) {
+    fmt::print("{} of {} episodes finished: report.md waits for the rest (rerun or merge shards)\n",
+               results.size(), episodes.size());
+  }
+  if (!quiet)
+    fmt::print("{}: {} episodes in results.csv ({} failed); results in {}\n", config.name,
+               results.size(), failed, out.string());
+  return 0;
+}
+
+}  // namespace
+
+int SweepCommand(const SweepOptions& options) {
+  const sweep::SweepConfig config = sweep::LoadSweepConfig(options.sweep);
+  const std::vector<sweep::EpisodeSpec> episodes =
+      options.smoke ? sweep::SmokeEpisodes(config) : sweep::EnumerateEpisodes(config);
+  const fs::path out = options.out ? *options.out
+                                   : fs::path("results") / (config.name + (options.smoke ? "_smoke" : ""));
+  const auto [shard_index, shard_count] = ParseShard(options.shard);
+  if (options.workers < 1 || options.workers > 64) throw vfg::Error("--workers must be in [1, 64]");
+  sweep::WriteSweepManifest(out, config, episodes, VersionString());
+
+  sweep::RunnerOptions runner;
+  runner.executable = fs::read_symlink("/proc/self/exe");
+  runner.out = out;
+  runner.workers = options.workers;
+  runner.shard_index = shard_index;
+  runner.shard_count = shard_count;
+  std::unique_ptr<ProgressLine> progress;
+  int skipped = -1;
+  const auto start = std::chrono::steady_clock::now();
+  const sweep::RunReport report = sweep::RunEpisodes(
+      config, episodes, runner, [&](const sweep::RunProgress& p) {
+        if (skipped < 0) {
+          skipped = p.skipped;
+          progress = std::make_unique<ProgressLine>(fmt::format("sweep {}", config.name),
+                                                    p.total - p.skipped, !options.quiet);
+        }
+        progress->Update(p.finished - skipped,
+                         fmt::format("{}/{} episodes, {} failed", p.finished, p.total, p.failed));
+      });
+  if (progress) progress->Finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const int ran = report.progress.finished - report.progress.skipped;
+  if (!options.quiet && ran > 0)
+    fmt::print("ran {} episodes in {:.1f} s with {} worker(s): {:.2f} episodes per minute\n", ran,
+               wall, options.workers, 60.0 * ran / wall);
+  WriteResults(out, config, episodes, options.quiet);
+  if (report.interrupted) {
+    fmt::print(stderr, "interrupted: {} of {} episodes of this shard finished; run the same "
+                       "command again to resume\n",
+               report.progress.finished, report.progress.total);
+    return 130;
+  }
+  return 0;
+}
+
+int MergeCommand(const MergeOptions& options) {
+  if (options.shards.empty()) throw vfg::Error("merge: give the shard folders");
+  const fs::path out = options.out ? *options.out : options.shards.front();
+  const fs::path sweep_file = sweep::MergeShards(options.shards, out);
+  const sweep::SweepConfig config = sweep::LoadSweepConfig(sweep_file);
+  // Merged shards of a --smoke run hold the smoke list; use whichever list the shards recorded.
+  std::vector<sweep::EpisodeSpec> episodes = sweep::EnumerateEpisodes(config);
+  if (!episodes.empty() && !sweep::IsFinished(out, episodes.front())) {
+    const std::vector<sweep::EpisodeSpec> smoke = sweep::SmokeEpisodes(config);
+    if (!smoke.empty() && sweep::IsFinished(out, smoke.front())) episodes = smoke;
+  }
+  return WriteResults(out, config, episodes, options.quiet);
+}
+
+}  // namespace vfg::app

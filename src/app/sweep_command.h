@@ -1,0 +1,34 @@
+#pragma once
+// `vfgrasp sweep SWEEP.yaml [--out DIR] [--workers N] [--shard i/N] [--smoke]` and
+// `vfgrasp merge DIR... [--out DIR]`.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vfg::app {
+
+struct SweepOptions {
+  std::filesystem::path sweep;
+  std::optional<std::filesystem::path> out;  ///< default results/<sweep name>[_smoke]/
+  int workers = 1;
+  std::string shard;  ///< "i/N" (0-based i), empty for all
+  bool smoke = false;
+  bool quiet = false;
+};
+
+/// Runs (resumes) a sweep; writes results.csv, and report.md with plots once every episode of
+/// the sweep is finished. Returns 0, 130 when interrupted, 2 for bad input.
+int SweepCommand(const SweepOptions& options);
+
+struct MergeOptions {
+  std::vector<std::filesystem::path> shards;
+  std::optional<std::filesystem::path> out;  ///< default: the first shard folder
+  bool quiet = false;
+};
+
+/// Joins shard folders of one sweep and writes results.csv and the report.
+int MergeCommand(const MergeOptions& options);
+
+}  // namespace vfg::app

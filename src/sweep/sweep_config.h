@@ -1,0 +1,93 @@
+#pragma once
+// A sweep: one base scenario and the conditions to vary, as blocks of a grid crossed with seeded
+// random samples. Each episode is the base scenario plus overrides ("key.path=value", as
+// `vfgrasp run --set` takes them), so it is described completely by its parameters.
+//
+// Parameters are scenario fields (any "a.b.c" path, e.g. controller.variant,
+// camera.realism.noise_sigma, camera.timing.latency_s, seed) or these derived ones:
+//   outage.onset_s, outage.duration_s, outage.travel_s   a plate slides into the line of sight,
+//       stays for duration_s, slides out (geometry from the sweep's `outage:` template)
+//   frameout.onset_s, frameout.duration_s, frameout.turn_s   the camera turns away from the
+//       object and back (look-at points from the `frameout:` template)
+//   blur.exposure_s   exposure time with 4 sub-frames of motion blur (0: no blur)
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/config_node.h"
+
+namespace vfg::sweep {
+
+/// How one random parameter is drawn.
+struct RandomParameter {
+  std::string name;
+  enum class Kind { kUniform, kLogUniform, kChoice } kind = Kind::kUniform;
+  double low = 0.0, high = 1.0;  ///< uniform / log-uniform bounds
+  std::vector<std::string> choices;  ///< YAML values, for kChoice
+};
+
+/// A grid (every combination of its values) crossed with `samples` random draws.
+struct SweepBlock {
+  std::string name;
+  std::vector<std::pair<std::string, std::vector<std::string>>> grid;  ///< in file order
+  int samples = 1;  ///< random draws (1 with no random parameters)
+  std::uint64_t seed = 1;
+  std::vector<RandomParameter> random;
+};
+
+/// Geometry of the derived outage and frame-out parameters.
+struct OutageTemplate {
+  Eigen::Vector3d size = Eigen::Vector3d(0.8, 0.02, 0.8);  ///< plate extents [m]
+  Eigen::Vector3d out_before = Eigen::Vector3d(-1.05, 0.06, 0.41);  ///< outside the view, start
+  Eigen::Vector3d covering = Eigen::Vector3d(0.31, 0.06, 0.41);  ///< on the line of sight
+  Eigen::Vector3d out_after = Eigen::Vector3d(1.55, 0.06, 0.41);  ///< outside the view, end
+  double onset_s = 3.0, duration_s = 2.0, travel_s = 0.3;  ///< defaults of the parameters
+};
+struct FrameoutTemplate {
+  Eigen::Vector3d look_at = Eigen::Vector3d(0.13, 0.50, 0.69);  ///< the object
+  Eigen::Vector3d away = Eigen::Vector3d(0.93, 0.50, 0.69);  ///< the object out of view
+  double onset_s = 4.0, duration_s = 2.0, turn_s = 0.5;
+};
+
+struct SweepConfig {
+  std::filesystem::path file;
+  std::string name;
+  std::filesystem::path base_scenario;
+  /// Overrides applied to every episode (e.g. duration_s), before the parameters.
+  std::vector<std::pair<std::string, std::string>> fixed;
+  OutageTemplate outage;
+  FrameoutTemplate frameout;
+  std::vector<SweepBlock> blocks;
+  /// --smoke: how many episodes (spread over the list) and how long each runs.
+  int smoke_episodes = 4;
+  double smoke_duration_s = 3.0;
+};
+
+/// One episode of the sweep.
+struct EpisodeSpec {
+  int index = 0;  ///< position in the full, deterministic list
+  std::string block;
+  std::vector<std::pair<std::string, std::string>> parameters;  ///< name -> YAML value
+  std::vector<std::string> overrides;  ///< "key.path=value" for `vfgrasp run --set`
+  std::string id;  ///< 16 hex digits of a hash of the base and the overrides
+};
+
+/// Loads and validates a sweep file (ConfigError naming file, line and key).
+SweepConfig LoadSweepConfig(const std::filesystem::path& file);
+
+/// Every episode, in a fixed order (blocks in file order; within a block the random samples
+/// outermost, then the grid in file order, last axis fastest).
+std::vector<EpisodeSpec> EnumerateEpisodes(const SweepConfig& config);
+
+/// The episodes --smoke runs: `smoke_episodes` of them spread evenly over the list, each with
+/// duration_s = smoke_duration_s.
+std::vector<EpisodeSpec> SmokeEpisodes(const SweepConfig& config);
+
+/// Names of all parameters (derived ones included), in the order of first appearance.
+std::vector<std::string> ParameterNames(const std::vector<EpisodeSpec>& episodes);
+
+}  // namespace vfg::sweep

@@ -1,0 +1,158 @@
+#include "sweep/sweep_results.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/error.h"
+#include "sweep/sweep_runner.h"
+
+namespace vfg::sweep {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json ReadJson(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw vfg::Error(fmt::format("{}: cannot be read", file.string()));
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw vfg::Error(fmt::format("{}: not valid JSON: {}", file.string(), e.what()));
+  }
+}
+
+std::optional<double> Number(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key) || !j[key].is_number()) return std::nullopt;
+  return j[key].get<double>();
+}
+
+std::string Cell(const std::optional<double>& v) { return v ? fmt::format("{:.9g}", *v) : ""; }
+
+// A CSV field, quoted when it holds a comma, quote or newline.
+std::string Csv(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+std::vector<EpisodeResult> CollectResults(const fs::path& out,
+                                          const std::vector<EpisodeSpec>& episodes) {
+  std::vector<EpisodeResult> results;
+  for (const EpisodeSpec& e : episodes) {
+    if (!IsFinished(out, e)) continue;
+    const nlohmann::json s = ReadJson(EpisodeDir(out, e.index) / "summary.json");
+    EpisodeResult r;
+    r.spec = e;
+    r.status = s.value("status", std::string("error"));
+    r.grasp_kept = s.value("grasp_kept", false);
+    r.final_position_error_m = Number(s, "final_position_error_m");
+    r.final_attitude_error_deg = Number(s, "final_attitude_error_deg");
+    r.time_to_converge_s = Number(s, "time_to_converge_s");
+    r.position_error_at_recovery_m = Number(s, "position_error_at_recovery_m");
+    r.max_position_error_during_outage_m = Number(s, "max_position_error_during_outage_m");
+    r.switch_count = s.value("switch_count", 0);
+    r.sim_time_s = s.value("sim_time_s", 0.0);
+    r.wall_time_s = s.value("wall_time_s", 0.0);
+    if (s.contains("unavailable_intervals")) {
+      for (const auto& iv : s["unavailable_intervals"]) {
+        const double t0 = iv[0].get<double>(), t1 = iv[1].get<double>();
+        r.unavailable_total_s += t1 - t0;
+        if (t1 >= r.sim_time_s - 1e-9) {
+          r.reacquired = false;
+        } else {
+          r.reacquire_time_s = std::max(r.reacquire_time_s.value_or(0.0), t1 - t0);
+        }
+      }
+    }
+    results.push_back(std::move(r));
+  }
+  return results;
+}
+
+void WriteResultsCsv(const fs::path& file, const std::vector<std::string>& parameters,
+                     const std::vector<EpisodeResult>& results) {
+  std::ostringstream out;
+  out << "index,id,block";
+  for (const std::string& p : parameters) out << ',' << Csv(p);
+  out << ",status,grasp_kept,final_position_error_m,final_attitude_error_deg,time_to_converge_s,"
+         "position_error_at_recovery_m,max_position_error_during_outage_m,unavailable_total_s,"
+         "reacquired,reacquire_time_s,switch_count,sim_time_s,wall_time_s\n";
+  for (const EpisodeResult& r : results) {
+    out << r.spec.index << ',' << r.spec.id << ',' << Csv(r.spec.block);
+    for (const std::string& p : parameters) {
+      std::string value;
+      for (const auto& [name, v] : r.spec.parameters)
+        if (name == p) value = v;
+      out << ',' << Csv(value);
+    }
+    out << ',' << r.status << ',' << (r.grasp_kept ? 1 : 0) << ',' << Cell(r.final_position_error_m)
+        << ',' << Cell(r.final_attitude_error_deg) << ',' << Cell(r.time_to_converge_s) << ','
+        << Cell(r.position_error_at_recovery_m) << ',' << Cell(r.max_position_error_during_outage_m)
+        << ',' << fmt::format("{:.9g}", r.unavailable_total_s) << ',' << (r.reacquired ? 1 : 0)
+        << ',' << Cell(r.reacquire_time_s) << ',' << r.switch_count << ','
+        << fmt::format("{:.9g}", r.sim_time_s) << ',' << fmt::format("{:.4f}", r.wall_time_s) << '\n';
+  }
+  const fs::path tmp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());
+  {
+    std::ofstream f(tmp);
+    f << out.str();
+    if (!f) throw vfg::Error(fmt::format("{}: cannot be written", tmp.string()));
+  }
+  fs::rename(tmp, file);
+}
+
+void WriteSweepManifest(const fs::path& out, const SweepConfig& config,
+                        const std::vector<EpisodeSpec>& episodes, const std::string& version) {
+  nlohmann::json ids = nlohmann::json::array();
+  for (const EpisodeSpec& e : episodes) ids.push_back(e.id);
+  const nlohmann::json j = {{"name", config.name},
+                            {"sweep_file", fs::absolute(config.file).string()},
+                            {"base_scenario", fs::absolute(config.base_scenario).string()},
+                            {"episodes", ids},
+                            {"vfgrasp_version", version}};
+  fs::create_directories(out);
+  const fs::path tmp = out / ".sweep.json.tmp";
+  std::ofstream(tmp) << j.dump(2) << '\n';
+  fs::rename(tmp, out / "sweep.json");
+}
+
+fs::path MergeShards(const std::vector<fs::path>& shards, const fs::path& out) {
+  if (shards.empty()) throw vfg::Error("merge: no shard folders given");
+  nlohmann::json first;
+  for (const fs::path& shard : shards) {
+    const nlohmann::json m = ReadJson(shard / "sweep.json");
+    if (first.is_null()) first = m;
+    if (m["episodes"] != first["episodes"])
+      throw vfg::Error(fmt::format("merge: {} is a shard of a different sweep than {}",
+                                   shard.string(), shards.front().string()));
+  }
+  fs::create_directories(out / "episodes");
+  for (const fs::path& shard : shards) {
+    if (!fs::exists(shard / "episodes")) continue;
+    for (const auto& entry : fs::directory_iterator(shard / "episodes")) {
+      const std::string name = entry.path().filename().string();
+      if (name.empty() || name[0] == '.' || !fs::exists(entry.path() / "params.json")) continue;
+      const fs::path target = out / "episodes" / name;
+      if (fs::equivalent(fs::absolute(shard), fs::absolute(out))) continue;
+      if (fs::exists(target / "params.json")) {
+        if (ReadJson(target / "params.json")["id"] != ReadJson(entry.path() / "params.json")["id"])
+          throw vfg::Error(fmt::format("merge: episode {} differs between shards", name));
+        continue;
+      }
+      fs::copy(entry.path(), out / "episodes" / fmt::format(".{}.merge", name), fs::copy_options::recursive);
+      fs::rename(out / "episodes" / fmt::format(".{}.merge", name), target);
+    }
+  }
+  std::ofstream(out / "sweep.json") << first.dump(2) << '\n';
+  return first["sweep_file"].get<std::string>();
+}
+
+}  // namespace vfg::sweep

@@ -1,0 +1,47 @@
+#pragma once
+// The results of a sweep: one row per finished episode (its parameters and metrics), written as
+// results.csv; merging shards run into different folders.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sweep/sweep_config.h"
+
+namespace vfg::sweep {
+
+struct EpisodeResult {
+  EpisodeSpec spec;
+  std::string status;
+  bool grasp_kept = false;
+  std::optional<double> final_position_error_m, final_attitude_error_deg, time_to_converge_s,
+      position_error_at_recovery_m, max_position_error_during_outage_m;
+  int switch_count = 0;
+  double unavailable_total_s = 0.0;
+  bool reacquired = true;  ///< every outage ended before the run did
+  std::optional<double> reacquire_time_s;  ///< longest outage that ended [s]
+  double sim_time_s = 0.0, wall_time_s = 0.0;
+};
+
+/// Reads the finished episodes among `episodes` from `out` (unfinished ones are left out).
+std::vector<EpisodeResult> CollectResults(const std::filesystem::path& out,
+                                          const std::vector<EpisodeSpec>& episodes);
+
+/// results.csv: index, id, block, every parameter, then the metrics; wall time last (it is the
+/// only column that depends on the machine's load). Written atomically.
+void WriteResultsCsv(const std::filesystem::path& file, const std::vector<std::string>& parameters,
+                     const std::vector<EpisodeResult>& results);
+
+/// sweep.json: the sweep's name, file, base scenario and the list of episode ids (what merge
+/// checks shards against).
+void WriteSweepManifest(const std::filesystem::path& out, const SweepConfig& config,
+                        const std::vector<EpisodeSpec>& episodes, const std::string& version);
+
+/// Copies the finished episodes of each shard folder into `out` (which may be one of them).
+/// Throws vfg::Error if the shards are of different sweeps or disagree about an episode.
+/// Returns the sweep file recorded in the shards.
+std::filesystem::path MergeShards(const std::vector<std::filesystem::path>& shards,
+                                  const std::filesystem::path& out);
+
+}  // namespace vfg::sweep

@@ -1,0 +1,231 @@
+#include "sweep/sweep_runner.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "core/error.h"
+
+extern char** environ;
+
+namespace vfg::sweep {
+
+namespace fs = std::filesystem;
+
+std::atomic<bool>& InterruptFlag() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+fs::path EpisodeDir(const fs::path& out, int index) {
+  return out / "episodes" / fmt::format("{:06d}", index);
+}
+
+namespace {
+
+void OnSignal(int) { InterruptFlag() = true; }
+
+nlohmann::json ParamsJson(const EpisodeSpec& e) {
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [name, value] : e.parameters) params[name] = value;
+  return {{"index", e.index}, {"id", e.id}, {"block", e.block}, {"parameters", params},
+          {"overrides", e.overrides}};
+}
+
+// Writes `text` to `file` atomically (a temporary file renamed over it).
+void WriteAtomically(const fs::path& file, const std::string& text) {
+  const fs::path tmp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw vfg::Error(fmt::format("{}: cannot be written", tmp.string()));
+  }
+  fs::rename(tmp, file);
+}
+
+std::string ReadText(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// One child `vfgrasp run`; returns its wait status. stderr goes to `log`.
+int RunChild(const RunnerOptions& o, const SweepConfig& c, const EpisodeSpec& e, const fs::path& log,
+             std::atomic<pid_t>* pid_out) {
+  std::vector<std::string> args = {o.executable.string(), "run", c.base_scenario.string(),
+                                   "--quiet", "--no-video", "--out", EpisodeDir(o.out, e.index).string()};
+  for (const std::string& s : o.extra_overrides) args.insert(args.end(), {"--set", s});
+  for (const std::string& s : e.overrides) args.insert(args.end(), {"--set", s});
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (err != 0) throw vfg::Error(fmt::format("cannot start {}: {}", argv[0], std::strerror(err)));
+  *pid_out = pid;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return status;
+}
+
+// Records an episode the child could not finish, as a result of its own.
+void RecordError(const fs::path& out, const EpisodeSpec& e, const std::string& detail) {
+  const fs::path dir = EpisodeDir(out, e.index);
+  const fs::path staging = dir.parent_path() / fmt::format(".{}.error", dir.filename().string());
+  fs::remove_all(staging);
+  fs::create_directories(staging);
+  const nlohmann::json summary = {{"status", "error"}, {"status_detail", detail}, {"grasp_kept", false}};
+  std::ofstream(staging / "summary.json") << summary.dump(2) << '\n';
+  std::ofstream(staging / "params.json") << ParamsJson(e).dump(2) << '\n';
+  fs::remove_all(dir);
+  fs::rename(staging, dir);
+}
+
+// Hidden leftovers of interrupted runs of this shard's episodes (staging folders, logs).
+void RemoveLeftovers(const RunnerOptions& o) {
+  for (const auto& entry : fs::directory_iterator(o.out / "episodes")) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() < 8 || name[0] != '.') continue;
+    int index = -1;
+    try {
+      index = std::stoi(name.substr(1, 6));
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (index % o.shard_count == o.shard_index) fs::remove_all(entry.path());
+  }
+}
+
+}  // namespace
+
+bool IsFinished(const fs::path& out, const EpisodeSpec& e) {
+  const fs::path dir = EpisodeDir(out, e.index);
+  if (!fs::exists(dir / "params.json") || !fs::exists(dir / "summary.json")) return false;
+  try {
+    const nlohmann::json p = nlohmann::json::parse(ReadText(dir / "params.json"));
+    return p.value("id", std::string()) == e.id;
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
+RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>& episodes,
+                      const RunnerOptions& options,
+                      const std::function<void(const RunProgress&)>& on_progress) {
+  if (options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count)
+    throw vfg::Error(fmt::format("bad shard {}/{}", options.shard_index, options.shard_count));
+  fs::create_directories(options.out / "episodes");
+
+  // A folder holding another episode under this index means the sweep file changed.
+  std::vector<const EpisodeSpec*> todo;
+  RunReport report;
+  for (const EpisodeSpec& e : episodes) {
+    if (e.index % options.shard_count != options.shard_index) continue;
+    ++report.progress.total;
+    const fs::path params = EpisodeDir(options.out, e.index) / "params.json";
+    if (fs::exists(params) && !IsFinished(options.out, e))
+      throw vfg::Error(fmt::format(
+          "{} holds episode {} of a different sweep (the sweep file changed?): use a new --out",
+          params.parent_path().string(), e.index));
+    if (IsFinished(options.out, e)) {
+      ++report.progress.finished;
+      ++report.progress.skipped;
+    } else {
+      todo.push_back(&e);
+    }
+  }
+  if (on_progress) on_progress(report.progress);
+  RemoveLeftovers(options);
+
+  InterruptFlag() = false;
+  struct sigaction action = {}, old_int = {}, old_term = {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &old_int);
+  sigaction(SIGTERM, &action, &old_term);
+
+  std::mutex mutex;
+  std::atomic<std::size_t> next{0};
+  const std::size_t slots = static_cast<std::size_t>(std::max(1, options.workers));
+  const std::unique_ptr<std::atomic<pid_t>[]> running(new std::atomic<pid_t>[slots]);
+  for (std::size_t s = 0; s < slots; ++s) running[s] = 0;
+  std::exception_ptr failure;
+  const auto worker = [&](std::size_t slot) {
+    while (!InterruptFlag()) {
+      const std::size_t k = next++;
+      if (k >= todo.size()) return;
+      const EpisodeSpec& e = *todo[k];
+      const fs::path log = options.out / "episodes" / fmt::format(".{:06d}.stderr", e.index);
+      try {
+        const int status = RunChild(options, config, e, log, &running[slot]);
+        running[slot] = 0;
+        if (InterruptFlag()) return;  // stopped with the sweep: leave it unfinished
+        const bool exited = WIFEXITED(status);
+        const int code = exited ? WEXITSTATUS(status) : -1;
+        const bool has_summary = fs::exists(EpisodeDir(options.out, e.index) / "summary.json");
+        bool failed = false;
+        if (exited && (code == 0 || code == 1) && has_summary) {
+          WriteAtomically(EpisodeDir(options.out, e.index) / "params.json", ParamsJson(e).dump(2) + "\n");
+        } else {
+          std::string detail = exited ? fmt::format("vfgrasp run exited with {}", code)
+                                      : fmt::format("vfgrasp run died of signal {}", WTERMSIG(status));
+          const std::string err = ReadText(log);
+          if (!err.empty()) detail = fmt::format("{}: {}", detail, err.substr(0, 2000));
+          RecordError(options.out, e, detail);
+          failed = true;
+        }
+        fs::remove(log);
+        std::lock_guard<std::mutex> lock(mutex);
+        ++report.progress.finished;
+        if (failed) ++report.progress.failed;
+        if (on_progress) on_progress(report.progress);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        failure = std::current_exception();
+        InterruptFlag() = true;
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t s = 0; s < slots; ++s) threads.emplace_back(worker, s);
+  // Forward an interruption to children that did not get the terminal's signal.
+  while (true) {
+    if (InterruptFlag()) {
+      for (std::size_t s = 0; s < slots; ++s)
+        if (const pid_t pid = running[s]; pid > 0) kill(pid, SIGTERM);
+      break;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (report.progress.finished == report.progress.total) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  for (std::thread& t : threads) t.join();
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  if (failure) std::rethrow_exception(failure);
+  report.interrupted = InterruptFlag() && report.progress.finished < report.progress.total;
+  return report;
+}
+
+}  // namespace vfg::sweep

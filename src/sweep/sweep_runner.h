@@ -1,0 +1,54 @@
+#pragma once
+// Runs a sweep's episodes as child processes (`vfgrasp run ... --set ...`), several at a time,
+// each into OUT/episodes/<index>/. Crash-safe and resumable: an episode counts as finished once
+// its params.json is written (atomically, after the child committed its results); re-running
+// skips finished episodes; a child that fails or crashes is recorded with status "error"; on
+// SIGINT/SIGTERM no new episode starts, the running ones are stopped and left unfinished.
+// Each episode is its own process, so its result depends only on its parameters and seed.
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <vector>
+
+#include "sweep/sweep_config.h"
+
+namespace vfg::sweep {
+
+struct RunnerOptions {
+  std::filesystem::path executable;  ///< the vfgrasp binary
+  std::filesystem::path out;
+  int workers = 1;
+  int shard_index = 0;  ///< run episodes with index % shard_count == shard_index
+  int shard_count = 1;
+  /// Extra overrides for every episode (e.g. a lower trace rate).
+  std::vector<std::string> extra_overrides = {"output.trace_rate_hz=10", "output.plot=false"};
+};
+
+struct RunProgress {
+  int total = 0;  ///< episodes of this shard
+  int finished = 0;  ///< including those found finished from an earlier run
+  int failed = 0;  ///< status "error" (child failed or crashed)
+  int skipped = 0;  ///< found finished at start
+};
+
+struct RunReport {
+  RunProgress progress;
+  bool interrupted = false;
+};
+
+/// Runs (the shard's part of) `episodes`; `on_progress` is called after each episode.
+RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>& episodes,
+                      const RunnerOptions& options,
+                      const std::function<void(const RunProgress&)>& on_progress = {});
+
+/// Folder of episode `index` under `out`.
+std::filesystem::path EpisodeDir(const std::filesystem::path& out, int index);
+
+/// True if the episode's folder holds a finished run of exactly this episode.
+bool IsFinished(const std::filesystem::path& out, const EpisodeSpec& e);
+
+/// Set by the SIGINT/SIGTERM handler RunEpisodes installs (tests may set it too).
+std::atomic<bool>& InterruptFlag();
+
+}  // namespace vfg::sweep
