@@ -1,7 +1,7 @@
 # The default occlusion stress test: the paper's switching controller against the three
 # baselines, under outages of growing length, frame-outs, image noise and camera latency.
 # Every episode is experiments/fig4.yaml with the overrides below (see src/sweep/sweep_config.h
-# for the derived parameters outage.* and frameout.*). 76 episodes of 30 s; about 12 min on the
+# for the derived parameters outage.* and frameout.*). 96 episodes of 30 s; about 9 min on the
 # 2-core machine with --workers 2.
 name: occlusion_sweep
 base: fig4.yaml
@@ -24,12 +24,12 @@ frameout:                    # the camera turns away from the prism and back
 smoke: {episodes: 4, duration_s: 3.0}
 
 blocks:
-  - name: outage             # 4 controllers x 5 outage lengths x 2 random onsets = 40
+  - name: outage             # 4 controllers x 5 outage lengths x 3 random onsets = 60
     grid:
       controller.variant: [paper, hold_last, grasp_only, oracle]
       outage.duration_s: [0.5, 1, 2, 4, 8]
     random:
-      samples: 2
+      samples: 3
       seed: 7
       parameters:
         outage.onset_s: {uniform: [2.5, 5.0]}
@@ -45,3 +45,4 @@ blocks:
     grid:
       controller.variant: [paper, hold_last, grasp_only, oracle]
       camera.timing.latency_s: [0, 0.05, 0.15]
+      estimation.max_measurement_age_s: [0.3]   # older than the latency, or nothing is ever fresh

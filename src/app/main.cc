@@ -107,6 +107,17 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   bench_loop_cmd->add_option("--out", bench_loop_out, "Folder for bench_loop.json");
 
+  vfg::app::BenchSweepOptions bench_sweep;
+  bench_sweep.sweep = vfg::app::SourceRoot() / "experiments" / "occlusion_sweep.yaml";
+  CLI::App* bench_sweep_cmd =
+      bench_cmd->add_subcommand("sweep", "Episodes per minute of a sweep with 1 and 2 workers");
+  bench_sweep_cmd->add_option("--sweep", bench_sweep.sweep, "Sweep file")
+      ->check(CLI::ExistingFile)->capture_default_str();
+  bench_sweep_cmd->add_option("--episodes", bench_sweep.episodes, "Episodes per run")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  bench_sweep_cmd->add_option("--duration", bench_sweep.duration_s, "Simulated seconds per episode")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+
   vfg::app::BenchVisionOptions bench_vision;
   const auto assets = vfg::app::SourceRoot() / "assets";
   bench_vision.camera = assets / "cameras" / "default.yaml";
@@ -154,6 +165,7 @@ int main(int argc, char** argv) {
       if (!merge_out.empty()) merge.out = merge_out;
       return vfg::app::MergeCommand(merge);
     }
+    if (*bench_sweep_cmd) return vfg::app::BenchSweepCommand(bench_sweep);
     if (*bench_loop_cmd) {
       if (!bench_loop_out.empty()) bench_loop.out = bench_loop_out;
       return vfg::app::BenchLoopCommand(bench_loop);

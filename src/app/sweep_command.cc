@@ -6,6 +6,9 @@
 #include <memory>
 #include <sstream>
 
+#include <unistd.h>
+
+#include "app/machine.h"
 #include "app/plot.h"
 #include "app/progress.h"
 #include "app/version.h"
@@ -94,6 +97,31 @@ int SweepCommand(const SweepOptions& options) {
                        "command again to resume\n",
                report.progress.finished, report.progress.total);
     return 130;
+  }
+  return 0;
+}
+
+int BenchSweepCommand(const BenchSweepOptions& options) {
+  sweep::SweepConfig config = sweep::LoadSweepConfig(options.sweep);
+  config.smoke_episodes = options.episodes;
+  config.smoke_duration_s = options.duration_s;
+  const std::vector<sweep::EpisodeSpec> episodes = sweep::SmokeEpisodes(config);
+  fmt::print("bench sweep: {} episodes of {:g} s from {} ({})\n", episodes.size(), options.duration_s,
+             config.name, MachineDescription());
+  for (int workers : {1, 2}) {
+    const fs::path out = fs::temp_directory_path() / fmt::format("vfgrasp_bench_sweep_{}_{}", ::getpid(), workers);
+    fs::remove_all(out);
+    sweep::RunnerOptions runner;
+    runner.executable = fs::read_symlink("/proc/self/exe");
+    runner.out = out;
+    runner.workers = workers;
+    const auto start = std::chrono::steady_clock::now();
+    const sweep::RunReport report = sweep::RunEpisodes(config, episodes, runner);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    fs::remove_all(out);
+    fmt::print("  {} worker(s): {:.1f} s, {:.2f} episodes per minute ({} failed)\n", workers, wall,
+               60.0 * report.progress.finished / wall, report.progress.failed);
+    if (report.interrupted) return 130;
   }
   return 0;
 }

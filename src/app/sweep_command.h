@@ -31,4 +31,13 @@ struct MergeOptions {
 /// Joins shard folders of one sweep and writes results.csv and the report.
 int MergeCommand(const MergeOptions& options);
 
+struct BenchSweepOptions {
+  std::filesystem::path sweep;  ///< default experiments/occlusion_sweep.yaml
+  int episodes = 8;  ///< spread over the sweep's list
+  double duration_s = 10.0;  ///< per episode
+};
+
+/// Episodes per minute of a sweep with 1 and 2 workers (runs into temporary folders).
+int BenchSweepCommand(const BenchSweepOptions& options);
+
 }  // namespace vfg::app

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace vfg::cosim {
 
 CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
@@ -15,6 +17,8 @@ CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
     s.camera.realism = cam::ParseImageRealism(*r, s.camera.realism, s.camera.timing.exposure_us);
   node.Require(s.camera.realism.blur_subframes == 1 || s.camera.timing.exposure_us > 0, "realism",
                "blur_subframes > 1 needs an exposure (timing.exposure_s > 0)");
+  // ... and where the camera is (datasets jitter it).
+  if (auto m = node.MaybeChild("mount")) s.camera.mount = cam::ParseCameraMount(*m, s.camera.mount);
   s.tags = cam::LoadTagLayout(s.tags_file);
   if (node.Has("look_at_path")) {
     s.look_at_path = ParseKeyframePath(node, "look_at_path", "look_at");
@@ -43,8 +47,46 @@ SceneLook ParseSceneLook(const vfg::ConfigNode& node) {
     look.table_top_z_m = node.Get<double>("table_top_z_m");
   }
   look.table_rgb = colour("table_color", look.table_rgb);
+  if (auto b = node.MaybeChild("backdrop")) look.backdrop = ParseBackdrop(*b);
   node.Finish();
   return look;
+}
+
+Backdrop ParseBackdrop(const vfg::ConfigNode& node) {
+  Backdrop b;
+  b.center_m = node.Get<Eigen::Vector3d>("center");
+  b.normal = node.Get<Eigen::Vector3d>("normal");
+  node.Require(b.normal.norm() > 1e-9, "normal", "must not be zero");
+  b.normal.normalize();
+  b.up = node.Get<Eigen::Vector3d>("up", b.up);
+  node.Require(b.up.cross(b.normal).norm() > 1e-6 * b.up.norm(), "up",
+               "must not be zero or parallel to 'normal'");
+  const std::vector<double> size = node.Get<std::vector<double>>("size");
+  node.Require(size.size() == 2 && size[0] > 0.0 && size[1] > 0.0, "size",
+               "needs two extents > 0 m (along the tiles' rows and columns)");
+  b.size_m = Eigen::Vector2d(size[0], size[1]);
+  const std::vector<double> tiles = node.Get<std::vector<double>>(
+      "tiles", {static_cast<double>(b.tiles_u), static_cast<double>(b.tiles_v)});
+  node.Require(tiles.size() == 2 && tiles[0] == std::floor(tiles[0]) &&
+                   tiles[1] == std::floor(tiles[1]) && tiles[0] >= 1 && tiles[1] >= 1 &&
+                   tiles[0] <= 256 && tiles[1] <= 256,
+               "tiles", "needs two whole numbers in [1, 256]");
+  b.tiles_u = static_cast<int>(tiles[0]);
+  b.tiles_v = static_cast<int>(tiles[1]);
+  const auto colour = [&](const char* key, const Eigen::Vector3f& fallback) {
+    const Eigen::Vector3d c = node.Get<Eigen::Vector3d>(key, fallback.cast<double>());
+    node.Require(c.minCoeff() >= 0.0 && c.maxCoeff() <= 1.0, key, "colour entries must be in [0, 1]");
+    return Eigen::Vector3f(c.cast<float>());
+  };
+  b.color_min = colour("color_min", b.color_min);
+  b.color_max = colour("color_max", b.color_max);
+  node.Require((b.color_max - b.color_min).minCoeff() >= 0.0f, "color_max",
+               "must be >= color_min in every channel");
+  b.colors = node.Get<int>("colors", b.colors);
+  node.Require(b.colors >= 1 && b.colors <= 64, "colors", "must be in [1, 64]");
+  b.seed = static_cast<std::uint64_t>(node.Get<std::int64_t>("seed", static_cast<std::int64_t>(b.seed)));
+  node.Finish();
+  return b;
 }
 
 std::vector<OccluderSpec> ParseOccluders(const vfg::ConfigNode& root) {

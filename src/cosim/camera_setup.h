@@ -4,8 +4,11 @@
 //
 // YAML (all under the scenario's `camera:`, `scene:` and `occluders:` keys):
 //   camera: {model: FILE, tags: FILE, look_at_path: [{t, look_at: [x,y,z]}, ...],
-//            timing: {...}, realism: {...}}   (timing/realism change the camera file's values)
-//   scene: {background: [r,g,b], light_direction: [x,y,z], light_intensity, table_top_z_m}
+//            timing: {...}, realism: {...}, mount: {link, pose: {...}}}
+//            (timing, realism and mount replace the camera file's values)
+//   scene: {background: [r,g,b], light_direction: [x,y,z], light_intensity, table_top_z_m,
+//           table_color, backdrop: {center, normal, up, size: [w, h], tiles: [nu, nv],
+//                                   color_min, color_max, colors, seed}}
 //   occluders: [{name, size: [x,y,z] (full extents, m), color: [r,g,b],
 //                path: [{t, position: [x,y,z]}, ...]}]
 
@@ -45,6 +48,8 @@ struct CameraSetup {
 CameraSetup ParseCameraSetup(const vfg::ConfigNode& node);
 /// Reads `scene:` over the defaults.
 SceneLook ParseSceneLook(const vfg::ConfigNode& node);
+/// Reads `scene.backdrop:`.
+Backdrop ParseBackdrop(const vfg::ConfigNode& node);
 /// Reads `occluders:`.
 std::vector<OccluderSpec> ParseOccluders(const vfg::ConfigNode& root);
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <map>
+#include <random>
 
 #include "core/error.h"
 
@@ -24,6 +25,48 @@ std::shared_ptr<const cam::Mesh> RenderMesh(const model::TriangleMesh& mesh) {
     triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
                          static_cast<std::uint32_t>(t[2])});
   return std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(positions, triangles));
+}
+
+// The backdrop's tiles as one world-fixed mesh per palette colour (tiles face `normal`).
+std::vector<cam::SceneShape> BackdropShapes(const Backdrop& b) {
+  std::mt19937_64 rng(b.seed);
+  const auto uniform = [&rng]() { return static_cast<float>((rng() >> 11) * 0x1.0p-53); };
+  std::vector<Eigen::Vector3f> palette;
+  for (int c = 0; c < b.colors; ++c) {
+    Eigen::Vector3f rgb;
+    for (int i = 0; i < 3; ++i) rgb[i] = b.color_min[i] + (b.color_max[i] - b.color_min[i]) * uniform();
+    palette.push_back(rgb);
+  }
+  // Columns along up projected on the wall, rows along v x n: CCW seen from the scene.
+  const Eigen::Vector3d v = (b.up - b.up.dot(b.normal) * b.normal).normalized();
+  const Eigen::Vector3d u = v.cross(b.normal);
+  std::vector<std::vector<Eigen::Vector3f>> positions(palette.size());
+  std::vector<std::vector<std::array<std::uint32_t, 3>>> triangles(palette.size());
+  const double du = b.size_m.x() / b.tiles_u, dv = b.size_m.y() / b.tiles_v;
+  for (int j = 0; j < b.tiles_v; ++j) {
+    for (int i = 0; i < b.tiles_u; ++i) {
+      const std::size_t c = static_cast<std::size_t>(rng() % palette.size());
+      const Eigen::Vector3d corner =
+          b.center_m + (i * du - 0.5 * b.size_m.x()) * u + (j * dv - 0.5 * b.size_m.y()) * v;
+      auto& p = positions[c];
+      const auto first = static_cast<std::uint32_t>(p.size());
+      for (const auto& [a, e] : {std::pair{0, 0}, std::pair{1, 0}, std::pair{1, 1}, std::pair{0, 1}})
+        p.push_back((corner + a * du * u + e * dv * v).cast<float>());
+      triangles[c].push_back({first, first + 1, first + 2});
+      triangles[c].push_back({first, first + 2, first + 3});
+    }
+  }
+  std::vector<cam::SceneShape> shapes;
+  for (std::size_t c = 0; c < palette.size(); ++c) {
+    if (triangles[c].empty()) continue;
+    cam::Material m;
+    m.rgb = palette[c];
+    m.specular = 0.0f;
+    shapes.push_back(cam::SceneShape::MeshShape(
+        std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(positions[c], triangles[c])),
+        Eigen::Isometry3d::Identity(), m, instance::kBackground));
+  }
+  return shapes;
 }
 
 }  // namespace
@@ -70,6 +113,7 @@ SceneBuilder::SceneBuilder(const model::HandArmModel& hand, const model::RigidOb
   }
   object_shape_ = cam::SceneShape::MeshShape(RenderMesh(object.mesh), Eigen::Isometry3d::Identity(),
                                              MaterialFrom(object.rgba), instance::kObject);
+  if (look.backdrop) backdrop_shapes_ = BackdropShapes(*look.backdrop);
 }
 
 std::string SceneBuilder::InstanceName(std::uint16_t id) {
@@ -125,6 +169,7 @@ void SceneBuilder::Build(const model::KinematicsData& kin, const Eigen::Isometry
     X.translation() = Eigen::Vector3d(0.2, 0.5, look_.table_top_z_m - 0.02);
     scene->shapes.push_back(cam::SceneShape::Box(Eigen::Vector3d(1.0, 1.0, 0.02), X, m, instance::kTable));
   }
+  for (const cam::SceneShape& s : backdrop_shapes_) scene->shapes.push_back(s);
 }
 
 }  // namespace vfg::cosim

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,22 @@ struct OccluderPose {
   Eigen::Vector3f rgb = Eigen::Vector3f(0.2f, 0.25f, 0.3f);
 };
 
+/// A flat wall of coloured tiles behind the scene: a background texture that is real geometry
+/// (it has depth; its mask id is the background's, 0). Tile colours come from a palette of
+/// `colors` colours drawn uniformly in [color_min, color_max], and each tile's colour from the
+/// palette, both with a std::mt19937_64 seeded with `seed`.
+struct Backdrop {
+  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();  ///< centre of the wall (world) [m]
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit normal toward the scene (world)
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< the tile columns run along up's projection
+  Eigen::Vector2d size_m = Eigen::Vector2d(4.0, 3.0);  ///< extents along rows and columns [m]
+  int tiles_u = 16, tiles_v = 12;  ///< tiles along the rows and the columns
+  Eigen::Vector3f color_min = Eigen::Vector3f::Constant(0.1f);
+  Eigen::Vector3f color_max = Eigen::Vector3f::Constant(0.9f);
+  int colors = 8;  ///< palette size (one mesh, so one draw call, per palette colour)
+  std::uint64_t seed = 1;
+};
+
 /// Looks of the scene that the physics does not define.
 struct SceneLook {
   Eigen::Vector3f background_rgb = Eigen::Vector3f(0.55f, 0.6f, 0.65f);
@@ -42,6 +59,7 @@ struct SceneLook {
   bool table = false;
   double table_top_z_m = 0.3;  ///< height of the table top
   Eigen::Vector3f table_rgb = Eigen::Vector3f(0.45f, 0.42f, 0.38f);
+  std::optional<Backdrop> backdrop;
 };
 
 class SceneBuilder {
@@ -70,6 +88,7 @@ class SceneBuilder {
   std::vector<std::uint16_t> body_instance_;
   std::vector<BodyShape> body_shapes_;
   cam::SceneShape object_shape_;
+  std::vector<cam::SceneShape> backdrop_shapes_;  ///< world-fixed, one per palette colour
 };
 
 }  // namespace vfg::cosim

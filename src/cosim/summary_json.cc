@@ -156,6 +156,17 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
                 {"light_intensity", s.look.light_intensity},
                 {"table", s.look.table},
                 {"table_top_z_m", s.look.table_top_z_m}};
+  if (const std::optional<Backdrop>& b = s.look.backdrop) {
+    j["scene"]["backdrop"] = {{"center", Vec(b->center_m)},
+                              {"normal", Vec(b->normal)},
+                              {"up", Vec(b->up)},
+                              {"size", {b->size_m.x(), b->size_m.y()}},
+                              {"tiles", {b->tiles_u, b->tiles_v}},
+                              {"color_min", Vec(b->color_min.cast<double>())},
+                              {"color_max", Vec(b->color_max.cast<double>())},
+                              {"colors", b->colors},
+                              {"seed", b->seed}};
+  }
   nlohmann::json occluders = nlohmann::json::array();
   for (const OccluderSpec& o : s.occluders) {
     nlohmann::json path = nlohmann::json::array();

@@ -1,0 +1,146 @@
+#include "dataset/dataset_command.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "app/machine.h"
+#include "app/output_dir.h"
+#include "app/progress.h"
+#include "app/version.h"
+#include "core/error.h"
+#include "dataset/dataset_config.h"
+#include "dataset/dataset_generator.h"
+
+namespace vfg::dataset {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void PrintTimes(const GenerationSummary& s) {
+  const GenerationTimes& t = s.times;
+  const double total = t.loop + t.label + t.write;
+  const double per = s.frames > 0 ? 1e3 / static_cast<double>(s.frames) : 0.0;
+  fmt::print("  worker time per image written: loop {:.1f} ms, labels {:.1f} ms, PNG+JSON {:.1f} ms "
+             "({:.0f} / {:.0f} / {:.0f} %)\n",
+             t.loop * per, t.label * per, t.write * per, 100 * t.loop / total,
+             100 * t.label / total, 100 * t.write / total);
+}
+
+// Every regular file under `root`, by relative path, with its bytes.
+std::map<std::string, std::string> ReadTree(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (!entry.is_regular_file()) continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    files[fs::relative(entry.path(), root).generic_string()] =
+        std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  return files;
+}
+
+}  // namespace
+
+int DatasetCommand(const DatasetOptions& options) {
+  const DatasetConfig config = LoadDatasetConfig(options.config);
+  if (options.workers < 1 || options.workers > 64)
+    throw vfg::Error(fmt::format("--workers {} must be in [1, 64]", options.workers));
+  const fs::path out = options.out ? *options.out : fs::path("results") / config.name;
+  const double total_s = config.episodes * config.EpisodeDuration();
+  app::StagedOutputDir staging(out);
+  app::ProgressLine progress(fmt::format("dataset {}", config.name), total_s, !options.quiet);
+  GenerateOptions generate;
+  generate.workers = options.workers;
+  generate.version = app::VersionString();
+  generate.progress = [&](double done_s, std::int64_t frames) {
+    progress.Update(done_s, fmt::format("{} images", frames));
+  };
+  const GenerationSummary s = GenerateDataset(config, staging.path(), generate);
+  progress.Finish();
+  staging.Commit();
+  if (!options.quiet) {
+    std::map<std::string, int> statuses;
+    for (const EpisodeResult& r : s.episodes) ++statuses[r.status];
+    std::string status_text;
+    for (const auto& [name, count] : statuses)
+      status_text += fmt::format("{}{} {}", status_text.empty() ? "" : ", ", count, name);
+    fmt::print("dataset {}: {} episodes ({}), {} images in {:.1f} s ({:.1f} images/s, {} "
+               "worker{}) -> {}\n",
+               config.name, s.episodes.size(), status_text, s.frames, s.wall_time_s,
+               static_cast<double>(s.frames) / s.wall_time_s, options.workers,
+               options.workers == 1 ? "" : "s", staging.target().string());
+    PrintTimes(s);
+  }
+  return 0;
+}
+
+int BenchDatasetCommand(const BenchDatasetOptions& options) {
+  if (options.episodes < 1 || options.duration_s <= 0.0)
+    throw vfg::Error("bench dataset: --episodes must be >= 1 and --duration > 0");
+  std::vector<std::string> overrides = {fmt::format("episodes={}", options.episodes),
+                                        fmt::format("duration_s={}", options.duration_s)};
+  if (options.save_every_k_frames)
+    overrides.push_back(fmt::format("save_every_k_frames={}", *options.save_every_k_frames));
+  const DatasetConfig config = LoadDatasetConfig(options.config, overrides);
+  const cam::Intrinsics& k = config.base.camera->camera.intrinsics;
+  fmt::print("bench dataset: {} ({}), {} episodes x {:g} s, every {} frame(s) of {}x{} at {:g} "
+             "fps\n",
+             config.name, options.config.string(), config.episodes, config.EpisodeDuration(),
+             config.save_every_k_frames, k.width, k.height, config.base.camera->camera.timing.fps);
+
+  nlohmann::json results = nlohmann::json::array();
+  std::optional<std::map<std::string, std::string>> reference;
+  bool identical = true;
+  for (int workers : options.workers) {
+    const fs::path dir = fs::temp_directory_path() /
+                         fmt::format("vfgrasp_bench_dataset_{}_{}", ::getpid(), workers);
+    fs::remove_all(dir);
+    GenerateOptions generate;
+    generate.workers = workers;
+    generate.version = app::VersionString();
+    const GenerationSummary s = GenerateDataset(config, dir, generate);
+    const double fps = static_cast<double>(s.frames) / s.wall_time_s;
+    fmt::print("  {} worker{}: {} images in {:.2f} s = {:.1f} images/s\n", workers,
+               workers == 1 ? " " : "s", s.frames, s.wall_time_s, fps);
+    PrintTimes(s);
+    std::map<std::string, std::string> tree = ReadTree(dir);
+    if (reference && tree != *reference) identical = false;
+    if (!reference) reference = std::move(tree);
+    fs::remove_all(dir);
+    results.push_back({{"workers", workers},
+                       {"images", s.frames},
+                       {"wall_time_s", s.wall_time_s},
+                       {"images_per_s", fps},
+                       {"worker_seconds", {{"loop", s.times.loop},
+                                           {"label", s.times.label},
+                                           {"write", s.times.write}}}});
+  }
+  fmt::print("  datasets written with {} worker counts are {}\nmachine: {}\n",
+             options.workers.size(), identical ? "byte-identical" : "DIFFERENT",
+             app::MachineDescription());
+  if (options.out) {
+    app::StagedOutputDir staging(*options.out);
+    const nlohmann::json j = {{"benchmark", "dataset"},
+                              {"config", options.config.string()},
+                              {"episodes", config.episodes},
+                              {"episode_duration_s", config.EpisodeDuration()},
+                              {"save_every_k_frames", config.save_every_k_frames},
+                              {"width", k.width},
+                              {"height", k.height},
+                              {"results", results},
+                              {"identical", identical},
+                              {"machine", app::MachineDescription()},
+                              {"vfgrasp_version", app::VersionString()}};
+    std::ofstream(staging.path() / "bench_dataset.json") << j.dump(2) << '\n';
+    staging.Commit();
+  }
+  return identical ? 0 : 1;
+}
+
+}  // namespace vfg::dataset

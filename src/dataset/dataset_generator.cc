@@ -1,0 +1,266 @@
+#include "dataset/dataset_generator.h"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <fstream>
+#include <iterator>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "camera/render/renderer.h"
+#include "core/error.h"
+#include "cosim/episode.h"
+#include "dataset/bop_format.h"
+#include "dataset/frame_labeler.h"
+#include "dataset/image_writer.h"
+#include "dataset/randomization.h"
+#include "dataset/scene_writer.h"
+#include "model/object_model.h"
+#include "sim/simulation.h"
+
+namespace vfg::dataset {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+bool SameIntrinsics(const cam::Intrinsics& a, const cam::Intrinsics& b) {
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy &&
+         a.cx == b.cx && a.cy == b.cy;
+}
+
+// The base scenario as the dataset file names it (relative to the dataset file).
+std::string BaseScenarioName(const DatasetConfig& config) { return config.base_scenario_text; }
+
+// Shared between the workers.
+struct Shared {
+  Shared(const DatasetConfig& c, const fs::path& d, const GenerateOptions& o,
+         const model::RigidObjectModel& m, const BopModel& b)
+      : config(c), dir(d), options(o), object(m), bop(b) {}
+  const DatasetConfig& config;
+  const fs::path& dir;
+  const GenerateOptions& options;
+  const model::RigidObjectModel& object;
+  const BopModel& bop;
+  std::atomic<int> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex mutex;  // guards everything below
+  std::exception_ptr error;
+  std::vector<EpisodeResult> results;
+  std::vector<double> sim_done;  // per episode
+  std::int64_t frames = 0, truncated = 0;
+  GenerationTimes times;
+};
+
+void Report(Shared* s, int episode, double sim_s, int new_frames) {
+  const std::lock_guard<std::mutex> lock(s->mutex);
+  s->sim_done[static_cast<std::size_t>(episode)] = sim_s;
+  s->frames += new_frames;
+  if (!s->options.progress) return;
+  double total = 0.0;
+  for (double d : s->sim_done) total += d;
+  s->options.progress(total, s->frames);
+}
+
+EpisodeResult RunEpisode(Shared* s, FrameLabeler* labeler, ImageWriter* images, int e,
+                         GenerationTimes* times) {
+  const DatasetConfig& config = s->config;
+  const EpisodePlan plan = PlanEpisode(config, e);
+  const cosim::Scenario scenario = cosim::LoadScenario(config.base_scenario, plan.overrides);
+  const cam::CameraConfig& camera = scenario.camera->camera;
+  if (!SameIntrinsics(camera.intrinsics, config.base.camera->camera.intrinsics) ||
+      !camera.distortion.IsZero())
+    throw vfg::Error(fmt::format(
+        "{}: episode {} changes the camera's intrinsics or distortion; one dataset has one "
+        "pinhole camera (camera.json)",
+        config.file.string(), e));
+  cosim::Episode episode(scenario);
+  SceneWriter writer(s->dir / config.split / fmt::format("{:06d}", plan.scene_id),
+                     camera.intrinsics, config.depth_scale, images,
+                     scenario.model.fingertip_links);
+
+  // Every k-th frame from skip_first_s on is labelled and written as it completes.
+  double label_s = 0.0, write_s = 0.0;
+  int pending_frames = 0;
+  cosim::EpisodeOutputs outputs;
+  outputs.depth_and_mask = true;
+  outputs.on_frame = [&](const cosim::CapturedFrame& f, const std::string& mode) {
+    if (f.index % config.save_every_k_frames != 0 ||
+        UsToSeconds(f.t_capture_us) < config.skip_first_s)
+      return;
+    auto t0 = Clock::now();
+    const FrameLabels& labels = labeler->Label(f, mode, episode.simulation().contacts());
+    label_s += Since(t0);
+    t0 = Clock::now();
+    writer.Add(labels);
+    write_s += Since(t0);
+    ++pending_frames;
+  };
+  outputs.progress = [&](double t) {
+    Report(s, e, t, pending_frames);
+    pending_frames = 0;
+  };
+  const auto t_run = Clock::now();
+  const cosim::EpisodeSummary summary = episode.Run(outputs);
+  times->loop += Since(t_run) - label_s - write_s;
+
+  EpisodeResult r;
+  r.episode = e;
+  r.scene_id = plan.scene_id;
+  r.status = cosim::ToString(summary.status);
+  r.status_detail = summary.status_detail;
+  r.frames = writer.frames();
+  r.camera_frames = summary.camera_frames;
+  r.sim_time_s = summary.sim_time_s;
+  const nlohmann::json info = {{"episode", e},
+                               {"scene_id", plan.scene_id},
+                               {"seed", plan.seed},
+                               {"base_scenario", BaseScenarioName(config)},
+                               {"overrides", plan.overrides},
+                               {"status", r.status},
+                               {"status_detail", r.status_detail},
+                               {"grasp_kept", summary.grasp_kept},
+                               {"sim_time_s", summary.sim_time_s},
+                               {"camera_frames", summary.camera_frames},
+                               {"valid_frames", summary.valid_frames},
+                               {"unavailable_reasons", summary.unavailable_reasons},
+                               {"switch_count", summary.switch_count},
+                               {"images", r.frames},
+                               {"save_every_k_frames", config.save_every_k_frames}};
+  const auto t_finish = Clock::now();
+  writer.Finish(info);
+  write_s += Since(t_finish);
+  Report(s, e, summary.sim_time_s, pending_frames);
+  times->label += label_s;
+  times->write += write_s;
+  return r;
+}
+
+void Worker(Shared* s) {
+  try {
+    FrameLabeler labeler(s->config.base.camera->camera, s->object, s->config.base.camera->tags,
+                         s->bop, s->config);
+    ImageWriter images(PngParams(s->config.png_compression));
+    GenerationTimes times;
+    std::int64_t truncated_before = 0;
+    while (!s->failed) {
+      const int e = s->next++;
+      if (e >= s->config.episodes) break;
+      EpisodeResult r = RunEpisode(s, &labeler, &images, e, &times);
+      const std::lock_guard<std::mutex> lock(s->mutex);
+      s->results[static_cast<std::size_t>(e)] = std::move(r);
+      s->truncated += labeler.truncated_frames() - truncated_before;
+      truncated_before = labeler.truncated_frames();
+    }
+    const std::lock_guard<std::mutex> lock(s->mutex);
+    s->times.loop += times.loop;
+    s->times.label += times.label;
+    s->times.write += times.write;
+  } catch (...) {
+    const std::lock_guard<std::mutex> lock(s->mutex);
+    if (!s->error) s->error = std::current_exception();
+    s->failed = true;
+  }
+}
+
+}  // namespace
+
+GenerationSummary GenerateDataset(const DatasetConfig& config, const fs::path& dir,
+                                  const GenerateOptions& options) {
+  const auto t0 = Clock::now();
+  if (options.workers < 1) throw vfg::Error("dataset: --workers must be >= 1");
+  const int workers = std::min(options.workers, config.episodes);
+  const cam::CameraConfig& camera = config.base.camera->camera;
+
+  // The object model and the camera, shared by every scene.
+  const model::RigidObjectModel object = model::LoadObjectUrdf(config.base.model.object_urdf);
+  const BopModel bop = MakeBopModel(object);
+  std::error_code ec;
+  fs::create_directories(dir / "models", ec);
+  if (ec) throw vfg::Error(fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
+  WritePly(dir / "models" / fmt::format("obj_{:06d}.ply", kPrismObjectId), bop);
+  WriteModelsInfo(dir / "models" / "models_info.json", bop);
+  WriteCameraJson(dir / "camera.json", camera.intrinsics, config.depth_scale);
+  {
+    std::ifstream in(config.file, std::ios::binary);
+    WriteTextFile(dir / "dataset.yaml", std::string(std::istreambuf_iterator<char>(in),
+                                                    std::istreambuf_iterator<char>()));
+  }
+
+  // Mesa reads LP_NUM_THREADS once per process: let this thread's first renderer set it before
+  // the workers create theirs.
+  { const cam::Renderer first(camera); }
+
+  Shared shared(config, dir, options, object, bop);
+  shared.results.resize(static_cast<std::size_t>(config.episodes));
+  shared.sim_done.assign(static_cast<std::size_t>(config.episodes), 0.0);
+  if (workers == 1) {
+    Worker(&shared);
+  } else {
+    std::vector<std::thread> threads;
+    for (int w = 0; w < workers; ++w) threads.emplace_back(Worker, &shared);
+    for (std::thread& t : threads) t.join();
+  }
+  if (shared.error) std::rethrow_exception(shared.error);
+
+  GenerationSummary summary;
+  summary.episodes = shared.results;
+  summary.frames = shared.frames;
+  summary.truncated_frames = shared.truncated;
+  summary.times = shared.times;
+
+  // The dataset's own description (deterministic: no times, no absolute paths).
+  nlohmann::json episodes = nlohmann::json::array();
+  for (const EpisodeResult& r : summary.episodes)
+    episodes.push_back({{"episode", r.episode},
+                        {"scene_id", r.scene_id},
+                        {"status", r.status},
+                        {"images", r.frames},
+                        {"camera_frames", r.camera_frames},
+                        {"sim_time_s", r.sim_time_s}});
+  const OutcomeThresholds& o = config.outcome;
+  const nlohmann::json manifest = {
+      {"format", "BOP scenewise (bop_toolkit docs/bop_datasets_format.md) plus vfgrasp labels "
+                 "(scene_tags.json, scene_pose.json, scene_robot.json, scene_episode.json)"},
+      {"name", config.name},
+      {"dataset_file", config.file.filename().generic_string()},
+      {"base_scenario", BaseScenarioName(config)},
+      {"seed", config.seed},
+      {"split", config.split},
+      {"first_scene_id", config.first_scene_id},
+      {"episode_duration_s", config.EpisodeDuration()},
+      {"save_every_k_frames", config.save_every_k_frames},
+      {"skip_first_s", config.skip_first_s},
+      {"depth_scale", config.depth_scale},
+      {"png_compression", config.png_compression},
+      {"images", summary.frames},
+      {"truncated_images", summary.truncated_frames},
+      {"objects",
+       nlohmann::json::array(
+           {{{"obj_id", kPrismObjectId},
+             {"name", object.name},
+             {"model", fmt::format("models/obj_{:06d}.ply", kPrismObjectId)},
+             {"model_frame_origin_in_body_frame_mm", Vector(1e3 * bop.X_OM.translation())}}})},
+      {"outcome_thresholds",
+       {{"tag_max_translation_error_mm", o.tag_max_translation_error_mm},
+        {"tag_max_rotation_error_deg", o.tag_max_rotation_error_deg},
+        {"pose_max_translation_error_mm", o.pose_max_translation_error_mm},
+        {"pose_max_rotation_error_deg", o.pose_max_rotation_error_deg},
+        {"min_visible_fraction", o.min_visible_fraction}}},
+      {"episodes", episodes},
+      {"vfgrasp_version", options.version}};
+  WriteTextFile(dir / "vfgrasp_dataset.json", manifest.dump(2) + "\n");
+  summary.wall_time_s = Since(t0);
+  return summary;
+}
+
+}  // namespace vfg::dataset

@@ -1,0 +1,68 @@
+#include "dataset/scene_writer.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "dataset/bop_format.h"
+#include "dataset/extra_labels.h"
+
+namespace vfg::dataset {
+
+namespace fs = std::filesystem;
+
+SceneWriter::SceneWriter(const fs::path& scene_dir, const cam::Intrinsics& intrinsics,
+                         double depth_scale, ImageWriter* images,
+                         std::vector<std::string> fingertip_names)
+    : dir_(scene_dir),
+      K_(intrinsics.K()),
+      depth_scale_(depth_scale),
+      images_(images),
+      fingertip_names_(std::move(fingertip_names)) {
+  for (const char* sub : {"rgb", "depth", "mask", "mask_visib"}) {
+    std::error_code ec;
+    fs::create_directories(dir_ / sub, ec);
+    if (ec)
+      throw vfg::Error(fmt::format("cannot create '{}': {}", (dir_ / sub).string(), ec.message()));
+  }
+}
+
+void SceneWriter::Add(const FrameLabels& l) {
+  const int id = next_id_++;
+  const std::string image = fmt::format("{:06d}.png", id);
+  const std::string mask = fmt::format("{:06d}_{:06d}.png", id, 0);
+  images_->Submit({{dir_ / "rgb" / image, l.rgb},
+                   {dir_ / "depth" / image, &l.depth},
+                   {dir_ / "mask" / mask, &l.mask},
+                   {dir_ / "mask_visib" / mask, &l.mask_visib}});
+
+  camera_[id] = {{"cam_K", RowMajor(K_)},
+                 {"cam_R_w2c", RowMajor(l.X_CW.linear())},
+                 {"cam_t_w2c", Vector(1e3 * l.X_CW.translation())},
+                 {"depth_scale", depth_scale_}};
+  gt_[id] = nlohmann::json::array({{{"cam_R_m2c", RowMajor(l.X_CM.linear())},
+                                    {"cam_t_m2c", Vector(1e3 * l.X_CM.translation())},
+                                    {"obj_id", kPrismObjectId}}});
+  const GtInfo& g = l.info;
+  gt_info_[id] = nlohmann::json::array({{{"bbox_obj", g.bbox_obj},
+                                         {"bbox_visib", g.bbox_visib},
+                                         {"px_count_all", g.px_count_all},
+                                         {"px_count_valid", g.px_count_valid},
+                                         {"px_count_visib", g.px_count_visib},
+                                         {"visib_fract", g.visib_fract}}});
+  tags_[id] = TagsJson(l);
+  pose_[id] = PoseJson(l);
+  robot_[id] = RobotJson(l, fingertip_names_);
+}
+
+void SceneWriter::Finish(const nlohmann::json& episode) {
+  images_->Flush();
+  WriteImageMap(dir_ / "scene_camera.json", camera_);
+  WriteImageMap(dir_ / "scene_gt.json", gt_);
+  WriteImageMap(dir_ / "scene_gt_info.json", gt_info_);
+  WriteImageMap(dir_ / "scene_tags.json", tags_);
+  WriteImageMap(dir_ / "scene_pose.json", pose_);
+  WriteImageMap(dir_ / "scene_robot.json", robot_);
+  WriteTextFile(dir_ / "scene_episode.json", episode.dump(2) + "\n");
+}
+
+}  // namespace vfg::dataset
