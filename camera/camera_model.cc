@@ -105,16 +105,21 @@ CameraConfig ParseCameraConfig(const vfg::ConfigNode& node) {
     clip->Finish();
   }
 
-  const vfg::ConfigNode mount = node.Child("mount");
-  c.mount.link = mount.Get<std::string>("link", "");
-  c.mount.pose = ParsePose(mount.Child("pose"));
-  mount.Finish();
+  c.mount = ParseCameraMount(node.Child("mount"), CameraMount{});
 
   if (auto t = node.MaybeChild("timing")) c.timing = ParseCameraTiming(*t, c.timing);
   if (auto r = node.MaybeChild("realism"))
     c.realism = ParseImageRealism(*r, c.realism, c.timing.exposure_us);
   node.Finish();
   return c;
+}
+
+CameraMount ParseCameraMount(const vfg::ConfigNode& node, const CameraMount& base) {
+  CameraMount mount;
+  mount.link = node.Get<std::string>("link", base.link);
+  mount.pose = ParsePose(node.Child("pose"));
+  node.Finish();
+  return mount;
 }
 
 CameraTiming ParseCameraTiming(const vfg::ConfigNode& t, const CameraTiming& base) {

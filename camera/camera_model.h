@@ -84,6 +84,10 @@ struct CameraConfig {
 /// Reads and validates a camera from a YAML mapping (fields documented in camera/README.md).
 CameraConfig ParseCameraConfig(const vfg::ConfigNode& node);
 
+/// Reads a `mount:` mapping: `link` (optional, keeps `base`'s) and `pose` (required: position
+/// plus look_at/up or rotation). Used by camera files and by scenarios that move the camera.
+CameraMount ParseCameraMount(const vfg::ConfigNode& node, const CameraMount& base);
+
 /// Reads a `timing:` mapping over `base` (keys not given keep their value).
 CameraTiming ParseCameraTiming(const vfg::ConfigNode& node, const CameraTiming& base);
 /// Reads a `realism:` mapping over `base`; `exposure_us` is the camera's (for the blur check).

@@ -43,13 +43,21 @@ std::vector<TagVisibility> ComputeTagVisibility(const CameraConfig& camera,
     std::vector<cv::Point> polygon;
     for (const cv::Point2d& p : *projected)
       polygon.emplace_back(cvRound(p.x) + margin_x, cvRound(p.y) + margin_y);
-    canvas.setTo(0);
-    cv::fillPoly(canvas, std::vector<std::vector<cv::Point>>{polygon}, cv::Scalar(255));
-    const cv::Mat inside = canvas(cv::Rect(margin_x, margin_y, k.width, k.height));
+    // Only the polygon's bounding box is cleared, filled and counted (the rest stays unread).
+    const cv::Rect canvas_rect(0, 0, canvas.cols, canvas.rows);
+    const cv::Rect box = cv::boundingRect(polygon) & canvas_rect;
     Coverage cov;
-    cov.total = cv::countNonZero(canvas);
+    if (box.empty()) return cov;
+    canvas(box).setTo(0);
+    cv::fillPoly(canvas, std::vector<std::vector<cv::Point>>{polygon}, cv::Scalar(255));
+    const cv::Rect image_rect(margin_x, margin_y, k.width, k.height);
+    const cv::Rect in_image = box & image_rect;
+    cov.total = cv::countNonZero(canvas(box));
+    if (in_image.empty()) return cov;
+    const cv::Mat inside = canvas(in_image);
+    const cv::Mat shown = mask(in_image - image_rect.tl());
     cov.in_frame = cv::countNonZero(inside);
-    cov.visible = cv::countNonZero((mask == object_id) & inside);
+    cov.visible = cv::countNonZero((shown == object_id) & inside);
     return cov;
   };
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "app/bench_command.h"
+#include "app/dataset_command.h"
 #include "app/plot.h"
 #include "app/render_command.h"
 #include "app/run_command.h"
@@ -62,6 +63,17 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--shard", sweep.shard, "Run every N-th episode: i/N with 0 <= i < N");
   sweep_cmd->add_flag("--smoke", sweep.smoke, "A few short episodes, to check the sweep end to end");
   sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "No progress display");
+
+  vfg::app::DatasetOptions dataset;
+  std::string dataset_out;
+  CLI::App* dataset_cmd = app.add_subcommand(
+      "dataset", "Generate a BOP dataset of randomised vision-in-the-loop episodes");
+  dataset_cmd->add_option("dataset", dataset.config, "Dataset YAML file")
+      ->required()->check(CLI::ExistingFile);
+  dataset_cmd->add_option("--out", dataset_out, "Output folder (default results/<dataset name>/)");
+  dataset_cmd->add_option("--workers", dataset.workers, "Episodes generated at once (threads)")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+  dataset_cmd->add_flag("--quiet,-q", dataset.quiet, "No progress display or final report");
 
   vfg::app::MergeOptions merge;
   std::string merge_out;
@@ -118,6 +130,26 @@ int main(int argc, char** argv) {
   bench_sweep_cmd->add_option("--duration", bench_sweep.duration_s, "Simulated seconds per episode")
       ->check(CLI::PositiveNumber)->capture_default_str();
 
+  vfg::app::BenchDatasetOptions bench_dataset;
+  bench_dataset.config = vfg::app::SourceRoot() / "experiments" / "dataset.yaml";
+  std::string bench_dataset_out;
+  int bench_dataset_every = 0;
+  CLI::App* bench_dataset_cmd = bench_cmd->add_subcommand(
+      "dataset", "Dataset frames written per second (RGB, depth, masks, labels), 1 and 2 workers");
+  bench_dataset_cmd->add_option("--config", bench_dataset.config, "Dataset file")
+      ->check(CLI::ExistingFile)->capture_default_str();
+  bench_dataset_cmd->add_option("--episodes", bench_dataset.episodes, "Episodes per timing")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  bench_dataset_cmd->add_option("--duration", bench_dataset.duration_s,
+                                "Simulated seconds per episode")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  bench_dataset_cmd->add_option("--every", bench_dataset_every,
+                                "Write every K-th camera frame (default: the file's)")
+      ->check(CLI::Range(1, 1000));
+  bench_dataset_cmd->add_option("--workers", bench_dataset.workers, "Worker counts to time")
+      ->delimiter(',')->check(CLI::Range(1, 64))->capture_default_str();
+  bench_dataset_cmd->add_option("--out", bench_dataset_out, "Folder for bench_dataset.json");
+
   vfg::app::BenchVisionOptions bench_vision;
   const auto assets = vfg::app::SourceRoot() / "assets";
   bench_vision.camera = assets / "cameras" / "default.yaml";
@@ -164,6 +196,15 @@ int main(int argc, char** argv) {
     if (*merge_cmd) {
       if (!merge_out.empty()) merge.out = merge_out;
       return vfg::app::MergeCommand(merge);
+    }
+    if (*dataset_cmd) {
+      if (!dataset_out.empty()) dataset.out = dataset_out;
+      return vfg::app::DatasetCommand(dataset);
+    }
+    if (*bench_dataset_cmd) {
+      if (!bench_dataset_out.empty()) bench_dataset.out = bench_dataset_out;
+      if (bench_dataset_every > 0) bench_dataset.save_every_k_frames = bench_dataset_every;
+      return vfg::app::BenchDatasetCommand(bench_dataset);
     }
     if (*bench_sweep_cmd) return vfg::app::BenchSweepCommand(bench_sweep);
     if (*bench_loop_cmd) {

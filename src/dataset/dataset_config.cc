@@ -32,6 +32,18 @@ std::pair<int, int> GetIntRange(const vfg::ConfigNode& node, const char* key,
   return {static_cast<int>(v[0]), static_cast<int>(v[1])};
 }
 
+// Two whole numbers [a, b], each in [min, max] (not a range: a > b is fine).
+std::pair<int, int> GetIntPair(const vfg::ConfigNode& node, const char* key,
+                               std::pair<int, int> fallback, int min, int max) {
+  if (!node.Has(key)) return fallback;
+  const std::vector<double> v = node.Get<std::vector<double>>(key);
+  node.Require(v.size() == 2 && v[0] == std::floor(v[0]) && v[1] == std::floor(v[1]), key,
+               "needs two whole numbers");
+  node.Require(v[0] >= min && v[0] <= max && v[1] >= min && v[1] <= max, key,
+               fmt::format("both entries must be in [{}, {}]", min, max));
+  return {static_cast<int>(v[0]), static_cast<int>(v[1])};
+}
+
 Eigen::Vector3d GetColour(const vfg::ConfigNode& node, const char* key,
                           const Eigen::Vector3d& fallback) {
   const Eigen::Vector3d c = node.Get<Eigen::Vector3d>(key, fallback);
@@ -108,7 +120,7 @@ void ParseRandomization(const vfg::ConfigNode& r, const DatasetConfig& c, Random
     t.probability = GetProbability(*n, t.probability);
     t.distance_m = GetInterval(*n, "distance_m", t.distance_m, 0.1, 0.95 * camera.camera.far_m);
     n->Require(t.distance_m.lo > 0.0, "distance_m", "must be > 0 m");
-    const auto tiles = GetIntRange(*n, "tiles", {t.tiles_u, t.tiles_v}, 1, 256);
+    const auto tiles = GetIntPair(*n, "tiles", {t.tiles_u, t.tiles_v}, 1, 256);
     t.tiles_u = tiles.first;
     t.tiles_v = tiles.second;
     t.colors = n->Get<int>("colors", t.colors);

@@ -3,15 +3,14 @@
 // `vfgrasp bench dataset [--config FILE] [--episodes N] [--duration S] [--every K]
 //                        [--workers 1,2] [--out DIR]`
 //
-// The CLI layer of src/dataset (target vfgrasp_dataset_command, which links vfgrasp_app for the
-// staging folder and the progress line). Bad input throws vfg::ConfigError / vfg::Error, as the
-// other commands do (main turns them into exit code 2).
+// The CLI layer of src/dataset. Bad input throws vfg::ConfigError / vfg::Error, as the other
+// commands do (main turns them into exit code 2).
 
 #include <filesystem>
 #include <optional>
 #include <vector>
 
-namespace vfg::dataset {
+namespace vfg::app {
 
 struct DatasetOptions {
   std::filesystem::path config;  ///< the dataset YAML file
@@ -38,4 +37,4 @@ struct BenchDatasetOptions {
 /// (1 if the datasets differ).
 int BenchDatasetCommand(const BenchDatasetOptions& options);
 
-}  // namespace vfg::dataset
+}  // namespace vfg::app

@@ -1,4 +1,4 @@
-#include "dataset/dataset_command.h"
+#include "app/dataset_command.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -17,8 +17,15 @@
 #include "dataset/dataset_config.h"
 #include "dataset/dataset_generator.h"
 
-namespace vfg::dataset {
+namespace vfg::app {
 
+using dataset::DatasetConfig;
+using dataset::EpisodeResult;
+using dataset::GenerateDataset;
+using dataset::GenerateOptions;
+using dataset::GenerationSummary;
+using dataset::GenerationTimes;
+using dataset::LoadDatasetConfig;
 namespace fs = std::filesystem;
 
 namespace {
@@ -53,11 +60,11 @@ int DatasetCommand(const DatasetOptions& options) {
     throw vfg::Error(fmt::format("--workers {} must be in [1, 64]", options.workers));
   const fs::path out = options.out ? *options.out : fs::path("results") / config.name;
   const double total_s = config.episodes * config.EpisodeDuration();
-  app::StagedOutputDir staging(out);
-  app::ProgressLine progress(fmt::format("dataset {}", config.name), total_s, !options.quiet);
+  StagedOutputDir staging(out);
+  ProgressLine progress(fmt::format("dataset {}", config.name), total_s, !options.quiet);
   GenerateOptions generate;
   generate.workers = options.workers;
-  generate.version = app::VersionString();
+  generate.version = VersionString();
   generate.progress = [&](double done_s, std::int64_t frames) {
     progress.Update(done_s, fmt::format("{} images", frames));
   };
@@ -103,7 +110,7 @@ int BenchDatasetCommand(const BenchDatasetOptions& options) {
     fs::remove_all(dir);
     GenerateOptions generate;
     generate.workers = workers;
-    generate.version = app::VersionString();
+    generate.version = VersionString();
     const GenerationSummary s = GenerateDataset(config, dir, generate);
     const double fps = static_cast<double>(s.frames) / s.wall_time_s;
     fmt::print("  {} worker{}: {} images in {:.2f} s = {:.1f} images/s\n", workers,
@@ -123,9 +130,9 @@ int BenchDatasetCommand(const BenchDatasetOptions& options) {
   }
   fmt::print("  datasets written with {} worker counts are {}\nmachine: {}\n",
              options.workers.size(), identical ? "byte-identical" : "DIFFERENT",
-             app::MachineDescription());
+             MachineDescription());
   if (options.out) {
-    app::StagedOutputDir staging(*options.out);
+    StagedOutputDir staging(*options.out);
     const nlohmann::json j = {{"benchmark", "dataset"},
                               {"config", options.config.string()},
                               {"episodes", config.episodes},
@@ -135,12 +142,12 @@ int BenchDatasetCommand(const BenchDatasetOptions& options) {
                               {"height", k.height},
                               {"results", results},
                               {"identical", identical},
-                              {"machine", app::MachineDescription()},
-                              {"vfgrasp_version", app::VersionString()}};
+                              {"machine", MachineDescription()},
+                              {"vfgrasp_version", VersionString()}};
     std::ofstream(staging.path() / "bench_dataset.json") << j.dump(2) << '\n';
     staging.Commit();
   }
   return identical ? 0 : 1;
 }
 
-}  // namespace vfg::dataset
+}  // namespace vfg::app

@@ -1,0 +1,72 @@
+// The BOP side of the files: the prism's model in millimetres in its bounding-box frame, its
+// models_info against the prism's dimensions by hand, and JSON laid out as the toolkit does.
+
+#include "dataset/bop_format.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dataset_test_support.h"
+
+namespace vfg::dataset {
+namespace {
+
+// The prism (README, "Model"): base b, height H of the isosceles cross-section, legs, length L.
+constexpr double kBaseMm = 149.07976, kHeightMm = 278.18664, kLegMm = 288.0, kLengthMm = 601.0;
+
+TEST(BopModel, PrismInMillimetresAboutItsBoundingBoxCentre) {
+  const BopModel m = MakeBopModel(testing::PaperPrism());
+  // Body frame at the centroid (H/3 above the base): the box centre is H/6 above it.
+  EXPECT_NEAR(m.X_OM.translation().x(), 0.0, 1e-12);
+  EXPECT_NEAR(m.X_OM.translation().y(), 0.0, 1e-12);
+  EXPECT_NEAR(m.X_OM.translation().z() * 1e3, kHeightMm / 6, 1e-3);
+  EXPECT_TRUE(m.X_OM.linear().isIdentity());
+  EXPECT_NEAR(m.size_mm.x(), kBaseMm, 1e-3);
+  EXPECT_NEAR(m.size_mm.y(), kLengthMm, 1e-9);
+  EXPECT_NEAR(m.size_mm.z(), kHeightMm, 1e-3);
+  EXPECT_TRUE(m.min_mm.isApprox(-0.5 * m.size_mm, 1e-12));
+  // The farthest vertices: along the prism and across its longest chord (a leg).
+  EXPECT_NEAR(m.diameter_mm, std::hypot(kLengthMm, kLegMm), 0.01);
+  EXPECT_EQ(m.vertices_mm.size(), 24u);  // 8 triangles, flat shaded
+}
+
+TEST(BopModel, PlyAndModelsInfoRoundTrip) {
+  const auto dir = testing::FreshDir("bop_model");
+  const BopModel m = MakeBopModel(testing::PaperPrism());
+  WritePly(dir / "obj_000001.ply", m);
+  WriteModelsInfo(dir / "models_info.json", m);
+  const testing::PlyMesh ply = testing::ReadAsciiPly(dir / "obj_000001.ply");
+  ASSERT_EQ(ply.vertices.size(), 24u);
+  ASSERT_EQ(ply.faces.size(), 8u);
+  for (std::size_t i = 0; i < ply.vertices.size(); ++i) {
+    EXPECT_NEAR((ply.vertices[i] - m.vertices_mm[i]).norm(), 0.0, 1e-5);
+    EXPECT_NEAR(ply.normals[i].norm(), 1.0, 1e-5);
+  }
+  // Each face's winding agrees with its normal (outward, as the toolkit's renderer culls).
+  for (const auto& f : ply.faces) {
+    const Eigen::Vector3d a = ply.vertices[static_cast<std::size_t>(f[0])];
+    const Eigen::Vector3d n = (ply.vertices[static_cast<std::size_t>(f[1])] - a)
+                                  .cross(ply.vertices[static_cast<std::size_t>(f[2])] - a);
+    EXPECT_GT(n.dot(ply.normals[static_cast<std::size_t>(f[0])]), 0.0);
+    EXPECT_GT(n.dot(a), 0.0);  // outward from the box centre
+  }
+  const nlohmann::json info = testing::ReadJson(dir / "models_info.json");
+  EXPECT_NEAR(info["1"]["size_y"].get<double>(), kLengthMm, 1e-9);
+  EXPECT_NEAR(info["1"]["min_z"].get<double>(), -kHeightMm / 2, 1e-3);
+  EXPECT_NEAR(info["1"]["diameter"].get<double>(), m.diameter_mm, 1e-9);
+}
+
+TEST(BopJson, LaidOutAsTheToolkitWritesIt) {
+  const nlohmann::json v = {{"b", {1, 2.5, -0.125}}, {"a", nullptr}, {"c", {{"z", true}}}};
+  EXPECT_EQ(PythonStyleJson(v), R"({"a": null, "b": [1, 2.5, -0.125], "c": {"z": true}})");
+  const auto dir = testing::FreshDir("bop_json");
+  WriteImageMap(dir / "m.json", {{10, {{"x", 1}}}, {2, {{"x", 2}}}});
+  EXPECT_EQ(testing::ReadFile(dir / "m.json"), "{\n  \"2\": {\"x\": 2},\n  \"10\": {\"x\": 1}\n}");
+  Eigen::Matrix3d R;
+  R << 1, 2, 3, 4, 5, 6, 7, 8, 9;
+  EXPECT_EQ(RowMajor(R).dump(), "[1.0,2.0,3.0,4.0,5.0,6.0,7.0,8.0,9.0]");
+}
+
+}  // namespace
+}  // namespace vfg::dataset
