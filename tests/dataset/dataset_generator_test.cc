@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 
 #include "app/dataset_command.h"
@@ -90,7 +92,9 @@ cv::Mat ReadPng(const fs::path& file) {
 class GeneratedDataset : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const fs::path dir = testing::FreshDir("dataset_generated");
+    // ctest runs each test case in a process of its own, two at a time: one folder per process.
+    dir_ = testing::FreshDir(fmt::format("dataset_generated_{}", ::getpid()));
+    const fs::path& dir = dir_;
     config_file_ = testing::WriteDatasetFile(dir, "randomised", testing::SmallRandomisedBody(1.0));
     const DatasetConfig config = LoadDatasetConfig(config_file_);
     one_ = dir / "one_worker";
@@ -101,9 +105,11 @@ class GeneratedDataset : public ::testing::Test {
     options.workers = 2;
     GenerateDataset(config, two_, options);
   }
-  static fs::path config_file_, one_, two_;
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static fs::path dir_, config_file_, one_, two_;
 };
-fs::path GeneratedDataset::config_file_, GeneratedDataset::one_, GeneratedDataset::two_;
+fs::path GeneratedDataset::dir_, GeneratedDataset::config_file_, GeneratedDataset::one_,
+    GeneratedDataset::two_;
 
 TEST_F(GeneratedDataset, HasTheBopLayout) {
   for (const char* f : {"camera.json", "models/obj_000001.ply", "models/models_info.json",
