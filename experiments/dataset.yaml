@@ -25,8 +25,8 @@ outcome:                        # thresholds of the detector-outcome labels
 
 randomize:                      # each block optional, each with its own seeded generator
   target:                       # the controller's goal x_d, R_d
-    position_offset_m: [0.04, 0.04, 0.04]
-    rotation_deg: 12
+    position_offset_m: [0.02, 0.02, 0.02]
+    rotation_deg: 4
   camera:                       # the camera's mount pose (position in the world, turn about
     position_offset_m: [0.05, 0.05, 0.05]   # an axis of the camera frame)
     rotation_deg: 3
