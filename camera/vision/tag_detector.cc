@@ -124,12 +124,16 @@ DetectStatus TagDetector::Detect(const cv::Mat& image, std::vector<TagDetection>
                 const_cast<uint8_t*>(grey->ptr<uint8_t>(0))};
 
   // A worker pool that cannot start its threads leaves the detector without one and returns an
-  // empty list with errno set: check both, so that a failure never reads as "no tags".
+  // empty list with errno set: check both, so that a failure never reads as "no tags". With one
+  // thread there is no pool to start, and errno is only what some libc call inside left behind
+  // (seen as spurious failures on frames without tags), so it is not read then.
   errno = 0;
   zarray_t* found = apriltag_detector_detect(impl_->detector, &im);
   const int error_number = errno;
   const bool pool_missing = impl_->detector->wp == nullptr;
-  if (found == nullptr || pool_missing || (zarray_size(found) == 0 && error_number != 0)) {
+  const bool pool_failed =
+      config_.threads > 1 && found != nullptr && zarray_size(found) == 0 && error_number != 0;
+  if (found == nullptr || pool_missing || pool_failed) {
     if (found != nullptr) apriltag_detections_destroy(found);
     return DetectStatus{
         false, error_number,
