@@ -181,13 +181,7 @@ int BenchVisionCommand(const BenchVisionOptions& options) {
   config.Validate();
 
   // The tagged prism alone at X_CO, lit from the camera (the benchmark's poses face any way).
-  std::vector<Eigen::Vector3f> positions;
-  for (const Eigen::Vector3d& v : object.mesh.vertices) positions.push_back(v.cast<float>());
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  for (const auto& t : object.mesh.triangles)
-    triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
-                         static_cast<std::uint32_t>(t[2])});
-  const auto mesh = std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(positions, triangles));
+  const auto mesh = cosim::RenderMesh(object.mesh);
   cam::Renderer renderer(camera);
   cam::RenderedFrame frame;
   cam::Scene scene;

@@ -16,17 +16,6 @@ cam::Material MaterialFrom(const Eigen::Vector4d& rgba) {
   return m;
 }
 
-// A URDF mesh visual as the renderer's flat-shaded mesh (loaded once per file).
-std::shared_ptr<const cam::Mesh> RenderMesh(const model::TriangleMesh& mesh) {
-  std::vector<Eigen::Vector3f> positions;
-  for (const Eigen::Vector3d& v : mesh.vertices) positions.push_back(v.cast<float>());
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  for (const auto& t : mesh.triangles)
-    triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
-                         static_cast<std::uint32_t>(t[2])});
-  return std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(positions, triangles));
-}
-
 // The backdrop's tiles as one world-fixed mesh per palette colour (tiles face `normal`).
 std::vector<cam::SceneShape> BackdropShapes(const Backdrop& b) {
   std::mt19937_64 rng(b.seed);
@@ -70,6 +59,16 @@ std::vector<cam::SceneShape> BackdropShapes(const Backdrop& b) {
 }
 
 }  // namespace
+
+std::shared_ptr<const cam::Mesh> RenderMesh(const model::TriangleMesh& mesh) {
+  std::vector<Eigen::Vector3f> positions;
+  for (const Eigen::Vector3d& v : mesh.vertices) positions.push_back(v.cast<float>());
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  for (const auto& t : mesh.triangles)
+    triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
+                         static_cast<std::uint32_t>(t[2])});
+  return std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(positions, triangles));
+}
 
 SceneBuilder::SceneBuilder(const model::HandArmModel& hand, const model::RigidObjectModel& object,
                            const cam::TagLayout& tags, const SceneLook& look)

@@ -28,6 +28,9 @@ inline constexpr std::uint16_t kTable = 6;
 inline constexpr std::uint16_t kOccluderBase = 10;  ///< occluder k = 10 + k
 }  // namespace instance
 
+/// A triangle mesh (a URDF visual, the object) as the renderer's flat-shaded mesh.
+std::shared_ptr<const cam::Mesh> RenderMesh(const model::TriangleMesh& mesh);
+
 /// A box-shaped occluder at one instant.
 struct OccluderPose {
   Eigen::Vector3d half_extents_m = Eigen::Vector3d::Constant(0.05);

@@ -17,17 +17,6 @@ namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The object's mesh flat-shaded for the renderer.
-std::shared_ptr<const cam::Mesh> ObjectMesh(const model::RigidObjectModel& object) {
-  std::vector<Eigen::Vector3f> positions;
-  for (const Eigen::Vector3d& v : object.mesh.vertices) positions.push_back(v.cast<float>());
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  for (const auto& t : object.mesh.triangles)
-    triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
-                         static_cast<std::uint32_t>(t[2])});
-  return std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(positions, triangles));
-}
-
 // Convex hull of a few points (Andrew's monotone chain), counter-clockwise in image axes.
 std::vector<cv::Point2d> ConvexHull(std::vector<cv::Point2d> p) {
   std::sort(p.begin(), p.end(), [](const cv::Point2d& a, const cv::Point2d& b) {
@@ -79,7 +68,7 @@ FrameLabeler::FrameLabeler(const cam::CameraConfig& camera, const model::RigidOb
   // The object alone: its mesh and its tags, poses set per frame.
   cam::Material m;
   m.rgb = object.rgba.head<3>().cast<float>();
-  alone_.shapes.push_back(cam::SceneShape::MeshShape(ObjectMesh(object),
+  alone_.shapes.push_back(cam::SceneShape::MeshShape(cosim::RenderMesh(object.mesh),
                                                      Eigen::Isometry3d::Identity(), m,
                                                      cosim::instance::kObject));
   for (const cam::TagPlacement& t : tags.tags) {

@@ -51,14 +51,7 @@ class Labeler : public ::testing::Test {
   }
   cam::Scene PrismScene() const {
     cam::Scene scene;
-    std::vector<Eigen::Vector3f> p;
-    for (const Eigen::Vector3d& v : object.mesh.vertices) p.push_back(v.cast<float>());
-    std::vector<std::array<std::uint32_t, 3>> t;
-    for (const auto& tri : object.mesh.triangles)
-      t.push_back({static_cast<std::uint32_t>(tri[0]), static_cast<std::uint32_t>(tri[1]),
-                   static_cast<std::uint32_t>(tri[2])});
-    scene.shapes.push_back(cam::SceneShape::MeshShape(
-        std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(p, t)), X_WO, {}, 1));
+    scene.shapes.push_back(cam::SceneShape::MeshShape(cosim::RenderMesh(object.mesh), X_WO, {}, 1));
     for (const cam::TagPlacement& tag : scenario.camera->tags.tags) {
       cam::SceneTag s;
       s.tag_id = tag.id;
