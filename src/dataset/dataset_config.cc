@@ -73,29 +73,22 @@ std::uint64_t GetSeed(const vfg::ConfigNode& node, std::uint64_t fallback) {
       node.Get<std::int64_t>("seed", static_cast<std::int64_t>(fallback)));
 }
 
+PoseRandomization ParsePoseRandomization(const vfg::ConfigNode& n, std::uint64_t dataset_seed) {
+  PoseRandomization t;
+  t.position_offset_m = n.Get<Eigen::Vector3d>("position_offset_m", t.position_offset_m);
+  n.Require(t.position_offset_m.minCoeff() >= 0.0 && t.position_offset_m.maxCoeff() <= 1.0,
+            "position_offset_m", "entries must be in [0, 1] m");
+  t.rotation_deg = GetAngle(n, "rotation_deg");
+  t.seed = GetSeed(n, dataset_seed);
+  n.Finish();
+  return t;
+}
+
 void ParseRandomization(const vfg::ConfigNode& r, const DatasetConfig& c, Randomization* out) {
   const cosim::CameraSetup& camera = *c.base.camera;
   const double frame_period = 1.0 / camera.camera.timing.fps;
-  if (auto n = r.MaybeChild("target")) {
-    TargetRandomization t;
-    t.position_offset_m = n->Get<Eigen::Vector3d>("position_offset_m", t.position_offset_m);
-    n->Require(t.position_offset_m.minCoeff() >= 0.0 && t.position_offset_m.maxCoeff() <= 1.0,
-               "position_offset_m", "entries must be in [0, 1] m");
-    t.rotation_deg = GetAngle(*n, "rotation_deg");
-    t.seed = GetSeed(*n, c.seed);
-    n->Finish();
-    out->target = t;
-  }
-  if (auto n = r.MaybeChild("camera")) {
-    CameraRandomization t;
-    t.position_offset_m = n->Get<Eigen::Vector3d>("position_offset_m", t.position_offset_m);
-    n->Require(t.position_offset_m.minCoeff() >= 0.0 && t.position_offset_m.maxCoeff() <= 1.0,
-               "position_offset_m", "entries must be in [0, 1] m");
-    t.rotation_deg = GetAngle(*n, "rotation_deg");
-    t.seed = GetSeed(*n, c.seed);
-    n->Finish();
-    out->camera = t;
-  }
+  if (auto n = r.MaybeChild("target")) out->target = ParsePoseRandomization(*n, c.seed);
+  if (auto n = r.MaybeChild("camera")) out->camera = ParsePoseRandomization(*n, c.seed);
   if (auto n = r.MaybeChild("light")) {
     LightRandomization t;
     t.direction_deg = GetAngle(*n, "direction_deg");

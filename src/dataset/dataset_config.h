@@ -43,14 +43,11 @@ struct Interval {
 /// Every randomisation block has its own generator: seeded from `seed` (the dataset's seed
 /// unless given), the episode index and the block, so that one block's draws do not change when
 /// another is added, removed or edited.
-struct TargetRandomization {
-  Eigen::Vector3d position_offset_m = Eigen::Vector3d::Zero();  ///< x_d += U(-a, a) per axis
-  double rotation_deg = 0.0;  ///< R_d = R_d * Rot(uniform axis, U(0, a))
-  std::uint64_t seed = 1;
-};
-struct CameraRandomization {
-  Eigen::Vector3d position_offset_m = Eigen::Vector3d::Zero();  ///< in the mount's parent frame
-  double rotation_deg = 0.0;  ///< about a uniform axis of the camera frame
+/// A pose jitter: the controller's goal (x_d += offset, R_d = R_d Rot) or the camera's mount
+/// (position += offset in the mount's parent frame, turned about an axis of the camera frame).
+struct PoseRandomization {
+  Eigen::Vector3d position_offset_m = Eigen::Vector3d::Zero();  ///< U(-a, a) per axis
+  double rotation_deg = 0.0;  ///< a rotation about a uniform axis by U(0, a)
   std::uint64_t seed = 1;
 };
 struct LightRandomization {
@@ -99,8 +96,8 @@ struct BlurRandomization {
 };
 
 struct Randomization {
-  std::optional<TargetRandomization> target;
-  std::optional<CameraRandomization> camera;
+  std::optional<PoseRandomization> target;
+  std::optional<PoseRandomization> camera;
   std::optional<LightRandomization> light;
   std::optional<BackgroundRandomization> background;
   std::optional<BackdropRandomization> backdrop;
