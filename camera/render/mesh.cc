@@ -31,28 +31,28 @@ void Mesh::Validate() const {
   }
 }
 
-Mesh FlatShadedMesh(const std::vector<Eigen::Vector3f>& positions,
-                    const std::vector<std::array<std::uint32_t, 3>>& triangles) {
+Mesh FlatShadedMesh(const std::vector<Eigen::Vector3d>& positions,
+                    const std::vector<std::array<int, 3>>& triangles) {
   Mesh mesh;
   mesh.positions.reserve(3 * triangles.size());
   mesh.normals.reserve(3 * triangles.size());
   mesh.indices.reserve(3 * triangles.size());
   for (const auto& t : triangles) {
-    for (std::uint32_t i : t) {
-      if (i >= positions.size())
+    for (int i : t) {
+      if (i < 0 || static_cast<std::size_t>(i) >= positions.size())
         throw vfg::Error(
             fmt::format("triangle index {} is out of range ({} vertices)", i, positions.size()));
     }
     // Face normal in double so that thin triangles of large meshes keep their direction.
-    const Eigen::Vector3d a = positions[t[0]].cast<double>();
-    const Eigen::Vector3d b = positions[t[1]].cast<double>();
-    const Eigen::Vector3d c = positions[t[2]].cast<double>();
-    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const auto at = [&](int i) -> const Eigen::Vector3d& {
+      return positions[static_cast<std::size_t>(i)];
+    };
+    const Eigen::Vector3d n = (at(t[1]) - at(t[0])).cross(at(t[2]) - at(t[0]));
     if (n.norm() < 1e-14) continue;
     const Eigen::Vector3f n_S = n.normalized().cast<float>();
-    for (std::uint32_t i : t) {
+    for (int i : t) {
       mesh.indices.push_back(static_cast<std::uint32_t>(mesh.positions.size()));
-      mesh.positions.push_back(positions[i]);
+      mesh.positions.push_back(at(i).cast<float>());
       mesh.normals.push_back(n_S);
     }
   }
@@ -61,13 +61,7 @@ Mesh FlatShadedMesh(const std::vector<Eigen::Vector3f>& positions,
 
 Mesh LoadObjMesh(const std::filesystem::path& file) {
   const vfg::ObjGeometry obj = vfg::ReadObjFile(file);
-  std::vector<Eigen::Vector3f> positions;
-  for (const Eigen::Vector3d& v : obj.vertices) positions.push_back(v.cast<float>());
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  for (const auto& t : obj.triangles)
-    triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
-                         static_cast<std::uint32_t>(t[2])});
-  return FlatShadedMesh(positions, triangles);
+  return FlatShadedMesh(obj.vertices, obj.triangles);
 }
 
 Mesh UnitBoxMesh() {

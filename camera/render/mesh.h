@@ -25,10 +25,11 @@ struct Mesh {
   void Validate() const;
 };
 
-/// Flat-shaded mesh from shared positions and triangles (CCW from outside): vertices are
-/// duplicated per triangle so that each face gets its own normal. Degenerate triangles are dropped.
-Mesh FlatShadedMesh(const std::vector<Eigen::Vector3f>& positions,
-                    const std::vector<std::array<std::uint32_t, 3>>& triangles);
+/// Flat-shaded mesh from shared positions and triangles (CCW from outside), as OBJ files and
+/// URDF meshes hold them: vertices are duplicated per triangle so that each face gets its own
+/// normal. Degenerate triangles are dropped.
+Mesh FlatShadedMesh(const std::vector<Eigen::Vector3d>& positions,
+                    const std::vector<std::array<int, 3>>& triangles);
 
 /// Reads the vertices ("v") and faces ("f", polygons fanned into triangles) of a Wavefront OBJ
 /// file and returns it flat-shaded, in the file's units. Other statements are ignored. Throws

@@ -41,14 +41,15 @@ void CameraRig::StartCapture() {
 }
 
 bool CameraRig::Observe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WO,
-                        const std::vector<OccluderPose>& occluders) {
+                        const std::vector<OccluderSpec>& occluders) {
   bool completed = false;
   // Several sub-frames (or even captures) may fall inside one physics step: take each at the
   // first physics time at or after it.
   while (collected_ < subframe_times_.size() && t_us >= subframe_times_[collected_]) {
     const auto t0 = std::chrono::steady_clock::now();
     model::ComputeKinematics(hand_, q, &kin_);
-    scenes_.Build(kin_, X_WO, occluders, &subframe_scenes_[collected_]);
+    scenes_.Build(kin_, X_WO, OccludersAt(occluders, UsToSeconds(t_us)),
+                  &subframe_scenes_[collected_]);
     subframe_X_WC_[collected_] = CameraPoseAt(setup_, mount_body_, kin_, UsToSeconds(t_us));
     subframe_X_WO_[collected_] = X_WO;
     timings_.scene += SecondsSince(t0);

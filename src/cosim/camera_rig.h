@@ -63,11 +63,11 @@ class CameraRig {
             const model::HandArmModel& hand, int mount_body, bool keep_depth_mask);
   ~CameraRig();
 
-  /// Offers the physics state at time t (q: joint angles, X_WO: true object pose). Renders and
-  /// estimates when the exposure of the current capture is complete; returns true then
-  /// (last_frame() holds it).
+  /// Offers the physics state at time t (q: joint angles, X_WO: true object pose; the occluders
+  /// are placed along their paths only when a sub-frame is taken). Renders and estimates when
+  /// the exposure of the current capture is complete; returns true then (last_frame() holds it).
   bool Observe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WO,
-               const std::vector<OccluderPose>& occluders);
+               const std::vector<OccluderSpec>& occluders);
 
   /// The newest measurement released at or before t, if a new one was released since the last
   /// call (older released ones are dropped).

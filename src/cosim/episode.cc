@@ -319,8 +319,7 @@ EpisodeSummary Episode::Run(const EpisodeOutputs& outputs) {
     // The camera sees the state at t (renders when an exposure completes).
     if (rig) {
       const auto t0 = Clock::now();
-      const bool completed = rig->Observe(t, sim.q(), sim.object().X_WO,
-                                          OccludersAt(sc.occluders, UsToSeconds(t)));
+      const bool completed = rig->Observe(t, sim.q(), sim.object().X_WO, sc.occluders);
       if (completed) {
         const CapturedFrame& f = rig->last_frame();
         ++s.camera_frames;

@@ -29,8 +29,8 @@ std::vector<cam::SceneShape> BackdropShapes(const Backdrop& b) {
   // Columns along up projected on the wall, rows along v x n: CCW seen from the scene.
   const Eigen::Vector3d v = (b.up - b.up.dot(b.normal) * b.normal).normalized();
   const Eigen::Vector3d u = v.cross(b.normal);
-  std::vector<std::vector<Eigen::Vector3f>> positions(palette.size());
-  std::vector<std::vector<std::array<std::uint32_t, 3>>> triangles(palette.size());
+  std::vector<std::vector<Eigen::Vector3d>> positions(palette.size());
+  std::vector<std::vector<std::array<int, 3>>> triangles(palette.size());
   const double du = b.size_m.x() / b.tiles_u, dv = b.size_m.y() / b.tiles_v;
   for (int j = 0; j < b.tiles_v; ++j) {
     for (int i = 0; i < b.tiles_u; ++i) {
@@ -38,9 +38,9 @@ std::vector<cam::SceneShape> BackdropShapes(const Backdrop& b) {
       const Eigen::Vector3d corner =
           b.center_m + (i * du - 0.5 * b.size_m.x()) * u + (j * dv - 0.5 * b.size_m.y()) * v;
       auto& p = positions[c];
-      const auto first = static_cast<std::uint32_t>(p.size());
+      const auto first = static_cast<int>(p.size());
       for (const auto& [a, e] : {std::pair{0, 0}, std::pair{1, 0}, std::pair{1, 1}, std::pair{0, 1}})
-        p.push_back((corner + a * du * u + e * dv * v).cast<float>());
+        p.push_back(corner + a * du * u + e * dv * v);
       triangles[c].push_back({first, first + 1, first + 2});
       triangles[c].push_back({first, first + 2, first + 3});
     }
@@ -61,13 +61,7 @@ std::vector<cam::SceneShape> BackdropShapes(const Backdrop& b) {
 }  // namespace
 
 std::shared_ptr<const cam::Mesh> RenderMesh(const model::TriangleMesh& mesh) {
-  std::vector<Eigen::Vector3f> positions;
-  for (const Eigen::Vector3d& v : mesh.vertices) positions.push_back(v.cast<float>());
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  for (const auto& t : mesh.triangles)
-    triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
-                         static_cast<std::uint32_t>(t[2])});
-  return std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(positions, triangles));
+  return std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(mesh.vertices, mesh.triangles));
 }
 
 SceneBuilder::SceneBuilder(const model::HandArmModel& hand, const model::RigidObjectModel& object,

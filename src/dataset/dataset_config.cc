@@ -56,6 +56,13 @@ void RequireOrdered(const vfg::ConfigNode& node, const char* key, const Eigen::V
   node.Require((hi - lo).minCoeff() >= 0.0, key, "must be >= its minimum in every entry");
 }
 
+// `color_min` and `color_max` (each entry in [0, 1], max >= min), over the values given.
+void GetColourRange(const vfg::ConfigNode& node, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
+  *lo = GetColour(node, "color_min", *lo);
+  *hi = GetColour(node, "color_max", *hi);
+  RequireOrdered(node, "color_max", *lo, *hi);
+}
+
 double GetProbability(const vfg::ConfigNode& node, double fallback) {
   const double p = node.Get<double>("probability", fallback);
   node.Require(p >= 0.0 && p <= 1.0, "probability", "must be in [0, 1]");
@@ -99,9 +106,7 @@ void ParseRandomization(const vfg::ConfigNode& r, const DatasetConfig& c, Random
   }
   if (auto n = r.MaybeChild("background")) {
     BackgroundRandomization t;
-    t.color_min = GetColour(*n, "color_min", t.color_min);
-    t.color_max = GetColour(*n, "color_max", t.color_max);
-    RequireOrdered(*n, "color_max", t.color_min, t.color_max);
+    GetColourRange(*n, &t.color_min, &t.color_max);
     t.seed = GetSeed(*n, c.seed);
     n->Finish();
     out->background = t;
@@ -118,9 +123,7 @@ void ParseRandomization(const vfg::ConfigNode& r, const DatasetConfig& c, Random
     t.tiles_v = tiles.second;
     t.colors = n->Get<int>("colors", t.colors);
     n->Require(t.colors >= 1 && t.colors <= 64, "colors", "must be in [1, 64]");
-    t.color_min = GetColour(*n, "color_min", t.color_min);
-    t.color_max = GetColour(*n, "color_max", t.color_max);
-    RequireOrdered(*n, "color_max", t.color_min, t.color_max);
+    GetColourRange(*n, &t.color_min, &t.color_max);
     t.margin = n->Get<double>("margin", t.margin);
     n->Require(t.margin >= 1.0 && t.margin <= 10.0, "margin", "must be in [1, 10]");
     t.seed = GetSeed(*n, c.seed);
@@ -142,9 +145,7 @@ void ParseRandomization(const vfg::ConfigNode& r, const DatasetConfig& c, Random
     t.speed_m_s = GetInterval(*n, "speed_m_s", t.speed_m_s, 0.0, 100.0);
     t.sight_fraction = GetInterval(*n, "sight_fraction", t.sight_fraction, 0.0, 1.0);
     t.crossing_fraction = GetInterval(*n, "crossing_fraction", t.crossing_fraction, 0.0, 1.0);
-    t.color_min = GetColour(*n, "color_min", t.color_min);
-    t.color_max = GetColour(*n, "color_max", t.color_max);
-    RequireOrdered(*n, "color_max", t.color_min, t.color_max);
+    GetColourRange(*n, &t.color_min, &t.color_max);
     t.seed = GetSeed(*n, c.seed);
     n->Finish();
     out->occluders = t;

@@ -38,9 +38,6 @@ bool SameIntrinsics(const cam::Intrinsics& a, const cam::Intrinsics& b) {
          a.cx == b.cx && a.cy == b.cy;
 }
 
-// The base scenario as the dataset file names it (relative to the dataset file).
-std::string BaseScenarioName(const DatasetConfig& config) { return config.base_scenario_text; }
-
 // Shared between the workers.
 struct Shared {
   Shared(const DatasetConfig& c, const fs::path& d, const GenerateOptions& o,
@@ -124,7 +121,7 @@ EpisodeResult RunEpisode(Shared* s, FrameLabeler* labeler, ImageWriter* images, 
   const nlohmann::json info = {{"episode", e},
                                {"scene_id", plan.scene_id},
                                {"seed", plan.seed},
-                               {"base_scenario", BaseScenarioName(config)},
+                               {"base_scenario", config.base_scenario_text},
                                {"overrides", plan.overrides},
                                {"status", r.status},
                                {"status_detail", r.status_detail},
@@ -233,7 +230,7 @@ GenerationSummary GenerateDataset(const DatasetConfig& config, const fs::path& d
                  "(scene_tags.json, scene_pose.json, scene_robot.json, scene_episode.json)"},
       {"name", config.name},
       {"dataset_file", config.file.filename().generic_string()},
-      {"base_scenario", BaseScenarioName(config)},
+      {"base_scenario", config.base_scenario_text},
       {"seed", config.seed},
       {"split", config.split},
       {"first_scene_id", config.first_scene_id},
