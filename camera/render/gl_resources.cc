@@ -41,6 +41,11 @@ void ApplyThreadSetting(int lp_num_threads) {
 
 }  // namespace
 
+std::mutex& ProcessGlMutex() {
+  static std::mutex m;
+  return m;
+}
+
 OsMesaContext::OsMesaContext(int major, int minor, int lp_num_threads) {
   {
     const std::lock_guard<std::mutex> lock(ThreadSettingMutex());
@@ -87,6 +92,12 @@ void OsMesaContext::MakeCurrent() {
   if (OSMesaGetCurrentContext() == context_) return;
   if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, 1, 1))
     throw vfg::Error("OSMesaMakeCurrent failed for the renderer's context");
+}
+
+void OsMesaContext::Release() noexcept {
+  // OSMesaMakeCurrent(NULL, NULL, ...) unbinds whatever context is current on this thread.
+  if (context_ != nullptr && OSMesaGetCurrentContext() == context_)
+    OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
 }
 
 Object& Object::operator=(Object&& other) noexcept {

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <unordered_map>
@@ -201,7 +203,13 @@ struct Renderer::Impl {
 
   RendererOptions options;
   CameraConfig camera;
+  // The process's GL lock, held while the context is created and set up and while it is
+  // destroyed (calls take it through gl::CurrentScope). Declared first: released last.
+  std::unique_lock<std::mutex> gl_lock{gl::ProcessGlMutex()};
   gl::OsMesaContext context;  // before every GL object, so that it is destroyed after them
+  gl::ReleaseBeforeDestruction release_context{context};
+  // Set while a call of the public API runs: one renderer must not be used by two threads at once.
+  std::atomic<bool> in_call{false};
   std::optional<LensDistortionRemap> distortion;
   Intrinsics render_k;
   bool anisotropy_supported = false;
@@ -333,14 +341,19 @@ Renderer::Impl::Impl(const CameraConfig& camera_config, const RendererOptions& r
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   gl::CheckGlError("setting up the renderer");
+  context.Release();
+  gl_lock.unlock();
 }
 
 Renderer::Impl::~Impl() {
-  // GL objects are deleted by their members' destructors, which need this context current.
+  // GL objects are deleted by their members' destructors, which need this context current (and
+  // the GL lock, which gl_lock releases after the context is destroyed); release_context unbinds
+  // the context after them.
+  gl_lock.lock();
   try {
     context.MakeCurrent();
   } catch (const vfg::Error&) {
-    // Nothing better to do while destroying: the context itself is destroyed next.
+    // Nothing better to do while destroying: the context and its objects are destroyed next.
   }
 }
 
@@ -616,7 +629,7 @@ void Renderer::Impl::Finish(bool full, RenderedFrame* frame) {
 void Renderer::Impl::Render(const Scene& scene, const Eigen::Isometry3d& X_WC,
                             RenderOutputs outputs, RenderedFrame* frame) {
   CheckInputs(scene, X_WC);
-  context.MakeCurrent();
+  const gl::CurrentScope current(context);
   ForgetUnusedMeshes();
   const bool full = outputs == RenderOutputs::kRgbDepthMask;
   Draw(scene, X_WC, full);
@@ -641,7 +654,7 @@ void Renderer::Impl::RenderExposure(std::span<const Scene> scenes,
     return;
   }
   for (std::size_t i = 0; i < scenes.size(); ++i) CheckInputs(scenes[i], X_WC[i]);
-  context.MakeCurrent();
+  const gl::CurrentScope current(context);
   ForgetUnusedMeshes();
 
   // Sum the sub-frames' colour in float; depth and mask from the middle one.
@@ -675,10 +688,34 @@ Renderer::Impl& Renderer::impl() const {
   return *impl_;
 }
 
+namespace {
+
+// Marks a renderer busy for one call of its public API; a second thread entering meanwhile gets
+// an error instead of a corrupted context.
+class CallGuard {
+ public:
+  explicit CallGuard(std::atomic<bool>& in_call) : in_call_(in_call) {
+    if (in_call_.exchange(true))
+      throw vfg::Error(
+          "renderer called from two threads at once (one renderer is for one thread at a time; "
+          "give each thread its own)");
+  }
+  ~CallGuard() { in_call_.store(false); }
+  CallGuard(const CallGuard&) = delete;
+  CallGuard& operator=(const CallGuard&) = delete;
+
+ private:
+  std::atomic<bool>& in_call_;
+};
+
+}  // namespace
+
 void Renderer::Render(const Scene& scene, const Eigen::Isometry3d& X_WC, RenderOutputs outputs,
                       RenderedFrame* frame) {
   if (frame == nullptr) throw vfg::Error("render: frame must not be null");
-  impl().Render(scene, X_WC, outputs, frame);
+  Impl& i = impl();
+  const CallGuard guard(i.in_call);
+  i.Render(scene, X_WC, outputs, frame);
 }
 
 RenderedFrame Renderer::Render(const Scene& scene, const Eigen::Isometry3d& X_WC,
@@ -692,7 +729,9 @@ void Renderer::RenderExposure(std::span<const Scene> scenes,
                               std::span<const Eigen::Isometry3d> X_WC, RenderOutputs outputs,
                               RenderedFrame* frame) {
   if (frame == nullptr) throw vfg::Error("render exposure: frame must not be null");
-  impl().RenderExposure(scenes, X_WC, outputs, frame);
+  Impl& i = impl();
+  const CallGuard guard(i.in_call);
+  i.RenderExposure(scenes, X_WC, outputs, frame);
 }
 
 const Intrinsics& Renderer::intrinsics() const { return impl().camera.intrinsics; }

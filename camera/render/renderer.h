@@ -18,9 +18,18 @@
 //   geometry edges are aliased (tag textures are filtered). With lens distortion, colour is
 //   resampled bilinearly and depth and mask nearest-neighbour, so depth/mask edges may sit up to
 //   half a pixel from where they would be without the resampling.
-// - Threads: one renderer per thread. A renderer owns an OpenGL context and makes it current on
-//   the calling thread in every call; never call one renderer from two threads at once.
-//   Renderers on different threads may run concurrently.
+// - Threads: a renderer owns an OSMesa context that is current on the calling thread only while
+//   one of its calls runs (and on none between calls). So any thread may create a renderer, use
+//   it and destroy it, and a renderer may pass from thread to thread (created on one, used on a
+//   second, destroyed on a third), as long as one renderer is used by one thread at a time (a
+//   second thread entering a call meanwhile gets a vfg::Error). Renderers on different threads
+//   may be called at the same time; their OpenGL work runs one at a time under a process-wide
+//   lock (Mesa 22.3's llvmpipe is not safe with contexts drawing on several threads at once, and
+//   rasterises every context on one shared rasteriser anyway), the rest of a caller's work
+//   (physics, detection, image writing) runs in parallel. A renderer leaves no OSMesa context
+//   current on the calling thread when a call returns, so a caller's own OSMesa context must be
+//   made current again after it. (Why: camera/render/gl_resources.h; tested by
+//   tests/camera/render/renderer_threads_test.cc.)
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

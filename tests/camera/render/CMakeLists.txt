@@ -9,3 +9,9 @@ vfgrasp_add_test(camera_render_test
     renderer_test.cc
     tag_render_test.cc
   LIBS vfgrasp_camera_render opencv_calib3d apriltag::apriltag)
+
+# Renderers created, used and destroyed on several threads of one process (a process of its own,
+# so that no other test's contexts are involved).
+vfgrasp_add_test(camera_render_threads_test
+  SOURCES renderer_threads_test.cc
+  LIBS vfgrasp_camera_render Threads::Threads)
