@@ -126,11 +126,10 @@ CameraTiming ParseCameraTiming(const vfg::ConfigNode& t, const CameraTiming& bas
   CameraTiming timing = base;
   timing.fps = t.Get<double>("fps", timing.fps);
   t.Require(timing.fps > 0.0 && timing.fps <= 1000.0, "fps", "must be in (0, 1000]");
-  const double offset = t.Get<double>("capture_offset_s", UsToSeconds(timing.capture_offset_us));
-  const double latency = t.Get<double>("latency_s", UsToSeconds(timing.latency_us));
-  const double exposure = t.Get<double>("exposure_s", UsToSeconds(timing.exposure_us));
-  t.Require(offset >= 0.0, "capture_offset_s", "must be >= 0");
-  t.Require(latency >= 0.0, "latency_s", "must be >= 0");
+  const double offset =
+      t.GetSeconds("capture_offset_s", UsToSeconds(timing.capture_offset_us), 0.0);
+  const double latency = t.GetSeconds("latency_s", UsToSeconds(timing.latency_us), 0.0);
+  const double exposure = t.GetSeconds("exposure_s", UsToSeconds(timing.exposure_us), 0.0);
   t.Require(exposure >= 0.0 && exposure < 1.0 / timing.fps, "exposure_s",
             "must be >= 0 and shorter than one frame period");
   timing.capture_offset_us = SecondsToUs(offset);

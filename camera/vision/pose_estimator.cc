@@ -308,7 +308,7 @@ PoseEstimatorConfig ParsePoseEstimatorConfig(const vfg::ConfigNode& node) {
   const std::optional<vfg::ConfigNode> k = node.MaybeChild("consistency");
   if (k) {
     PoseEstimatorConfig::Consistency& s = c.consistency;
-    s.window_s = k->Get<double>("window_s", s.window_s);
+    s.window_s = k->GetSeconds("window_s", s.window_s, 0.0);
     s.max_translation_m = k->Get<double>("max_translation_m", s.max_translation_m);
     s.max_speed_m_s = k->Get<double>("max_speed_m_s", s.max_speed_m_s);
     s.max_rotation_deg = k->Get<double>("max_rotation_deg", s.max_rotation_deg);

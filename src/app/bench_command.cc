@@ -28,9 +28,21 @@ double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
+
+const OutputKind kBenchSim{"bench sim", "bench_sim.json"};
+const OutputKind kBenchRender{"bench render", "bench_render.json"};
+const OutputKind kBenchLoop{"bench loop", "bench_loop.json"};
+const OutputKind kBenchVision{"bench vision", "vision.json"};
+
+// A benchmark's --out is checked before it runs, not after.
+void CheckOut(const std::optional<std::filesystem::path>& out, const OutputKind& kind) {
+  if (out) CheckOutputTarget(NormalizeOutputPath(*out), kind, false);
+}
+
 }  // namespace
 
 int BenchSimCommand(const BenchSimOptions& options) {
+  CheckOut(options.out, kBenchSim);
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
   scenario.duration_s = options.duration_s;
   std::vector<double> rtf, steps_per_s;
@@ -52,7 +64,7 @@ int BenchSimCommand(const BenchSimOptions& options) {
   fmt::print("median: {:.0f} steps/s, real-time factor {:.2f}x on one core ({})\n", med_steps,
              med_rtf, MachineDescription());
   if (options.out) {
-    StagedOutputDir staging(*options.out);
+    StagedOutputDir staging(*options.out, kBenchSim);
     nlohmann::json j = {{"benchmark", "sim"},
                         {"scenario", scenario.name},
                         {"sim_seconds_per_repeat", scenario.duration_s},
@@ -72,6 +84,7 @@ int BenchSimCommand(const BenchSimOptions& options) {
 }
 
 int BenchRenderCommand(const BenchRenderOptions& options) {
+  CheckOut(options.out, kBenchRender);
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
   if (!scenario.camera)
     throw vfg::ConfigError(scenario.file.string(), 0, "camera", "the scenario has no camera");
@@ -112,7 +125,7 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
   }
   fmt::print("machine: {}\n", MachineDescription());
   if (options.out) {
-    StagedOutputDir staging(*options.out);
+    StagedOutputDir staging(*options.out, kBenchRender);
     const nlohmann::json j = {{"benchmark", "render"}, {"scenario", scenario.name},
                               {"frames", options.frames}, {"results", results},
                               {"machine", MachineDescription()},
@@ -124,6 +137,7 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
 }
 
 int BenchLoopCommand(const BenchLoopOptions& options) {
+  CheckOut(options.out, kBenchLoop);
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
   scenario.duration_s = options.duration_s;
   if (!scenario.camera)
@@ -156,7 +170,7 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
   fmt::print("  other     {:7.2f} s  {:5.1f} %\n", other, 100 * other / s.wall_time_s);
   fmt::print("machine: {}\n", MachineDescription());
   if (options.out) {
-    StagedOutputDir staging(*options.out);
+    StagedOutputDir staging(*options.out, kBenchLoop);
     const nlohmann::json j = {
         {"benchmark", "loop"}, {"scenario", scenario.name}, {"sim_time_s", s.sim_time_s},
         {"wall_time_s", s.wall_time_s}, {"real_time_factor", s.real_time_factor},
@@ -172,6 +186,7 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
 }
 
 int BenchVisionCommand(const BenchVisionOptions& options) {
+  CheckOut(options.out, kBenchVision);
   const cam::CameraConfig camera = cam::LoadCameraConfig(options.camera);
   const cam::VisionConfig vision = cam::LoadVisionConfig(options.vision);
   const cam::TagLayout tags = cam::LoadTagLayout(options.tags);
@@ -208,7 +223,7 @@ int BenchVisionCommand(const BenchVisionOptions& options) {
       config, vision, camera, tags, source,
       [&](const std::string& line) { if (!options.quiet) fmt::print(stderr, "{}\n", line); });
 
-  StagedOutputDir staging(options.out);
+  StagedOutputDir staging(options.out, kBenchVision);
   nlohmann::json j = cam::ToJson(r);
   j["machine"] = MachineDescription();
   j["camera"] = options.camera.string();

@@ -60,7 +60,7 @@ int DatasetCommand(const DatasetOptions& options) {
     throw vfg::Error(fmt::format("--workers {} must be in [1, 64]", options.workers));
   const fs::path out = options.out ? *options.out : fs::path("results") / config.name;
   const double total_s = config.episodes * config.EpisodeDuration();
-  StagedOutputDir staging(out);
+  StagedOutputDir staging(out, {"dataset", "vfgrasp_dataset.json"}, options.force);
   ProgressLine progress(fmt::format("dataset {}", config.name), total_s, !options.quiet);
   GenerateOptions generate;
   generate.workers = options.workers;
@@ -88,6 +88,8 @@ int DatasetCommand(const DatasetOptions& options) {
 }
 
 int BenchDatasetCommand(const BenchDatasetOptions& options) {
+  const OutputKind kind{"bench dataset", "bench_dataset.json"};
+  if (options.out) CheckOutputTarget(NormalizeOutputPath(*options.out), kind, false);
   if (options.episodes < 1 || options.duration_s <= 0.0)
     throw vfg::Error("bench dataset: --episodes must be >= 1 and --duration > 0");
   std::vector<std::string> overrides = {fmt::format("episodes={}", options.episodes),
@@ -132,7 +134,7 @@ int BenchDatasetCommand(const BenchDatasetOptions& options) {
              options.workers.size(), identical ? "byte-identical" : "DIFFERENT",
              MachineDescription());
   if (options.out) {
-    StagedOutputDir staging(*options.out);
+    StagedOutputDir staging(*options.out, kind);
     const nlohmann::json j = {{"benchmark", "dataset"},
                               {"config", options.config.string()},
                               {"episodes", config.episodes},

@@ -17,6 +17,7 @@ struct DatasetOptions {
   std::optional<std::filesystem::path> out;  ///< default results/<dataset name>/
   int workers = 1;  ///< episodes run in parallel (threads)
   bool quiet = false;  ///< no progress line or final report
+  bool force = false;  ///< replace an --out folder that is not a previous result of this command
 };
 
 /// Generates the dataset into a staging folder that replaces `out` when complete (an

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run_out, "Output folder (default results/<scenario name>/)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress display or final report");
   run_cmd->add_flag("--no-video", run.no_video, "Do not write camera.mp4");
+  run_cmd->add_flag("--force", run.force,
+                    "Replace an --out folder even if it does not hold a previous run result");
   run_cmd->add_option("--set", run.overrides,
                       "Override a scenario field, e.g. --set controller.finger_damping_scale=7 "
                       "(repeatable)");
@@ -51,6 +53,8 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--out", render_out, "Output folder (default results/<name>/render_<T>s/)");
   render_cmd->add_option("--set", render.overrides, "Override a scenario field (repeatable)");
   render_cmd->add_flag("--quiet,-q", render.quiet, "No progress display");
+  render_cmd->add_flag("--force", render.force,
+                       "Replace an --out folder even if it does not hold a previous render");
 
   vfg::app::SweepOptions sweep;
   std::string sweep_out;
@@ -63,6 +67,8 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--shard", sweep.shard, "Run every N-th episode: i/N with 0 <= i < N");
   sweep_cmd->add_flag("--smoke", sweep.smoke, "A few short episodes, to check the sweep end to end");
   sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "No progress display");
+  sweep_cmd->add_flag("--no-retry", sweep.no_retry,
+                      "On resume, keep episodes that ended in 'error' instead of running them again");
 
   vfg::app::DatasetOptions dataset;
   std::string dataset_out;
@@ -74,6 +80,8 @@ int main(int argc, char** argv) {
   dataset_cmd->add_option("--workers", dataset.workers, "Episodes generated at once (threads)")
       ->check(CLI::Range(1, 64))->capture_default_str();
   dataset_cmd->add_flag("--quiet,-q", dataset.quiet, "No progress display or final report");
+  dataset_cmd->add_flag("--force", dataset.force,
+                        "Replace an --out folder even if it does not hold a previous dataset");
 
   vfg::app::MergeOptions merge;
   std::string merge_out;
@@ -182,33 +190,33 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%l] %v");
   try {
     if (*run_cmd) {
-      if (!run_out.empty()) run.out = run_out;
+      if (run_cmd->count("--out") > 0) run.out = run_out;
       return vfg::app::RunCommand(run);
     }
     if (*render_cmd) {
-      if (!render_out.empty()) render.out = render_out;
+      if (render_cmd->count("--out") > 0) render.out = render_out;
       return vfg::app::RenderCommand(render);
     }
     if (*sweep_cmd) {
-      if (!sweep_out.empty()) sweep.out = sweep_out;
+      if (sweep_cmd->count("--out") > 0) sweep.out = sweep_out;
       return vfg::app::SweepCommand(sweep);
     }
     if (*merge_cmd) {
-      if (!merge_out.empty()) merge.out = merge_out;
+      if (merge_cmd->count("--out") > 0) merge.out = merge_out;
       return vfg::app::MergeCommand(merge);
     }
     if (*dataset_cmd) {
-      if (!dataset_out.empty()) dataset.out = dataset_out;
+      if (dataset_cmd->count("--out") > 0) dataset.out = dataset_out;
       return vfg::app::DatasetCommand(dataset);
     }
     if (*bench_dataset_cmd) {
-      if (!bench_dataset_out.empty()) bench_dataset.out = bench_dataset_out;
+      if (bench_dataset_cmd->count("--out") > 0) bench_dataset.out = bench_dataset_out;
       if (bench_dataset_every > 0) bench_dataset.save_every_k_frames = bench_dataset_every;
       return vfg::app::BenchDatasetCommand(bench_dataset);
     }
     if (*bench_sweep_cmd) return vfg::app::BenchSweepCommand(bench_sweep);
     if (*bench_loop_cmd) {
-      if (!bench_loop_out.empty()) bench_loop.out = bench_loop_out;
+      if (bench_loop_cmd->count("--out") > 0) bench_loop.out = bench_loop_out;
       return vfg::app::BenchLoopCommand(bench_loop);
     }
     if (*bench_vision_cmd) {
@@ -216,11 +224,11 @@ int main(int argc, char** argv) {
       return vfg::app::BenchVisionCommand(bench_vision);
     }
     if (*bench_render_cmd) {
-      if (!bench_render_out.empty()) bench_render.out = bench_render_out;
+      if (bench_render_cmd->count("--out") > 0) bench_render.out = bench_render_out;
       return vfg::app::BenchRenderCommand(bench_render);
     }
     if (*bench_sim_cmd) {
-      if (!bench_sim_out.empty()) bench_sim.out = bench_sim_out;
+      if (bench_sim_cmd->count("--out") > 0) bench_sim.out = bench_sim_out;
       return vfg::app::BenchSimCommand(bench_sim);
     }
   } catch (const vfg::ConfigError& e) {

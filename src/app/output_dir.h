@@ -1,16 +1,47 @@
 #pragma once
-// Results appear all at once: files are written into a hidden staging folder beside the target,
-// which replaces the target only when complete. A failed or interrupted run leaves the previous
-// result (if any) untouched and nothing that looks like a new result.
+// Results appear all at once, and only where vfgrasp may write them.
+//
+// Files are written into a hidden staging folder beside the target, which replaces the target
+// only when complete: a failed or interrupted run leaves the previous result (if any) untouched
+// and nothing that looks like a new result. Before anything runs, the target is checked: it may
+// be new, an empty folder, or a previous result of the same command (recognised by the marker
+// file kResultMarker that every result holds, or by the command's own signature file in results
+// written before the marker existed). An existing file, or a folder vfgrasp did not write, is
+// refused with a clear message (--force replaces a folder, never a file). Staging folders left
+// by killed runs on this host are removed.
 
 #include <filesystem>
+#include <string>
 
 namespace vfg::app {
 
+/// Name of the marker file in every result folder; it holds the command that wrote the folder.
+inline constexpr const char* kResultMarker = ".vfgrasp-result";
+
+/// What an output folder is for: the command that writes it, and the file that identified its
+/// results before the marker existed (empty if none).
+struct OutputKind {
+  std::string command;         ///< e.g. "run", "render", "dataset", "bench sim"
+  std::string signature_file;  ///< e.g. "manifest.json"
+};
+
+/// `out` as an absolute, normalised folder path (a trailing '/' is dropped). Throws vfg::Error
+/// for an empty path or one without a folder name ("/", ".." at the root).
+std::filesystem::path NormalizeOutputPath(const std::filesystem::path& out);
+
+/// Throws vfg::Error unless `target` may be (re)written as a `kind` result: it does not exist,
+/// is an empty folder, or holds a result of the same command; with `force` any folder.
+void CheckOutputTarget(const std::filesystem::path& target, const OutputKind& kind, bool force);
+
+/// Removes `.NAME.partial-HOST-PID` / `.NAME.old-HOST-PID` folders beside `target` left by
+/// processes of this host that no longer exist. Returns how many were removed.
+int RemoveStaleStaging(const std::filesystem::path& target);
+
 class StagedOutputDir {
  public:
-  /// Prepares a fresh staging folder for `target` (its parent is created if needed).
-  explicit StagedOutputDir(const std::filesystem::path& target);
+  /// Checks `target` (CheckOutputTarget), removes stale staging folders, and prepares a fresh
+  /// staging folder holding the marker (the target's parent is created if needed).
+  StagedOutputDir(const std::filesystem::path& target, const OutputKind& kind, bool force = false);
   /// Removes the staging folder unless Commit() was called.
   ~StagedOutputDir();
   StagedOutputDir(const StagedOutputDir&) = delete;
@@ -19,11 +50,13 @@ class StagedOutputDir {
   /// Where to write files now.
   const std::filesystem::path& path() const { return staging_; }
   const std::filesystem::path& target() const { return target_; }
-  /// Replaces `target` with the staging folder.
+  /// Replaces `target` with the staging folder (checking the target again first).
   void Commit();
 
  private:
   std::filesystem::path target_;
+  OutputKind kind_;
+  bool force_ = false;
   std::filesystem::path staging_;
   bool committed_ = false;
 };

@@ -35,7 +35,7 @@ int RenderCommand(const RenderOptions& options) {
   if (!scenario.camera)
     throw vfg::ConfigError(scenario.file.string(), 0, "camera",
                            "the scenario has no camera: nothing to render");
-  if (options.at_s < 0.0 || options.at_s > scenario.duration_s)
+  if (!(options.at_s >= 0.0 && options.at_s <= scenario.duration_s))
     throw vfg::Error(fmt::format("--at {} is outside the scenario's [0, {}] s", options.at_s,
                                  scenario.duration_s));
   const double t = options.at_s;
@@ -44,6 +44,7 @@ int RenderCommand(const RenderOptions& options) {
   const std::filesystem::path out =
       options.out ? *options.out
                   : std::filesystem::path("results") / scenario.name / fmt::format("render_{:g}s", t);
+  StagedOutputDir staging(out, {"render", "render.json"}, options.force);
   cam::Renderer renderer(scenario.camera->camera);
 
   // Simulate to T (a zero-length run just sets the initial state).
@@ -72,7 +73,6 @@ int RenderCommand(const RenderOptions& options) {
   const auto frame_index = static_cast<std::int64_t>(t_state * scenario.camera->camera.timing.fps);
   cam::AddCameraNoise(scenario.camera->camera.realism, frame_index, &frame.rgb);
 
-  StagedOutputDir staging(out);
   WritePng(staging.path() / "rgb.png", frame.rgb);
   WritePng(staging.path() / "depth.png", FalseColourDepth(frame.depth));
   WritePng(staging.path() / "mask.png", FalseColourMask(frame.mask));

@@ -14,6 +14,7 @@ struct RenderOptions {
   std::optional<std::filesystem::path> out;  ///< default results/<scenario name>/render_<T>s/
   std::vector<std::string> overrides;
   bool quiet = false;
+  bool force = false;  ///< replace an --out folder that is not a previous result of this command
 };
 
 /// Simulates the scenario up to T (true object pose in the controller), renders the camera's

@@ -34,7 +34,7 @@ int RunCommand(const RunOptions& options) {
     spdlog::info("R_d projected onto SO(3) by SVD (the given matrix was {:.2e} from a rotation)",
                  scenario.controller.R_d_projection_residual);
 
-  StagedOutputDir staging(out);
+  StagedOutputDir staging(out, {"run", "manifest.json"}, options.force);
   cosim::Trace trace(cosim::Episode::TraceColumns());
   ProgressLine progress(fmt::format("run {}", scenario.name), scenario.duration_s,
                         !options.quiet && scenario.duration_s >= 2.0);

@@ -13,6 +13,7 @@ struct RunOptions {
   std::optional<std::filesystem::path> out;  ///< default results/<scenario name>/
   bool quiet = false;
   bool no_video = false;  ///< skip camera.mp4
+  bool force = false;     ///< replace an --out folder that is not a previous run result
   std::vector<std::string> overrides;  ///< "key.path=value" applied to the scenario
 };
 

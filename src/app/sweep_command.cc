@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <fstream>
 #include <memory>
 #include <sstream>
 
 #include <unistd.h>
 
 #include "app/machine.h"
+#include "app/output_dir.h"
 #include "app/plot.h"
 #include "app/progress.h"
 #include "app/version.h"
@@ -22,6 +24,8 @@ namespace vfg::app {
 namespace fs = std::filesystem;
 
 namespace {
+
+const OutputKind kSweepOutput{"sweep", "sweep.json"};
 
 // "i/N" -> (i, N).
 std::pair<int, int> ParseShard(const std::string& text) {
@@ -54,16 +58,28 @@ int WriteResults(const fs::path& out, const sweep::SweepConfig& config,
   return 0;
 }
 
+// A sweep folder is shared by shards and resumed in place, so it is never replaced: it may be
+// new, empty, or a sweep folder already (it is marked as one).
+void PrepareSweepFolder(const fs::path& out) {
+  CheckOutputTarget(out, kSweepOutput, false);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw vfg::Error(fmt::format("cannot create '{}': {}", out.string(), ec.message()));
+  std::ofstream(out / kResultMarker) << kSweepOutput.command << '\n';
+}
+
 }  // namespace
 
 int SweepCommand(const SweepOptions& options) {
   const sweep::SweepConfig config = sweep::LoadSweepConfig(options.sweep);
   const std::vector<sweep::EpisodeSpec> episodes =
       options.smoke ? sweep::SmokeEpisodes(config) : sweep::EnumerateEpisodes(config);
-  const fs::path out = options.out ? *options.out
-                                   : fs::path("results") / (config.name + (options.smoke ? "_smoke" : ""));
+  const fs::path out = NormalizeOutputPath(
+      options.out ? *options.out
+                  : fs::path("results") / (config.name + (options.smoke ? "_smoke" : "")));
   const auto [shard_index, shard_count] = ParseShard(options.shard);
   if (options.workers < 1 || options.workers > 64) throw vfg::Error("--workers must be in [1, 64]");
+  PrepareSweepFolder(out);
   sweep::WriteSweepManifest(out, config, episodes, VersionString());
 
   sweep::RunnerOptions runner;
@@ -72,6 +88,7 @@ int SweepCommand(const SweepOptions& options) {
   runner.workers = options.workers;
   runner.shard_index = shard_index;
   runner.shard_count = shard_count;
+  runner.retry_errors = !options.no_retry;
   std::unique_ptr<ProgressLine> progress;
   int skipped = -1;
   const auto start = std::chrono::steady_clock::now();
@@ -128,7 +145,8 @@ int BenchSweepCommand(const BenchSweepOptions& options) {
 
 int MergeCommand(const MergeOptions& options) {
   if (options.shards.empty()) throw vfg::Error("merge: give the shard folders");
-  const fs::path out = options.out ? *options.out : options.shards.front();
+  const fs::path out = NormalizeOutputPath(options.out ? *options.out : options.shards.front());
+  PrepareSweepFolder(out);
   const fs::path sweep_file = sweep::MergeShards(options.shards, out);
   const sweep::SweepConfig config = sweep::LoadSweepConfig(sweep_file);
   // Merged shards of a --smoke run hold the smoke list; use whichever list the shards recorded.

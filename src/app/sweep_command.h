@@ -16,6 +16,7 @@ struct SweepOptions {
   std::string shard;  ///< "i/N" (0-based i), empty for all
   bool smoke = false;
   bool quiet = false;
+  bool no_retry = false;  ///< on resume, keep episodes that ended in "error"
 };
 
 /// Runs (resumes) a sweep; writes results.csv, and report.md with plots once every episode of

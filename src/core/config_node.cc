@@ -1,5 +1,7 @@
 #include "core/config_node.h"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -17,6 +19,17 @@ ConfigError::ConfigError(const std::string& file, int line, const std::string& k
       key_(key),
       reason_(reason) {}
 
+ConfigError::ConfigError(const std::string& file, const std::string& key,
+                         const std::string& reason, const std::string& assignment,
+                         const std::string& origin)
+    : Error(fmt::format("{}: key '{}' (set by override '{}' from {}): {}", file, key, assignment,
+                        origin, reason)),
+      file_(file),
+      line_(0),
+      key_(key),
+      reason_(reason),
+      override_assignment_(assignment) {}
+
 std::string FormatNumber(double value) { return fmt::format("{:.6g}", value); }
 
 namespace {
@@ -24,6 +37,32 @@ namespace {
 int MarkLine(const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
   return mark.line >= 0 ? mark.line + 1 : 0;
+}
+
+// Refuses non-scalar mapping keys, keys given twice in one mapping and nesting deeper than
+// kMaxConfigDepth, naming the lines.
+void CheckStructure(const YAML::Node& node, const std::string& origin, int depth) {
+  if (depth > kMaxConfigDepth)
+    throw ConfigError(origin, MarkLine(node), "",
+                      fmt::format("nested deeper than {} levels", kMaxConfigDepth));
+  if (node.IsSequence()) {
+    for (const YAML::Node& element : node) CheckStructure(element, origin, depth + 1);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> lines;
+  for (const auto& entry : node) {
+    if (!entry.first.IsScalar())
+      throw ConfigError(origin, MarkLine(entry.first), "",
+                        "a mapping key must be a plain name, not a list or a mapping");
+    const std::string key = entry.first.Scalar();
+    const auto [it, fresh] = lines.emplace(key, MarkLine(entry.first));
+    if (!fresh)
+      throw ConfigError(origin, MarkLine(entry.first), key,
+                        fmt::format("given twice, on line {} and on line {} (keep one)",
+                                    it->second, MarkLine(entry.first)));
+    CheckStructure(entry.second, origin, depth + 1);
+  }
 }
 
 std::string Describe(const YAML::Node& node) {
@@ -41,13 +80,28 @@ ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file,
       path_(std::move(path)),
       used_(std::make_shared<std::set<std::string>>()) {}
 
+std::string RegularFileProblem(const std::filesystem::path& file) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(file, ec);
+  if (ec || !std::filesystem::exists(status)) return "file does not exist";
+  if (std::filesystem::is_directory(status)) return "is a directory, not a file";
+  if (!std::filesystem::is_regular_file(status))
+    return "is not a regular file (a device, pipe or socket)";
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (ec) return fmt::format("cannot be read: {}", ec.message());
+  if (size > kMaxConfigFileBytes)
+    return fmt::format("is {} bytes, larger than the {} bytes a vfgrasp file may have", size,
+                       kMaxConfigFileBytes);
+  return "";
+}
+
 ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file) {
   const std::string name = file.string();
-  std::ifstream in(file);
-  if (!std::filesystem::exists(file)) throw ConfigError(name, 0, "", "file does not exist");
-  if (!in) throw ConfigError(name, 0, "", "file cannot be read");
+  if (const std::string problem = RegularFileProblem(file); !problem.empty())
+    throw ConfigError(name, 0, "", problem);
+  std::ifstream in(file, std::ios::binary);
   std::stringstream text;
-  text << in.rdbuf();
+  if (!in || !(text << in.rdbuf())) throw ConfigError(name, 0, "", "file cannot be read");
   return LoadString(text.str(), name);
 }
 
@@ -55,48 +109,76 @@ ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& or
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ConfigError(origin, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
+                      fmt::format("not valid YAML: nested too deeply (vfgrasp files nest at most "
+                                  "{} levels)",
+                                  kMaxConfigDepth));
   } catch (const YAML::Exception& e) {
     throw ConfigError(origin, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                       fmt::format("not valid YAML: {}", e.msg));
   }
   if (!root.IsMap()) throw ConfigError(origin, 0, "", "expected a YAML mapping at the top level");
+  CheckStructure(root, origin, 0);
   return ConfigNode(root, std::make_shared<const std::string>(origin), "");
 }
 
 ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file,
                                 const std::vector<std::string>& overrides) {
+  std::vector<ConfigOverride> given;
+  for (const std::string& o : overrides) given.push_back({o, "--set"});
+  return LoadFile(file, given);
+}
+
+ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file,
+                                const std::vector<ConfigOverride>& overrides) {
   ConfigNode root = LoadFile(file);
-  for (const std::string& o : overrides) {
+  auto set_by = std::make_shared<std::map<std::string, ConfigOverride>>();
+  for (const ConfigOverride& given : overrides) {
+    const std::string& o = given.assignment;
     const std::size_t eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw ConfigError(file.string(), 0, "", fmt::format("override '{}' is not KEY=VALUE", o));
+      throw ConfigError(file.string(), 0, "",
+                        fmt::format("override '{}' (from {}) is not KEY=VALUE", o, given.origin));
     const std::string path = o.substr(0, eq);
     YAML::Node value;
     try {
       value = YAML::Load(o.substr(eq + 1));
+      CheckStructure(value, file.string(), 1);
     } catch (const YAML::Exception& e) {
-      throw ConfigError(file.string(), 0, path, fmt::format("override value is not YAML: {}", e.msg));
+      throw ConfigError(file.string(), path, fmt::format("the value is not YAML: {}", e.msg), o,
+                        given.origin);
+    } catch (const ConfigError& e) {
+      throw ConfigError(file.string(), path, e.reason(), o, given.origin);
     }
+    if (value.IsNull())
+      throw ConfigError(file.string(), path,
+                        "has no value (null or empty); give a value, or leave the override out to "
+                        "keep the file's",
+                        o, given.origin);
+    (*set_by)[path] = given;
     // Walk (and create) the mappings along a.b.c, then set the last key.
     std::vector<YAML::Node> chain = {root.node_};
     std::size_t start = 0;
     while (true) {
       const std::size_t dot = path.find('.', start);
       const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
-      if (key.empty()) throw ConfigError(file.string(), 0, path, "override has an empty key");
+      if (key.empty())
+        throw ConfigError(file.string(), path, "has an empty key", o, given.origin);
       if (dot == std::string::npos) {
         chain.back()[key] = value;
         break;
       }
       YAML::Node next = chain.back()[key];
       if (next.IsDefined() && !next.IsNull() && !next.IsMap())
-        throw ConfigError(file.string(), 0, path,
-                          fmt::format("override: '{}' is not a mapping", key));
+        throw ConfigError(file.string(), path, fmt::format("'{}' is not a mapping", key), o,
+                          given.origin);
       if (!next.IsDefined() || next.IsNull()) chain.back()[key] = YAML::Node(YAML::NodeType::Map);
       chain.push_back(chain.back()[key]);
       start = dot + 1;
     }
   }
+  root.overrides_ = set_by;
   return root;
 }
 
@@ -106,14 +188,25 @@ std::filesystem::path ConfigNode::Directory() const {
 
 int ConfigNode::line() const { return MarkLine(node_); }
 
+std::string ConfigNode::Where(std::string_view key) const {
+  return fmt::format("{}:{}", *file_, LineOf(key));
+}
+
 bool ConfigNode::Has(std::string_view key) const {
-  return node_[std::string(key)].IsDefined() && !node_[std::string(key)].IsNull();
+  const YAML::Node value = node_[std::string(key)];
+  if (!value.IsDefined()) return false;
+  if (value.IsNull()) {
+    used_->insert(std::string(key));
+    Fail(key, "has no value (null or empty); give a value, or delete the key to use the default");
+  }
+  return true;
 }
 
 YAML::Node ConfigNode::Raw(std::string_view key) const {
   used_->insert(std::string(key));
   const YAML::Node value = node_[std::string(key)];
-  if (!value.IsDefined() || value.IsNull()) Fail(key, "required key is missing");
+  if (!value.IsDefined()) Fail(key, "required key is missing");
+  if (value.IsNull()) Fail(key, "has no value (null or empty); a value is required");
   return value;
 }
 
@@ -126,8 +219,25 @@ int ConfigNode::LineOf(std::string_view key) const {
   return value.IsDefined() ? MarkLine(value) : MarkLine(node_);
 }
 
+const ConfigOverride* ConfigNode::OverrideOf(const std::string& key_path) const {
+  if (!overrides_) return nullptr;
+  // The key itself, then each parent (an override may set a whole mapping).
+  for (std::string p = key_path;;) {
+    if (auto it = overrides_->find(p); it != overrides_->end()) return &it->second;
+    const std::size_t cut = p.find_last_of(".[");
+    if (cut == std::string::npos) return nullptr;
+    p.resize(cut);
+  }
+}
+
+void ConfigNode::FailAt(int line, const std::string& key_path, const std::string& reason) const {
+  if (const ConfigOverride* o = OverrideOf(key_path))
+    throw ConfigError(*file_, key_path, reason, o->assignment, o->origin);
+  throw ConfigError(*file_, line, key_path, reason);
+}
+
 void ConfigNode::Fail(std::string_view key, const std::string& reason) const {
-  throw ConfigError(*file_, LineOf(key), KeyPath(key), reason);
+  FailAt(LineOf(key), KeyPath(key), reason);
 }
 
 template <>
@@ -227,7 +337,9 @@ Eigen::Matrix3d ConfigNode::Get<Eigen::Matrix3d>(std::string_view key) const {
 ConfigNode ConfigNode::Child(std::string_view key) const {
   const YAML::Node v = Raw(key);
   if (!v.IsMap()) Fail(key, fmt::format("expected a mapping, got {}", Describe(v)));
-  return ConfigNode(v, file_, KeyPath(key));
+  ConfigNode child(v, file_, KeyPath(key));
+  child.overrides_ = overrides_;
+  return child;
 }
 
 std::optional<ConfigNode> ConfigNode::MaybeChild(std::string_view key) const {
@@ -246,21 +358,36 @@ std::vector<ConfigNode> ConfigNode::Children(std::string_view key) const {
     const std::string element = fmt::format("{}[{}]", key, i);
     if (!v[i].IsMap()) Fail(key, fmt::format("element {} must be a mapping", i));
     out.push_back(ConfigNode(v[i], file_, KeyPath(element)));
+    out.back().overrides_ = overrides_;
   }
   return out;
 }
 
-std::filesystem::path ConfigNode::GetExistingPath(std::string_view key) const {
-  const std::filesystem::path raw = Get<std::string>(key);
-  const std::filesystem::path resolved = raw.is_absolute() ? raw : Directory() / raw;
-  if (!std::filesystem::exists(resolved))
-    Fail(key, fmt::format("file '{}' does not exist", resolved.string()));
+double ConfigNode::GetSeconds(std::string_view key, double min_s) const {
+  const double value = Get<double>(key);
+  if (value < min_s || value > kMaxConfigSeconds)
+    Fail(key, fmt::format("{} s is outside [{}, {}] s", FormatNumber(value), FormatNumber(min_s),
+                          FormatNumber(kMaxConfigSeconds)));
+  return value;
+}
+
+double ConfigNode::GetSeconds(std::string_view key, double fallback, double min_s) const {
+  return Has(key) ? GetSeconds(key, min_s) : fallback;
+}
+
+std::filesystem::path ConfigNode::GetExistingFile(std::string_view key) const {
+  const std::string raw = Get<std::string>(key);
+  if (raw.empty()) Fail(key, "is empty; expected the path of a file");
+  const std::filesystem::path path(raw);
+  const std::filesystem::path resolved = path.is_absolute() ? path : Directory() / path;
+  if (const std::string problem = RegularFileProblem(resolved); !problem.empty())
+    Fail(key, fmt::format("'{}' {}", resolved.string(), problem));
   return resolved;
 }
 
 std::vector<std::string> ConfigNode::Keys() const {
   std::vector<std::string> keys;
-  for (const auto& entry : node_) keys.push_back(entry.first.as<std::string>());
+  for (const auto& entry : node_) keys.push_back(entry.first.Scalar());
   return keys;
 }
 
@@ -274,11 +401,10 @@ std::string ConfigNode::ToFlowYaml(const YAML::Node& node) {
 
 void ConfigNode::Finish() const {
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
-    if (used_->count(key) == 0) {
-      throw ConfigError(*file_, MarkLine(entry.first), KeyPath(key),
-                        "unknown key (check its spelling and the documented fields)");
-    }
+    const std::string key = entry.first.Scalar();
+    if (used_->count(key) == 0)
+      FailAt(MarkLine(entry.first), KeyPath(key),
+             "unknown key (check its spelling and the documented fields)");
   }
 }
 

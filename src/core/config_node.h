@@ -4,11 +4,18 @@
 // A ConfigNode wraps one YAML mapping together with the file it came from and its key path.
 // Every Get() marks a key as used; Finish() then rejects any key that was not used, so that a
 // typo is an error instead of a silent default. All errors are ConfigError with file and line.
+//
+// Refused when a file is loaded: a path that is not a regular file or is larger than
+// kMaxConfigFileBytes, YAML that does not parse or nests deeper than kMaxConfigDepth, a mapping
+// key that is not a plain scalar, and a key given twice in one mapping (both lines named). A key
+// present with a null or empty value is an error when read ("has no value"), not a default.
 
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -20,6 +27,21 @@
 
 namespace vfg {
 
+/// Largest configuration file read [bytes].
+inline constexpr std::uintmax_t kMaxConfigFileBytes = 16u << 20;
+/// Deepest nesting of mappings and lists accepted in a configuration file.
+inline constexpr int kMaxConfigDepth = 64;
+/// Largest magnitude of a time or duration field [s] (about 11.6 days): far above any run, far
+/// below what integer microseconds can hold.
+inline constexpr double kMaxConfigSeconds = 1e6;
+
+/// One "a.b.c=value" override and where it was given (for error messages), e.g. "--set" or
+/// "dataset.yaml:12".
+struct ConfigOverride {
+  std::string assignment;
+  std::string origin = "--set";
+};
+
 class ConfigNode {
  public:
   /// Parses `file`; throws ConfigError if it is missing, unreadable, not YAML or not a mapping.
@@ -29,7 +51,11 @@ class ConfigNode {
   static ConfigNode LoadString(const std::string& text, const std::string& origin);
 
   /// Like LoadFile, then applies overrides "a.b.c=value" (value parsed as YAML), each replacing
-  /// or adding that key. A malformed override is a ConfigError naming it.
+  /// or adding that key. A malformed override is a ConfigError naming it; so is any later error
+  /// about a key an override set (unknown key, bad value), with the override's origin.
+  static ConfigNode LoadFile(const std::filesystem::path& file,
+                             const std::vector<ConfigOverride>& overrides);
+  /// The same with overrides from the command line (origin "--set").
   static ConfigNode LoadFile(const std::filesystem::path& file,
                              const std::vector<std::string>& overrides);
 
@@ -40,7 +66,11 @@ class ConfigNode {
   const std::string& path() const { return path_; }
   /// 1-based line of this node in its file (0 if unknown).
   int line() const;
+  /// "FILE:LINE" of `key` (of this node if the key is absent), for naming where a value came from.
+  std::string Where(std::string_view key) const;
 
+  /// True if `key` is present with a value. A key present with a null or empty value is a
+  /// ConfigError ("has no value"): it is neither a value nor the default.
   bool Has(std::string_view key) const;
 
   /// Required value; throws ConfigError if missing or of the wrong type.
@@ -73,8 +103,13 @@ class ConfigNode {
   /// A YAML value written back in flow style ("[1, 2]", "paper", "{a: 1}").
   static std::string ToFlowYaml(const YAML::Node& node);
 
-  /// A path value resolved relative to this file's directory; must exist.
-  std::filesystem::path GetExistingPath(std::string_view key) const;
+  /// A duration or time [s] in [min_s, kMaxConfigSeconds] (optional with a default).
+  double GetSeconds(std::string_view key, double min_s = 0.0) const;
+  double GetSeconds(std::string_view key, double fallback, double min_s) const;
+
+  /// A file named by a path value, resolved relative to this file's directory; must be a
+  /// regular file of at most kMaxConfigFileBytes.
+  std::filesystem::path GetExistingFile(std::string_view key) const;
 
   /// Throws ConfigError for the first key that no Get/Child call has used.
   void Finish() const;
@@ -95,11 +130,21 @@ class ConfigNode {
   std::string KeyPath(std::string_view key) const;
   int LineOf(std::string_view key) const;
 
+  // The override that set the key path `key_path` or one of its parents, if any.
+  const ConfigOverride* OverrideOf(const std::string& key_path) const;
+  [[noreturn]] void FailAt(int line, const std::string& key_path, const std::string& reason) const;
+
   YAML::Node node_;
   std::shared_ptr<const std::string> file_;
   std::string path_;
   std::shared_ptr<std::set<std::string>> used_;
+  // Key path -> the override that set it (shared by every node of one file).
+  std::shared_ptr<const std::map<std::string, ConfigOverride>> overrides_;
 };
+
+/// Checks that `file` is a regular file of at most kMaxConfigFileBytes; returns the reason it
+/// is not, or an empty string.
+std::string RegularFileProblem(const std::filesystem::path& file);
 
 template <>
 double ConfigNode::Get<double>(std::string_view key) const;

@@ -8,8 +8,8 @@ namespace vfg::cosim {
 
 CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
   CameraSetup s;
-  s.model_file = node.GetExistingPath("model");
-  s.tags_file = node.GetExistingPath("tags");
+  s.model_file = node.GetExistingFile("model");
+  s.tags_file = node.GetExistingFile("tags");
   s.camera = cam::LoadCameraConfig(s.model_file);
   // The scenario may change the camera file's timing and image realism (sweeps vary them).
   if (auto t = node.MaybeChild("timing")) s.camera.timing = cam::ParseCameraTiming(*t, s.camera.timing);

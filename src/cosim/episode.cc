@@ -52,6 +52,18 @@ int VisionReasonCode(const std::string& name) {
   return reason_code::kVisionBase;
 }
 
+// Why the state has blown up (speeds beyond the termination limits), or "" if it has not.
+std::string BlownUp(const Termination& limits, const sim::ObjectState& o, const Eigen::VectorXd& qd) {
+  if (o.v_WO.norm() > limits.max_object_speed_m_s)
+    return fmt::format("object speed {:.3g} m/s exceeds termination.max_object_speed_m_s = {:g}",
+                       o.v_WO.norm(), limits.max_object_speed_m_s);
+  const double joint = qd.cwiseAbs().maxCoeff();
+  if (joint > limits.max_joint_speed_rad_s)
+    return fmt::format("joint speed {:.3g} rad/s exceeds termination.max_joint_speed_rad_s = {:g}",
+                       joint, limits.max_joint_speed_rad_s);
+  return "";
+}
+
 // Potential and kinetic energy terms of the closed loop (shared model.md section 4.3).
 struct EnergyTerms {
   double kinetic = 0, elastic = 0, grasp = 0, position = 0, attitude = 0;
@@ -380,6 +392,11 @@ EpisodeSummary Episode::Run(const EpisodeOutputs& outputs) {
     if (!o.X_WO.matrix().allFinite() || !sim.q().allFinite() || !sim.qd().allFinite()) {
       s.status = RunStatus::kDiverged;
       s.status_detail = fmt::format("state is not finite at t = {:.4f} s", UsToSeconds(sim.time_us()));
+      break;
+    }
+    if (const std::string blown = BlownUp(sc.termination, o, sim.qd()); !blown.empty()) {
+      s.status = RunStatus::kDiverged;
+      s.status_detail = fmt::format("{} at t = {:.4f} s", blown, UsToSeconds(sim.time_us()));
       break;
     }
     bool stop = false;

@@ -26,7 +26,7 @@ KeyframePath ParseKeyframePath(const vfg::ConfigNode& node, const char* key,
   std::vector<Keyframe> keys;
   for (const vfg::ConfigNode& k : node.Children(key)) {
     Keyframe f;
-    f.t_s = k.Get<double>("t");
+    f.t_s = k.GetSeconds("t");
     f.value = k.Get<Eigen::Vector3d>(value_key);
     k.Require(f.t_s >= 0.0, "t", "must be >= 0 s");
     k.Require(keys.empty() || f.t_s > keys.back().t_s, "t",

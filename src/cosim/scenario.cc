@@ -17,10 +17,13 @@ const std::vector<std::string>& PaperJointOrder() {
 
 namespace {
 
+// Farthest an initial object position may be from the hand-arm's base [m] (its reach is ~2 m).
+constexpr double kMaxWorkspaceRadiusM = 100.0;
+
 ModelFiles ParseModel(const vfg::ConfigNode& m) {
   ModelFiles f;
-  f.hand_arm_urdf = m.GetExistingPath("hand_arm");
-  f.object_urdf = m.GetExistingPath("object");
+  f.hand_arm_urdf = m.GetExistingFile("hand_arm");
+  f.object_urdf = m.GetExistingFile("object");
   f.joint_order = m.Get<std::vector<std::string>>("joint_order", PaperJointOrder());
   f.fingertip_links = m.Get<std::vector<std::string>>(
       "fingertips", {"thumb_tip", "finger2_tip", "finger3_tip"});
@@ -44,6 +47,9 @@ InitialState ParseInitial(const vfg::ConfigNode& s, int num_dofs) {
     for (int i = 0; i < g.size; ++i) init.q[g.offset + i] = v[i];
   }
   init.object_position = s.Get<Eigen::Vector3d>("object_position");
+  s.Require(init.object_position.norm() <= kMaxWorkspaceRadiusM, "object_position",
+            fmt::format("must be within {} m of the world origin (the hand-arm's base)",
+                        kMaxWorkspaceRadiusM));
   init.object_rotation = s.Get<Eigen::Matrix3d>("object_rotation", init.object_rotation);
   const Eigen::Matrix3d& R = init.object_rotation;
   s.Require((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9 &&
@@ -62,7 +68,7 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
   root.Require(!sc.name.empty() && sc.name.find('/') == std::string::npos, "name",
                "must be a non-empty name without '/' (it names the output folder)");
   sc.description = root.Get<std::string>("description", "");
-  sc.duration_s = root.Get<double>("duration_s");
+  sc.duration_s = root.GetSeconds("duration_s");
   root.Require(sc.duration_s > 0.0 && sc.duration_s <= 1e5, "duration_s",
                "must be in (0, 1e5] s");
   sc.seed = static_cast<std::uint64_t>(root.Get<std::int64_t>("seed", 1));
@@ -91,12 +97,18 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
 
   if (auto t = root.MaybeChild("termination")) {
     Termination& term = sc.termination;
-    term.contact_loss_timeout_s = t->Get<double>("contact_loss_timeout_s", term.contact_loss_timeout_s);
+    term.contact_loss_timeout_s =
+        t->GetSeconds("contact_loss_timeout_s", term.contact_loss_timeout_s, 0.0);
     t->Require(term.contact_loss_timeout_s >= 0.0, "contact_loss_timeout_s", "must be >= 0 s");
     term.position_tolerance_m = t->Get<double>("position_tolerance_m", term.position_tolerance_m);
     t->Require(term.position_tolerance_m > 0.0, "position_tolerance_m", "must be > 0 m");
     term.attitude_tolerance_deg = t->Get<double>("attitude_tolerance_deg", term.attitude_tolerance_deg);
     t->Require(term.attitude_tolerance_deg > 0.0, "attitude_tolerance_deg", "must be > 0 deg");
+    term.max_object_speed_m_s = t->Get<double>("max_object_speed_m_s", term.max_object_speed_m_s);
+    t->Require(term.max_object_speed_m_s > 0.0, "max_object_speed_m_s", "must be > 0 m/s");
+    term.max_joint_speed_rad_s =
+        t->Get<double>("max_joint_speed_rad_s", term.max_joint_speed_rad_s);
+    t->Require(term.max_joint_speed_rad_s > 0.0, "max_joint_speed_rad_s", "must be > 0 rad/s");
     t->Finish();
   }
   if (auto o = root.MaybeChild("output")) {
@@ -114,10 +126,11 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
   if (auto e = root.MaybeChild("estimation")) {
     EstimationOptions& est = sc.estimation;
     if (e->Has("vision")) {
-      est.vision_file = e->GetExistingPath("vision");
+      est.vision_file = e->GetExistingFile("vision");
       est.vision = cam::LoadVisionConfig(est.vision_file);
     }
-    est.max_measurement_age_s = e->Get<double>("max_measurement_age_s", est.max_measurement_age_s);
+    est.max_measurement_age_s =
+        e->GetSeconds("max_measurement_age_s", est.max_measurement_age_s, 0.0);
     e->Require(est.max_measurement_age_s > 0.0, "max_measurement_age_s", "must be > 0 s");
     est.recovery_frames = e->Get<int>("recovery_frames", est.recovery_frames);
     e->Require(est.recovery_frames >= 1 && est.recovery_frames <= 1000, "recovery_frames",
@@ -136,6 +149,11 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
                            control::ToString(sc.controller.switching.variant)));
   root.Finish();
   return sc;
+}
+
+Scenario LoadScenario(const std::filesystem::path& file,
+                      const std::vector<vfg::ConfigOverride>& overrides) {
+  return ParseScenario(vfg::ConfigNode::LoadFile(file, overrides));
 }
 
 Scenario LoadScenario(const std::filesystem::path& file,

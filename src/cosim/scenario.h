@@ -39,6 +39,10 @@ struct Termination {
   /// Convergence thresholds used for the summary's time-to-converge [m], [deg].
   double position_tolerance_m = 0.005;
   double attitude_tolerance_deg = 2.0;
+  /// A state moving faster than this has blown up: the run ends as "diverged" [m/s], [rad/s]
+  /// (the prism moves at cm/s and the joints at a few rad/s in every shipped scenario).
+  double max_object_speed_m_s = 50.0;
+  double max_joint_speed_rad_s = 500.0;
 };
 
 struct OutputOptions {
@@ -84,6 +88,9 @@ struct Scenario {
 /// `vfgrasp run --set`). Throws ConfigError (file, line, key, reason).
 Scenario LoadScenario(const std::filesystem::path& file,
                       const std::vector<std::string>& overrides = {});
+/// The same with overrides that carry their origin (named in error messages).
+Scenario LoadScenario(const std::filesystem::path& file,
+                      const std::vector<vfg::ConfigOverride>& overrides);
 
 /// Parses an already loaded scenario node (tests, sweeps).
 Scenario ParseScenario(const vfg::ConfigNode& root);

@@ -123,7 +123,9 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
                      {"propagate_with_fingertips", s.estimation.propagate_with_fingertips}};
   j["termination"] = {{"contact_loss_timeout_s", s.termination.contact_loss_timeout_s},
                       {"position_tolerance_m", s.termination.position_tolerance_m},
-                      {"attitude_tolerance_deg", s.termination.attitude_tolerance_deg}};
+                      {"attitude_tolerance_deg", s.termination.attitude_tolerance_deg},
+                      {"max_object_speed_m_s", s.termination.max_object_speed_m_s},
+                      {"max_joint_speed_rad_s", s.termination.max_joint_speed_rad_s}};
   j["output"] = {{"trace_rate_hz", s.output.trace_rate_hz}, {"plot", s.output.plot},
                  {"video", s.output.video}};
   if (s.camera) {

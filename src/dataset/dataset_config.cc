@@ -183,7 +183,7 @@ DatasetConfig ParseDatasetConfig(const vfg::ConfigNode& root) {
   root.Require(!c.name.empty() && c.name.find('/') == std::string::npos, "name",
                "must be a non-empty name without '/' (it names the output folder)");
   c.base_scenario_text = root.Get<std::string>("base_scenario");
-  c.base_scenario = root.GetExistingPath("base_scenario");
+  c.base_scenario = root.GetExistingFile("base_scenario");
   c.fixed_overrides = root.Get<std::vector<std::string>>("set", {});
   for (const std::string& o : c.fixed_overrides)
     root.Require(o.find('=') != std::string::npos && o.front() != '=', "set",
@@ -196,14 +196,14 @@ DatasetConfig ParseDatasetConfig(const vfg::ConfigNode& root) {
   root.Require(c.first_scene_id >= 0 && c.first_scene_id + c.episodes <= 1000000,
                "first_scene_id", "scene ids (first_scene_id + episode) must be in [0, 999999]");
   if (root.Has("duration_s")) {
-    c.duration_s = root.Get<double>("duration_s");
+    c.duration_s = root.GetSeconds("duration_s");
     root.Require(*c.duration_s > 0.0 && *c.duration_s <= 1e4, "duration_s",
                  "must be in (0, 1e4] s");
   }
   c.save_every_k_frames = root.Get<int>("save_every_k_frames", c.save_every_k_frames);
   root.Require(c.save_every_k_frames >= 1 && c.save_every_k_frames <= 100000,
                "save_every_k_frames", "must be in [1, 100000]");
-  c.skip_first_s = root.Get<double>("skip_first_s", c.skip_first_s);
+  c.skip_first_s = root.GetSeconds("skip_first_s", c.skip_first_s, 0.0);
   c.split = root.Get<std::string>("split", c.split);
   bool split_ok = !c.split.empty();
   for (char ch : c.split)
@@ -234,7 +234,9 @@ DatasetConfig ParseDatasetConfig(const vfg::ConfigNode& root) {
   }
 
   // The base scenario as every episode starts from it: it must have a pinhole camera.
-  c.base = cosim::LoadScenario(c.base_scenario, c.fixed_overrides);
+  std::vector<vfg::ConfigOverride> fixed;
+  for (const std::string& o : c.fixed_overrides) fixed.push_back({o, root.Where("set")});
+  c.base = cosim::LoadScenario(c.base_scenario, fixed);
   root.Require(c.base.camera.has_value(), "base_scenario",
                fmt::format("'{}' has no camera: a dataset needs images", c.base_scenario.string()));
   root.Require(c.base.camera->camera.distortion.IsZero(), "base_scenario",

@@ -14,7 +14,7 @@ PhysicsConfig ParsePhysicsConfig(const vfg::ConfigNode* physics, const vfg::Conf
   PhysicsConfig c;
   if (physics) {
     const vfg::ConfigNode& p = *physics;
-    c.dt_s = p.Get<double>("dt_s", c.dt_s);
+    c.dt_s = p.GetSeconds("dt_s", c.dt_s, 0.0);
     p.Require(c.dt_s >= 1e-6 && c.dt_s <= 0.01, "dt_s", "must be in [1e-6, 0.01] s");
     p.Require(IsWholeMicroseconds(c.dt_s), "dt_s", "must be a whole number of microseconds");
     c.gravity = p.Get<Eigen::Vector3d>("gravity", c.gravity);

@@ -168,7 +168,7 @@ SweepConfig LoadSweepConfig(const std::filesystem::path& file) {
   c.name = root.Get<std::string>("name");
   root.Require(!c.name.empty() && c.name.find('/') == std::string::npos, "name",
                "must be a non-empty name without '/'");
-  c.base_scenario = root.GetExistingPath("base");
+  c.base_scenario = root.GetExistingFile("base");
   if (auto f = root.MaybeChild("fixed")) {
     for (const std::string& key : f->Keys()) {
       CheckParameterName(*f, key);
@@ -184,9 +184,9 @@ SweepConfig LoadSweepConfig(const std::filesystem::path& file) {
     t.out_before = o->Get<Eigen::Vector3d>("out_before", t.out_before);
     t.covering = o->Get<Eigen::Vector3d>("covering", t.covering);
     t.out_after = o->Get<Eigen::Vector3d>("out_after", t.out_after);
-    t.onset_s = o->Get<double>("onset_s", t.onset_s);
-    t.duration_s = o->Get<double>("duration_s", t.duration_s);
-    t.travel_s = o->Get<double>("travel_s", t.travel_s);
+    t.onset_s = o->GetSeconds("onset_s", t.onset_s, 0.0);
+    t.duration_s = o->GetSeconds("duration_s", t.duration_s, 0.0);
+    t.travel_s = o->GetSeconds("travel_s", t.travel_s, 0.0);
     o->Require(t.travel_s > 0, "travel_s", "must be > 0 s");
     o->Finish();
   }
@@ -194,16 +194,16 @@ SweepConfig LoadSweepConfig(const std::filesystem::path& file) {
     FrameoutTemplate& t = c.frameout;
     t.look_at = f->Get<Eigen::Vector3d>("look_at", t.look_at);
     t.away = f->Get<Eigen::Vector3d>("away", t.away);
-    t.onset_s = f->Get<double>("onset_s", t.onset_s);
-    t.duration_s = f->Get<double>("duration_s", t.duration_s);
-    t.turn_s = f->Get<double>("turn_s", t.turn_s);
+    t.onset_s = f->GetSeconds("onset_s", t.onset_s, 0.0);
+    t.duration_s = f->GetSeconds("duration_s", t.duration_s, 0.0);
+    t.turn_s = f->GetSeconds("turn_s", t.turn_s, 0.0);
     f->Require(t.turn_s > 0, "turn_s", "must be > 0 s");
     f->Finish();
   }
   if (auto s = root.MaybeChild("smoke")) {
     c.smoke_episodes = s->Get<int>("episodes", c.smoke_episodes);
     s->Require(c.smoke_episodes >= 1, "episodes", "must be >= 1");
-    c.smoke_duration_s = s->Get<double>("duration_s", c.smoke_duration_s);
+    c.smoke_duration_s = s->GetSeconds("duration_s", c.smoke_duration_s, 0.0);
     s->Require(c.smoke_duration_s > 0, "duration_s", "must be > 0 s");
     s->Finish();
   }

@@ -3,7 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,8 +16,6 @@
 #include <thread>
 
 #include "core/error.h"
-
-extern char** environ;
 
 namespace vfg::sweep {
 
@@ -61,6 +59,19 @@ std::string ReadText(const fs::path& file) {
   return s.str();
 }
 
+// In the forked child (only async-signal-safe calls): die with the parent, redirect stdout to
+// /dev/null and stderr to `log`, exec. Exit code 127 if anything fails before the exec.
+[[noreturn]] void ExecChild(pid_t parent, char* const* argv, const char* log) {
+  if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(127);
+  const int null_fd = open("/dev/null", O_WRONLY);
+  const int log_fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (null_fd < 0 || log_fd < 0 || dup2(null_fd, STDOUT_FILENO) < 0 ||
+      dup2(log_fd, STDERR_FILENO) < 0)
+    _exit(127);
+  execv(argv[0], argv);
+  _exit(127);
+}
+
 // One child `vfgrasp run`; returns its wait status. stderr goes to `log`.
 int RunChild(const RunnerOptions& o, const SweepConfig& c, const EpisodeSpec& e, const fs::path& log,
              std::atomic<pid_t>* pid_out) {
@@ -71,14 +82,11 @@ int RunChild(const RunnerOptions& o, const SweepConfig& c, const EpisodeSpec& e,
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int err = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (err != 0) throw vfg::Error(fmt::format("cannot start {}: {}", argv[0], std::strerror(err)));
+  const std::string log_path = log.string();
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw vfg::Error(fmt::format("cannot start {}: {}", argv[0], std::strerror(errno)));
+  if (pid == 0) ExecChild(parent, argv.data(), log_path.c_str());
   *pid_out = pid;
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
@@ -116,6 +124,16 @@ void RemoveLeftovers(const RunnerOptions& o) {
 
 }  // namespace
 
+bool FinishedWithError(const fs::path& out, const EpisodeSpec& e) {
+  if (!IsFinished(out, e)) return false;
+  try {
+    const nlohmann::json s = nlohmann::json::parse(ReadText(EpisodeDir(out, e.index) / "summary.json"));
+    return s.is_object() && s.contains("status") && s["status"] == "error";
+  } catch (const nlohmann::json::exception&) {
+    return true;  // an unreadable summary is no result
+  }
+}
+
 bool IsFinished(const fs::path& out, const EpisodeSpec& e) {
   const fs::path dir = EpisodeDir(out, e.index);
   if (!fs::exists(dir / "params.json") || !fs::exists(dir / "summary.json")) return false;
@@ -145,7 +163,10 @@ RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>&
       throw vfg::Error(fmt::format(
           "{} holds episode {} of a different sweep (the sweep file changed?): use a new --out",
           params.parent_path().string(), e.index));
-    if (IsFinished(options.out, e)) {
+    if (options.retry_errors && FinishedWithError(options.out, e)) {
+      fs::remove_all(EpisodeDir(options.out, e.index));  // the sweep's own error record
+      todo.push_back(&e);
+    } else if (IsFinished(options.out, e)) {
       ++report.progress.finished;
       ++report.progress.skipped;
     } else {

@@ -2,8 +2,11 @@
 // Runs a sweep's episodes as child processes (`vfgrasp run ... --set ...`), several at a time,
 // each into OUT/episodes/<index>/. Crash-safe and resumable: an episode counts as finished once
 // its params.json is written (atomically, after the child committed its results); re-running
-// skips finished episodes; a child that fails or crashes is recorded with status "error"; on
-// SIGINT/SIGTERM no new episode starts, the running ones are stopped and left unfinished.
+// skips finished episodes; a child that fails or crashes is recorded with status "error" and run
+// again on resume (unless retry_errors is off); on SIGINT/SIGTERM no new episode starts, the
+// running ones are stopped and left unfinished. Children die with the sweep: each is started
+// with PR_SET_PDEATHSIG = SIGKILL (and exits at once if the sweep died before that took effect),
+// so a sweep killed with SIGKILL leaves no `vfgrasp run` behind to commit an episode folder.
 // Each episode is its own process, so its result depends only on its parameters and seed.
 
 #include <atomic>
@@ -21,6 +24,8 @@ struct RunnerOptions {
   int workers = 1;
   int shard_index = 0;  ///< run episodes with index % shard_count == shard_index
   int shard_count = 1;
+  /// Run episodes recorded as "error" by an earlier run again (their folders are replaced).
+  bool retry_errors = true;
   /// Extra overrides for every episode (e.g. a lower trace rate).
   std::vector<std::string> extra_overrides = {"output.trace_rate_hz=10", "output.plot=false"};
 };
@@ -47,6 +52,8 @@ std::filesystem::path EpisodeDir(const std::filesystem::path& out, int index);
 
 /// True if the episode's folder holds a finished run of exactly this episode.
 bool IsFinished(const std::filesystem::path& out, const EpisodeSpec& e);
+/// True if the episode is finished with status "error" (the child failed or crashed).
+bool FinishedWithError(const std::filesystem::path& out, const EpisodeSpec& e);
 
 /// Set by the SIGINT/SIGTERM handler RunEpisodes installs (tests may set it too).
 std::atomic<bool>& InterruptFlag();

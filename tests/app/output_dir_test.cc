@@ -2,21 +2,37 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
 #include "support/paper_fixture.h"
 
 namespace vfg::app {
 namespace {
 
+namespace fs = std::filesystem;
+
+const OutputKind kRun{"run", "manifest.json"};
+
+// The error message of `f`, or "" if it did not throw vfg::Error.
+template <typename F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const vfg::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(StagedOutputDir, NothingAppearsUntilCommitAndOldResultsSurviveAFailure) {
   const auto dir = testing::FreshDir("staging");
   const auto target = dir / "result";
   {
-    StagedOutputDir staging(target);
+    StagedOutputDir staging(target, kRun);
     testing::WriteFile(staging.path() / "summary.json", "old");
     staging.Commit();
   }
   {
-    StagedOutputDir staging(target);
+    StagedOutputDir staging(target, kRun);
     testing::WriteFile(staging.path() / "summary.json", "half");
     EXPECT_EQ(testing::ReadFile(target / "summary.json"), "old");
     // Leaving without Commit (a failed run) discards the staging folder.
@@ -26,11 +42,85 @@ TEST(StagedOutputDir, NothingAppearsUntilCommitAndOldResultsSurviveAFailure) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) entries += e.exists();
   EXPECT_EQ(entries, 1);  // only "result", no leftovers
   {
-    StagedOutputDir staging(target);
+    StagedOutputDir staging(target, kRun);
     testing::WriteFile(staging.path() / "summary.json", "new");
     staging.Commit();
   }
   EXPECT_EQ(testing::ReadFile(target / "summary.json"), "new");
+}
+
+TEST(StagedOutputDir, RefusesAnExistingFileAndLeavesItIntact) {
+  const auto dir = testing::FreshDir("staging_file");
+  const auto target = dir / "notes.txt";
+  testing::WriteFile(target, "precious");
+  const std::string error = ErrorOf([&] { StagedOutputDir staging(target, kRun, true); });
+  EXPECT_NE(error.find("is an existing file"), std::string::npos) << error;
+  EXPECT_EQ(testing::ReadFile(target), "precious");
+}
+
+TEST(StagedOutputDir, RefusesAForeignFolderUnlessForced) {
+  const auto dir = testing::FreshDir("staging_foreign");
+  const auto target = dir / "mine";
+  fs::create_directories(target / "sub");
+  testing::WriteFile(target / "keep.txt", "keep");
+  testing::WriteFile(target / "sub" / "notes.txt", "notes");
+  const std::string error = ErrorOf([&] { StagedOutputDir staging(target, kRun); });
+  EXPECT_NE(error.find("vfgrasp did not write"), std::string::npos) << error;
+  EXPECT_NE(error.find("--force"), std::string::npos) << error;
+  EXPECT_EQ(testing::ReadFile(target / "keep.txt"), "keep");
+  EXPECT_EQ(testing::ReadFile(target / "sub" / "notes.txt"), "notes");
+  // Another command's result is refused too.
+  const auto render = dir / "render";
+  {
+    StagedOutputDir staging(render, {"render", "render.json"});
+    staging.Commit();
+  }
+  EXPECT_NE(ErrorOf([&] { StagedOutputDir staging(render, kRun); }).find("vfgrasp render"),
+            std::string::npos);
+  // --force replaces the folder.
+  {
+    StagedOutputDir staging(target, kRun, true);
+    staging.Commit();
+  }
+  EXPECT_FALSE(fs::exists(target / "keep.txt"));
+  EXPECT_TRUE(fs::exists(target / kResultMarker));
+}
+
+TEST(StagedOutputDir, ReplacesAResultWrittenBeforeTheMarkerExisted) {
+  const auto dir = testing::FreshDir("staging_legacy");
+  const auto target = dir / "old_run";
+  fs::create_directories(target);
+  testing::WriteFile(target / "manifest.json", "{}");
+  StagedOutputDir staging(target, kRun);
+  staging.Commit();
+  EXPECT_FALSE(fs::exists(target / "manifest.json"));
+}
+
+TEST(StagedOutputDir, NormalisesTrailingSlashAndRefusesEmptyPaths) {
+  const auto dir = testing::FreshDir("staging_slash");
+  EXPECT_EQ(NormalizeOutputPath(dir / "x" / ""), dir / "x");
+  EXPECT_NE(ErrorOf([] { NormalizeOutputPath(""); }).find("--out is empty"), std::string::npos);
+  EXPECT_NE(ErrorOf([] { NormalizeOutputPath("/"); }).find("does not name a folder"),
+            std::string::npos);
+  {
+    StagedOutputDir staging(dir.string() + "/x/", kRun);
+    staging.Commit();
+  }
+  EXPECT_TRUE(fs::is_directory(dir / "x"));
+}
+
+TEST(StagedOutputDir, RemovesStagingFoldersOfDeadProcessesOnly) {
+  const auto dir = testing::FreshDir("staging_stale");
+  const auto target = dir / "result";
+  // A staging folder of this (live) process, and one of a pid that no longer exists.
+  StagedOutputDir live(target, kRun);
+  const std::string name = live.path().filename().string();
+  const std::string dead_name = name.substr(0, name.rfind('-') + 1) + "999999999";
+  fs::create_directories(dir / dead_name);
+  testing::WriteFile(dir / dead_name / "trace.csv", "partial");
+  EXPECT_EQ(RemoveStaleStaging(target), 1);
+  EXPECT_FALSE(fs::exists(dir / dead_name));
+  EXPECT_TRUE(fs::exists(live.path()));
 }
 
 }  // namespace

@@ -3,10 +3,14 @@
 #include "app/run_command.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
+#include <chrono>
 #include <regex>
+#include <thread>
 
 #include "core/error.h"
 #include "support/paper_fixture.h"
@@ -76,6 +80,68 @@ TEST(RunCommand, BadInputWritesNothingAndExitsWithTwo) {
   EXPECT_EQ(Exec("run /nonexistent.yaml"), 2);
   EXPECT_EQ(Exec("frobnicate"), 2);
   EXPECT_EQ(Exec("--help"), 0);
+}
+
+}  // namespace
+}  // namespace vfg::app
+
+namespace vfg::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Hidden staging folders beside `target` (".NAME.partial-...").
+std::vector<fs::path> StagingFolders(const fs::path& target) {
+  std::vector<fs::path> found;
+  const std::string prefix = "." + target.filename().string() + ".partial-";
+  for (const auto& e : fs::directory_iterator(target.parent_path()))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) found.push_back(e.path());
+  return found;
+}
+
+TEST(RunCommand, TheRunAfterAKilledRunRemovesItsStagingFolder) {
+  const auto dir = testing::FreshDir("run_killed");
+  const auto scenario = ShortScenario(dir, "paper_ground_truth.yaml", 60.0);
+  const fs::path out = dir / "out";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(VFGRASP_EXECUTABLE, VFGRASP_EXECUTABLE, "run", scenario.c_str(), "--quiet", "--out",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it (SIGKILL: no clean-up) while it is simulating into its staging folder.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (StagingFolders(out).empty() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  ASSERT_EQ(StagingFolders(out).size(), 1u);
+  EXPECT_FALSE(fs::exists(out));  // nothing that looks like a result
+  // The next run into the same folder removes the dead run's staging folder.
+  EXPECT_EQ(Exec("run " + ShortScenario(dir, "paper_ground_truth.yaml", 0.05).string() +
+                 " --quiet --out " + out.string()),
+            0);
+  EXPECT_TRUE(StagingFolders(out).empty());
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+}
+
+TEST(RunCommand, OutputPathsAreCheckedBeforeTheRun) {
+  const auto dir = testing::FreshDir("run_out_paths");
+  const auto scenario = ShortScenario(dir, "paper_ground_truth.yaml", 0.05);
+  // A file at --out is refused and kept; a trailing slash or a relative path is fine.
+  testing::WriteFile(dir / "file.txt", "keep me");
+  EXPECT_EQ(Exec("run " + scenario.string() + " --out " + (dir / "file.txt").string()), 2);
+  EXPECT_EQ(testing::ReadFile(dir / "file.txt"), "keep me");
+  EXPECT_EQ(Exec("run " + scenario.string() + " --quiet --out " + (dir / "x15").string() + "/"), 0);
+  EXPECT_TRUE(fs::exists(dir / "x15" / "summary.json"));
+  EXPECT_EQ(Exec("run " + scenario.string() + " --quiet --out ''"), 2);
+  EXPECT_EQ(std::system(("cd " + dir.string() + " && " + VFGRASP_EXECUTABLE + " run " +
+                         scenario.string() + " --quiet --out rel/out >/dev/null 2>&1")
+                            .c_str()),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "rel" / "out" / "summary.json"));
 }
 
 }  // namespace

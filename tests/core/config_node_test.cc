@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+
+#include "core/time.h"
 
 namespace vfg {
 namespace {
@@ -75,6 +78,97 @@ TEST(ConfigNode, OverridesReplaceAndAddNestedKeys) {
   EXPECT_TRUE(n.Child("new").Child("deep").Get<bool>("key"));
   EXPECT_THROW(ConfigNode::LoadFile(file, {"novalue"}), ConfigError);
   EXPECT_THROW(ConfigNode::LoadFile(file, {"a.b=1"}), ConfigError);  // a is not a mapping
+}
+
+}  // namespace
+}  // namespace vfg
+
+namespace vfg {
+namespace {
+
+// The message of the ConfigError `f` throws ("" if none).
+template <typename F>
+std::string ConfigErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigNode, DuplicateKeysNameBothLines) {
+  const std::string e = ConfigErrorOf(
+      [] { ConfigNode::LoadString("a: 1\nsub:\n  k: 1\n  j: 2\n  k: 3\n", "t.yaml"); });
+  EXPECT_EQ(e, "t.yaml:5: key 'k': given twice, on line 3 and on line 5 (keep one)");
+}
+
+TEST(ConfigNode, NonScalarKeysAndDeepNestingAreClearErrors) {
+  EXPECT_EQ(ConfigErrorOf([] { ConfigNode::LoadString("? [1, 2]\n: 3\n", "t.yaml"); }),
+            "t.yaml:1: a mapping key must be a plain name, not a list or a mapping");
+  const std::string deep = "a: " + std::string(3000, '[') + std::string(3000, ']') + "\n";
+  EXPECT_NE(ConfigErrorOf([&] { ConfigNode::LoadString(deep, "t.yaml"); }).find("nested too deeply"),
+            std::string::npos);
+  const std::string nested = "a: " + std::string(70, '[') + std::string(70, ']') + "\n";
+  EXPECT_NE(ConfigErrorOf([&] { ConfigNode::LoadString(nested, "t.yaml"); })
+                .find("nested deeper than 64 levels"),
+            std::string::npos);
+}
+
+TEST(ConfigNode, NullValuesAreNeitherAValueNorTheDefault) {
+  const ConfigNode n = ConfigNode::LoadString("dt_s: ~\nempty:\n", "t.yaml");
+  EXPECT_EQ(ConfigErrorOf([&] { n.Get<double>("dt_s", 1.0); }),
+            "t.yaml:1: key 'dt_s': has no value (null or empty); give a value, or delete the key "
+            "to use the default");
+  EXPECT_NE(ConfigErrorOf([&] { n.Get<double>("empty"); }).find("has no value"), std::string::npos);
+}
+
+TEST(ConfigNode, TimeFieldsAreRangeCheckedBeforeConversion) {
+  const ConfigNode n = ConfigNode::LoadString("a_s: 1.0e300\nb_s: -1\nc_s: 2.5\n", "t.yaml");
+  EXPECT_EQ(ConfigErrorOf([&] { n.GetSeconds("a_s"); }),
+            "t.yaml:1: key 'a_s': 1e+300 s is outside [0, 1e+06] s");
+  EXPECT_NE(ConfigErrorOf([&] { n.GetSeconds("b_s", 0.0, 0.0); }).find("outside"),
+            std::string::npos);
+  EXPECT_DOUBLE_EQ(n.GetSeconds("c_s"), 2.5);
+  // The conversion itself refuses what integer microseconds cannot hold.
+  EXPECT_THROW(SecondsToUs(1e300), std::out_of_range);
+  EXPECT_THROW(SecondsToUs(std::nan("")), std::out_of_range);
+  EXPECT_EQ(SecondsToUs(1.5), 1500000);
+}
+
+TEST(ConfigNode, FilesMustBeRegularAndOfASaneSize) {
+  const auto dir = std::filesystem::temp_directory_path() / "vfg_config_files";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "sub");
+  EXPECT_NE(ConfigErrorOf([&] { ConfigNode::LoadFile(dir / "sub"); }).find("is a directory"),
+            std::string::npos);
+  EXPECT_NE(ConfigErrorOf([] { ConfigNode::LoadFile("/dev/zero"); }).find("not a regular file"),
+            std::string::npos);
+  { std::ofstream(dir / "big.yaml") << std::string(kMaxConfigFileBytes + 1, '#'); }
+  EXPECT_NE(ConfigErrorOf([&] { ConfigNode::LoadFile(dir / "big.yaml"); }).find("larger than"),
+            std::string::npos);
+  { std::ofstream(dir / "main.yaml") << "model: sub\n"; }
+  const ConfigNode n = ConfigNode::LoadFile(dir / "main.yaml");
+  const std::string e = ConfigErrorOf([&] { n.GetExistingFile("model"); });
+  EXPECT_NE(e.find("main.yaml:1: key 'model':"), std::string::npos) << e;
+  EXPECT_NE(e.find("is a directory"), std::string::npos) << e;
+}
+
+TEST(ConfigNode, ErrorsAboutOverriddenKeysNameTheOverride) {
+  const auto file = std::filesystem::temp_directory_path() / "vfg_override_origin.yaml";
+  { std::ofstream(file) << "a: 1\noutput: {video: true}\n"; }
+  const ConfigNode n = ConfigNode::LoadFile(
+      file, std::vector<ConfigOverride>{{"output.vidoe=false", "dataset.yaml:7"}});
+  n.Get<int>("a");
+  const ConfigNode output = n.Child("output");
+  output.Get<bool>("video");
+  const std::string e = ConfigErrorOf([&] { output.Finish(); });
+  EXPECT_NE(e.find("key 'output.vidoe' (set by override 'output.vidoe=false' from "
+                   "dataset.yaml:7): unknown key"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(ConfigErrorOf([&] { ConfigNode::LoadFile(file, {"a="}); }).find("has no value"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "support/paper_fixture.h"
 
 namespace vfg::cosim {
@@ -58,8 +60,22 @@ TEST(Episode, ExplodingContactStiffnessIsReportedAsDiverged) {
   s.physics.contact.stiffness_k = 1e9;  // far too stiff for dt: the integration blows up
   Episode episode(s);
   const EpisodeSummary summary = episode.Run();
-  EXPECT_NE(summary.status, RunStatus::kOk);
+  // It blows up (the prism flies off at km/s), which is "diverged" with the reason, not "dropped".
+  EXPECT_EQ(summary.status, RunStatus::kDiverged) << summary.status_detail;
+  EXPECT_NE(summary.status_detail.find("speed"), std::string::npos) << summary.status_detail;
+  EXPECT_LT(summary.sim_time_s, 0.1);
   EXPECT_FALSE(summary.grasp_kept);
+  EXPECT_TRUE(std::isfinite(summary.final_position_error_m));
+}
+
+TEST(Episode, AbsurdGainIsReportedAsDivergedWithTheReason) {
+  Scenario s = Shipped("paper_ground_truth.yaml", 1.0);
+  s.controller.K_p = 1e300;  // u is finite but absurd from the first update
+  Episode episode(s);
+  const EpisodeSummary summary = episode.Run();
+  EXPECT_EQ(summary.status, RunStatus::kDiverged) << summary.status_detail;
+  EXPECT_FALSE(summary.status_detail.empty());
+  EXPECT_LT(summary.sim_time_s, 0.01);
 }
 
 }  // namespace

@@ -76,6 +76,46 @@ int Rows(const fs::path& dir) {
   return static_cast<int>(std::count(r.begin(), r.end(), '\n')) - 1;
 }
 
+// Pids of the live processes whose parent is `parent`.
+std::vector<pid_t> ChildrenOf(pid_t parent) {
+  std::vector<pid_t> children;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::istringstream stat(testing::ReadFile(entry.path() / "stat"));
+    std::string pid, comm, state;
+    pid_t ppid = 0;
+    // pid (comm) state ppid ...; comm has no spaces here ("vfgrasp").
+    if (stat >> pid >> comm >> state >> ppid && ppid == parent && state != "Z")
+      children.push_back(static_cast<pid_t>(std::stol(pid)));
+  }
+  return children;
+}
+
+// True if a live process has `needle` in its command line.
+bool AnyProcessMentions(const std::string& needle) {
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = testing::ReadFile(entry.path() / "cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    const std::string stat = testing::ReadFile(entry.path() / "stat");
+    if (cmdline.find(needle) != std::string::npos && stat.find(") Z ") == std::string::npos)
+      return true;
+  }
+  return false;
+}
+
+// Waits up to 60 s for `parent` to have a running child; returns it (0 on time-out).
+pid_t WaitForChild(pid_t parent) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (const std::vector<pid_t> c = ChildrenOf(parent); !c.empty()) return c.front();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return 0;
+}
+
 class SweepRun : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -136,6 +176,43 @@ TEST_F(SweepRun, ResumesAfterAnInterruptionWithoutLostOrDuplicatedRows) {
   // The same rows as an uninterrupted run.
   EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--out", (dir / "clean").string()}), 0);
   EXPECT_EQ(Results(out), Results(dir / "clean"));
+}
+
+TEST_F(SweepRun, SweepKilledWithSigkillLeavesNoChildAndResumes) {
+  const fs::path out = dir / "out";
+  const pid_t pid = Spawn({"sweep", file.string(), "--quiet", "--workers", "2", "--out", out.string()});
+  ASSERT_NE(WaitForChild(pid), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ::kill(pid, SIGKILL);
+  Wait(pid);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  EXPECT_FALSE(AnyProcessMentions(out.string())) << "a vfgrasp run of the killed sweep lives on";
+  // No episode folder without its params.json (a child that committed after the sweep died).
+  for (const auto& entry : fs::directory_iterator(out / "episodes")) {
+    if (entry.path().filename().string()[0] == '.') continue;
+    EXPECT_TRUE(fs::exists(entry.path() / "params.json")) << entry.path();
+  }
+  // The rerun completes: every episode once.
+  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--out", out.string()}), 0);
+  EXPECT_EQ(Rows(out), 6);
+  EXPECT_EQ(Results(out).find(",error,"), std::string::npos);
+}
+
+TEST_F(SweepRun, ACrashedEpisodeIsRetriedOnResumeUnlessNoRetry) {
+  const fs::path out = dir / "out";
+  const pid_t pid = Spawn({"sweep", file.string(), "--quiet", "--out", out.string()});
+  const pid_t child = WaitForChild(pid);
+  ASSERT_NE(child, 0);
+  ::kill(child, SIGKILL);  // the episode's process crashes
+  Wait(pid);
+  EXPECT_EQ(Rows(out), 6);
+  EXPECT_NE(Results(out).find(",error,"), std::string::npos);
+  // --no-retry keeps the error; a plain rerun runs the episode again.
+  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--no-retry", "--out", out.string()}), 0);
+  EXPECT_NE(Results(out).find(",error,"), std::string::npos);
+  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--out", out.string()}), 0);
+  EXPECT_EQ(Rows(out), 6);
+  EXPECT_EQ(Results(out).find(",error,"), std::string::npos);
 }
 
 TEST_F(SweepRun, AChangedSweepFileIsNotMixedIntoOldResults) {
