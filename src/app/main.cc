@@ -48,8 +48,8 @@ int main(int argc, char** argv) {
       app.add_subcommand("render", "Render the camera's view of a scenario at one instant");
   render_cmd->add_option("scenario", render.scenario, "Scenario YAML file (needs a camera)")
       ->required()->check(CLI::ExistingFile);
-  render_cmd->add_option("--at", render.at_s, "Simulated time to render [s]")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  render_cmd->add_option("--at", render.at_s, "Simulated time to render [s], in [0, duration_s]")
+      ->capture_default_str();
   render_cmd->add_option("--out", render_out, "Output folder (default results/<name>/render_<T>s/)");
   render_cmd->add_option("--set", render.overrides, "Override a scenario field (repeatable)");
   render_cmd->add_flag("--quiet,-q", render.quiet, "No progress display");
@@ -185,7 +185,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::fprintf(stderr, "error: %s\nRun with --help for the subcommands and options.\n",
+                 e.what());
+    return 2;
   }
   spdlog::set_pattern("[%l] %v");
   try {

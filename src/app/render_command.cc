@@ -36,8 +36,8 @@ int RenderCommand(const RenderOptions& options) {
     throw vfg::ConfigError(scenario.file.string(), 0, "camera",
                            "the scenario has no camera: nothing to render");
   if (!(options.at_s >= 0.0 && options.at_s <= scenario.duration_s))
-    throw vfg::Error(fmt::format("--at {} is outside the scenario's [0, {}] s", options.at_s,
-                                 scenario.duration_s));
+    throw vfg::Error(fmt::format("--at {} is outside [0, {}] s, the duration of {}", options.at_s,
+                                 scenario.duration_s, scenario.file.string()));
   const double t = options.at_s;
   scenario.duration_s = t;
   cosim::Episode episode(scenario);

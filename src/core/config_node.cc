@@ -40,13 +40,15 @@ int MarkLine(const YAML::Node& node) {
 }
 
 // Refuses non-scalar mapping keys, keys given twice in one mapping and nesting deeper than
-// kMaxConfigDepth, naming the lines.
-void CheckStructure(const YAML::Node& node, const std::string& origin, int depth) {
+// kMaxConfigDepth, naming the lines and the key path (`path` is the node's).
+void CheckStructure(const YAML::Node& node, const std::string& origin, int depth,
+                    const std::string& path = "") {
   if (depth > kMaxConfigDepth)
-    throw ConfigError(origin, MarkLine(node), "",
+    throw ConfigError(origin, MarkLine(node), path,
                       fmt::format("nested deeper than {} levels", kMaxConfigDepth));
   if (node.IsSequence()) {
-    for (const YAML::Node& element : node) CheckStructure(element, origin, depth + 1);
+    for (std::size_t i = 0; i < node.size(); ++i)
+      CheckStructure(node[i], origin, depth + 1, fmt::format("{}[{}]", path, i));
     return;
   }
   if (!node.IsMap()) return;
@@ -56,12 +58,26 @@ void CheckStructure(const YAML::Node& node, const std::string& origin, int depth
       throw ConfigError(origin, MarkLine(entry.first), "",
                         "a mapping key must be a plain name, not a list or a mapping");
     const std::string key = entry.first.Scalar();
+    const std::string key_path = path.empty() ? key : fmt::format("{}.{}", path, key);
     const auto [it, fresh] = lines.emplace(key, MarkLine(entry.first));
     if (!fresh)
-      throw ConfigError(origin, MarkLine(entry.first), key,
+      throw ConfigError(origin, MarkLine(entry.first), key_path,
                         fmt::format("given twice, on line {} and on line {} (keep one)",
                                     it->second, MarkLine(entry.first)));
-    CheckStructure(entry.second, origin, depth + 1);
+    CheckStructure(entry.second, origin, depth + 1, key_path);
+  }
+}
+
+// YAML::Load with the depth-limit exception turned into a clear reason; other parse errors
+// propagate as YAML::Exception.
+YAML::Node ParseYaml(const std::string& text, const std::string& origin) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw ConfigError(origin, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
+                      fmt::format("not valid YAML: nested too deeply (vfgrasp files nest at most "
+                                  "{} levels)",
+                                  kMaxConfigDepth));
   }
 }
 
@@ -100,25 +116,24 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file) {
   if (const std::string problem = RegularFileProblem(file); !problem.empty())
     throw ConfigError(name, 0, "", problem);
   std::ifstream in(file, std::ios::binary);
-  std::stringstream text;
-  if (!in || !(text << in.rdbuf())) throw ConfigError(name, 0, "", "file cannot be read");
-  return LoadString(text.str(), name);
+  if (!in) throw ConfigError(name, 0, "", "file cannot be read");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw ConfigError(name, 0, "", "file cannot be read");
+  return LoadString(text, name);
 }
 
 ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& origin) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
-  } catch (const YAML::DeepRecursion& e) {
-    throw ConfigError(origin, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
-                      fmt::format("not valid YAML: nested too deeply (vfgrasp files nest at most "
-                                  "{} levels)",
-                                  kMaxConfigDepth));
+    root = ParseYaml(text, origin);
   } catch (const YAML::Exception& e) {
     throw ConfigError(origin, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                       fmt::format("not valid YAML: {}", e.msg));
   }
-  if (!root.IsMap()) throw ConfigError(origin, 0, "", "expected a YAML mapping at the top level");
+  if (!root.IsMap())
+    throw ConfigError(origin, 0, "",
+                      root.IsNull() ? "the file is empty: expected a YAML mapping at the top level"
+                                    : "expected a YAML mapping at the top level");
   CheckStructure(root, origin, 0);
   return ConfigNode(root, std::make_shared<const std::string>(origin), "");
 }
@@ -143,7 +158,7 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file,
     const std::string path = o.substr(0, eq);
     YAML::Node value;
     try {
-      value = YAML::Load(o.substr(eq + 1));
+      value = ParseYaml(o.substr(eq + 1), file.string());
       CheckStructure(value, file.string(), 1);
     } catch (const YAML::Exception& e) {
       throw ConfigError(file.string(), path, fmt::format("the value is not YAML: {}", e.msg), o,
@@ -215,8 +230,11 @@ std::string ConfigNode::KeyPath(std::string_view key) const {
 }
 
 int ConfigNode::LineOf(std::string_view key) const {
-  const YAML::Node value = node_[std::string(key)];
-  return value.IsDefined() ? MarkLine(value) : MarkLine(node_);
+  // The key's own line (an empty value's mark would be the next line's).
+  if (node_.IsMap())
+    for (const auto& entry : node_)
+      if (entry.first.IsScalar() && entry.first.Scalar() == key) return MarkLine(entry.first);
+  return MarkLine(node_);
 }
 
 const ConfigOverride* ConfigNode::OverrideOf(const std::string& key_path) const {

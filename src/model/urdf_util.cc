@@ -1,20 +1,57 @@
 #include "model/urdf_util.h"
 
 #include <fmt/format.h>
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <mutex>
+#include <string>
+#include <vector>
 
+#include "core/config_node.h"
 #include "core/error.h"
 
 namespace vfg::model {
 
+namespace {
+
+// Collects urdfdom's console messages (it prints its parse errors through console_bridge) so
+// that they become part of vfgrasp's error instead of lines on stderr before it.
+class CollectingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN && messages.size() < 3)
+      messages.push_back(text);
+  }
+  std::vector<std::string> messages;
+};
+
+std::mutex& ConsoleMutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
 urdf::ModelInterfaceSharedPtr ParseUrdfFile(const std::filesystem::path& file) {
-  if (!std::filesystem::exists(file))
-    throw vfg::Error(fmt::format("{}: URDF file does not exist", file.string()));
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(file.string());
-  if (!model)
-    throw vfg::Error(fmt::format("{}: not a valid URDF (urdfdom could not parse it)", file.string()));
+  if (const std::string problem = vfg::RegularFileProblem(file); !problem.empty())
+    throw vfg::Error(fmt::format("{}: URDF {}", file.string(), problem));
+  CollectingHandler handler;
+  urdf::ModelInterfaceSharedPtr model;
+  {
+    const std::lock_guard<std::mutex> lock(ConsoleMutex());
+    console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+    console_bridge::useOutputHandler(&handler);
+    model = urdf::parseURDFFile(file.string());
+    console_bridge::useOutputHandler(previous);
+  }
+  if (!model) {
+    std::string why;
+    for (const std::string& m : handler.messages) why += fmt::format("{}{}", why.empty() ? "" : "; ", m);
+    throw vfg::Error(fmt::format("{}: not a valid URDF (urdfdom: {})", file.string(),
+                                 why.empty() ? "could not parse it" : why));
+  }
   return model;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <map>
 #include <set>
 
 #include "cosim/scenario.h"
@@ -70,7 +71,8 @@ SweepBlock ParseBlock(const vfg::ConfigNode& b, std::size_t index) {
       RandomParameter rp;
       rp.name = name;
       const int kinds = p.Has("uniform") + p.Has("log_uniform") + p.Has("choice");
-      p.Require(kinds == 1, name, "give exactly one of uniform: [lo, hi], log_uniform: [lo, hi], choice: [...]");
+      params.Require(kinds == 1, name,
+                     "give exactly one of uniform: [lo, hi], log_uniform: [lo, hi], choice: [...]");
       if (p.Has("choice")) {
         rp.kind = RandomParameter::Kind::kChoice;
         const YAML::Node c = p.GetRaw("choice");
@@ -210,18 +212,26 @@ SweepConfig LoadSweepConfig(const std::filesystem::path& file) {
   const std::vector<vfg::ConfigNode> blocks = root.Children("blocks");
   root.Require(!blocks.empty(), "blocks", "a sweep needs at least one block");
   std::set<std::string> names;
+  std::map<std::string, int> block_lines;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     c.blocks.push_back(ParseBlock(blocks[i], i));
     blocks[i].Require(names.insert(c.blocks.back().name).second, "name", "block names must differ");
+    block_lines[c.blocks.back().name] = blocks[i].line();
   }
   root.Finish();
 
-  // Every episode must be a valid scenario: check them all now, before anything runs.
+  // Every episode must be a valid scenario: check them all now, before anything runs. Its
+  // overrides come from the sweep file (the fixed ones and its block).
   for (const EpisodeSpec& e : EnumerateEpisodes(c)) {
+    const int line = block_lines[e.block];
+    std::vector<vfg::ConfigOverride> overrides;
+    for (const std::string& o : e.overrides)
+      overrides.push_back({o, fmt::format("{}:{} (block '{}', episode {})", file.string(), line,
+                                          e.block, e.index)});
     try {
-      cosim::LoadScenario(c.base_scenario, e.overrides);
+      cosim::LoadScenario(c.base_scenario, overrides);
     } catch (const vfg::ConfigError& err) {
-      throw vfg::ConfigError(file.string(), 0, fmt::format("blocks.{}", e.block),
+      throw vfg::ConfigError(file.string(), line, fmt::format("blocks.{}", e.block),
                              fmt::format("episode {} is not a valid scenario: {}", e.index, err.what()));
     }
   }
