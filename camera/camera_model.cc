@@ -43,11 +43,13 @@ Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
 namespace {
 
 Eigen::Isometry3d ParsePose(const vfg::ConfigNode& pose) {
-  // Either position + look_at (+ up), or position + rotation (3x3, columns = camera axes in parent).
+  // Either position + look_at (+ up), or position + rotation (3x3, columns = camera axes in
+  // parent).
   const Eigen::Vector3d position = pose.Get<Eigen::Vector3d>("position");
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   if (pose.Has("look_at")) {
-    pose.Require(!pose.Has("rotation"), "rotation", "give either 'look_at' or 'rotation', not both");
+    pose.Require(!pose.Has("rotation"), "rotation",
+                 "give either 'look_at' or 'rotation', not both");
     const Eigen::Vector3d target = pose.Get<Eigen::Vector3d>("look_at");
     const Eigen::Vector3d up = pose.Get<Eigen::Vector3d>("up", Eigen::Vector3d(0, 0, 1));
     pose.Require((target - position).norm() > 1e-9, "look_at", "must differ from 'position'");
@@ -56,9 +58,9 @@ Eigen::Isometry3d ParsePose(const vfg::ConfigNode& pose) {
     X = LookAt(position, target, up);
   } else {
     const Eigen::Matrix3d R = pose.Get<Eigen::Matrix3d>("rotation");
-    pose.Require((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
-                     R.determinant() > 0.0,
-                 "rotation", "must be a rotation matrix (orthonormal, det +1)");
+    pose.Require(
+        (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0.0,
+        "rotation", "must be a rotation matrix (orthonormal, det +1)");
     X.linear() = R;
     X.translation() = position;
   }
@@ -85,7 +87,8 @@ CameraConfig ParseCameraConfig(const vfg::ConfigNode& node) {
   k.cx = in.Get<double>("cx", (k.width - 1) * 0.5);
   k.cy = in.Get<double>("cy", (k.height - 1) * 0.5);
   in.Require(k.cx >= 0.0 && k.cx <= k.width - 1, "cx", "principal point must lie inside the image");
-  in.Require(k.cy >= 0.0 && k.cy <= k.height - 1, "cy", "principal point must lie inside the image");
+  in.Require(k.cy >= 0.0 && k.cy <= k.height - 1, "cy",
+             "principal point must lie inside the image");
   in.Finish();
 
   if (auto d = node.MaybeChild("distortion")) {

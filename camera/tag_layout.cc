@@ -68,8 +68,8 @@ TagLayout LoadTagLayout(const std::filesystem::path& file) {
   layout.family = root.Get<std::string>("family");
   root.Require(layout.family == "tag36h11", "family", "only 'tag36h11' is supported");
   layout.surface_offset_m = root.Get<double>("surface_offset_m", 0.0);
-  root.Require(layout.surface_offset_m >= 0.0 && layout.surface_offset_m < 0.01,
-               "surface_offset_m", "must be in [0, 0.01) m");
+  root.Require(layout.surface_offset_m >= 0.0 && layout.surface_offset_m < 0.01, "surface_offset_m",
+               "must be in [0, 0.01) m");
 
   for (const vfg::ConfigNode& f : root.Children("faces")) {
     ObjectFace face;
@@ -138,8 +138,9 @@ TagLayout LoadTagLayout(const std::filesystem::path& file) {
           Eigen::Vector3d(half, half, 0), Eigen::Vector3d(-half, half, 0)}) {
       const Eigen::Vector3d d = tag.X_OT * corner - face->origin;
       t.Require(face->Contains(Eigen::Vector2d(d.dot(face->u_axis), d.dot(face->v_axis()))),
-                "position", fmt::format("tag {} (with its white border) does not fit on face '{}'",
-                                        tag.id, tag.face));
+                "position",
+                fmt::format("tag {} (with its white border) does not fit on face '{}'", tag.id,
+                            tag.face));
     }
     layout.tags.push_back(tag);
   }

@@ -20,7 +20,7 @@ namespace vfg::cam {
 /// A planar face of the object, in the object frame.
 struct ObjectFace {
   std::string name;
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< a point on the face [m]
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();   ///< a point on the face [m]
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< outward unit normal
   Eigen::Vector3d u_axis = Eigen::Vector3d::UnitX();  ///< unit in-face axis, orthogonal to normal
   Eigen::Vector2d u_range = {-1, 1};  ///< extent of the face along u from origin [m]

@@ -10,8 +10,7 @@ constexpr int kPointsPerEdge = 8;  // edges curve under distortion: sample them
 
 }  // namespace
 
-std::vector<TagVisibility> ComputeTagVisibility(const CameraConfig& camera,
-                                                const TagLayout& layout,
+std::vector<TagVisibility> ComputeTagVisibility(const CameraConfig& camera, const TagLayout& layout,
                                                 const Eigen::Isometry3d& X_CO, const cv::Mat& mask,
                                                 std::uint16_t object_id) {
   const Intrinsics& k = camera.intrinsics;
@@ -29,7 +28,8 @@ std::vector<TagVisibility> ComputeTagVisibility(const CameraConfig& camera,
   struct Coverage {
     double total = 0, in_frame = 0, visible = 0;
   };
-  const auto cover = [&](const Eigen::Isometry3d& X_CT, const std::array<Eigen::Vector3d, 4>& quad_T,
+  const auto cover = [&](const Eigen::Isometry3d& X_CT,
+                         const std::array<Eigen::Vector3d, 4>& quad_T,
                          std::vector<cv::Point2d>* projected) {
     std::vector<cv::Point3d> outline;
     for (int c = 0; c < 4; ++c) {
@@ -80,7 +80,8 @@ std::vector<TagVisibility> ComputeTagVisibility(const CameraConfig& camera,
     }
     const Coverage black = cover(X_CT, TagCornersInTag(tag.size_m), &projected);
     for (int c = 0; c < 4; ++c)
-      v.corners_px[c] = Eigen::Vector2d(projected[c * kPointsPerEdge].x, projected[c * kPointsPerEdge].y);
+      v.corners_px[c] =
+          Eigen::Vector2d(projected[c * kPointsPerEdge].x, projected[c * kPointsPerEdge].y);
     if (!v.faces_camera) {
       out.push_back(v);
       continue;

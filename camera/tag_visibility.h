@@ -21,9 +21,9 @@ struct TagVisibility {
   /// detector's corner order; pixel centres at integer coordinates.
   std::array<Eigen::Vector2d, 4> corners_px;
   bool faces_camera = false;  ///< printed side toward the camera and in front of it
-  double area_px = 0.0;  ///< projected area of the black square (whole, also off-image) [px]
+  double area_px = 0.0;       ///< projected area of the black square (whole, also off-image) [px]
   double in_frame_fraction = 0.0;  ///< part of that area inside the image
-  double visible_fraction = 0.0;  ///< part showing the object's instance id in the mask
+  double visible_fraction = 0.0;   ///< part showing the object's instance id in the mask
   /// The same for the whole printed tag, white quiet zone included (edge size * 10 / 8): the
   /// detector needs that white ring to find the black square.
   double visible_fraction_with_quiet_zone = 0.0;
@@ -31,8 +31,7 @@ struct TagVisibility {
 
 /// Visibility of every tag of `layout` for the object at X_CO (object in camera frame).
 /// `mask` is the rendered CV_16UC1 instance mask; `object_id` the object's instance id.
-std::vector<TagVisibility> ComputeTagVisibility(const CameraConfig& camera,
-                                                const TagLayout& layout,
+std::vector<TagVisibility> ComputeTagVisibility(const CameraConfig& camera, const TagLayout& layout,
                                                 const Eigen::Isometry3d& X_CO, const cv::Mat& mask,
                                                 std::uint16_t object_id);
 

@@ -1,7 +1,5 @@
 #include "camera/render/mesh.h"
 
-#include "core/obj_file.h"
-
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
@@ -11,6 +9,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/obj_file.h"
 
 namespace vfg::cam {
 

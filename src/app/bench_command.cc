@@ -10,15 +10,15 @@
 
 #include "app/machine.h"
 #include "app/output_dir.h"
-#include "app/version.h"
 #include "app/plot.h"
+#include "app/version.h"
 #include "camera/render/render_benchmark.h"
 #include "camera/vision/vision_benchmark.h"
-#include "model/object_model.h"
 #include "core/error.h"
 #include "cosim/episode.h"
 #include "cosim/scene_builder.h"
 #include "model/kinematics.h"
+#include "model/object_model.h"
 #include "sim/simulation.h"
 
 namespace vfg::app {
@@ -46,10 +46,11 @@ int BenchSimCommand(const BenchSimOptions& options) {
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
   scenario.duration_s = options.duration_s;
   std::vector<double> rtf, steps_per_s;
-  fmt::print("bench sim: {} for {:.1f} s simulated, {} repeats, dt = {} s, control {} Hz, "
-             "solver {}\n",
-             scenario.name, scenario.duration_s, options.repeat, scenario.physics.dt_s,
-             scenario.controller.rate_hz, sim::ToString(scenario.physics.solver));
+  fmt::print(
+      "bench sim: {} for {:.1f} s simulated, {} repeats, dt = {} s, control {} Hz, "
+      "solver {}\n",
+      scenario.name, scenario.duration_s, options.repeat, scenario.physics.dt_s,
+      scenario.controller.rate_hz, sim::ToString(scenario.physics.solver));
   std::string last_status;
   for (int r = 0; r < options.repeat; ++r) {
     cosim::Episode episode(scenario);
@@ -114,22 +115,27 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
     camera.intrinsics.cx = (w - 1) * 0.5;
     camera.intrinsics.cy = (h - 1) * 0.5;
     const cam::RenderBenchmark b = cam::BenchmarkRenderer(camera, scene, X_WC, options.frames);
-    fmt::print("  {}x{}: RGB {:.0f} fps (median {:.2f} ms), RGB+depth+mask {:.0f} fps (median "
-               "{:.2f} ms), {} triangles\n",
-               w, h, b.rgb.fps, b.rgb.median_ms, b.rgb_depth_mask.fps, b.rgb_depth_mask.median_ms,
-               b.triangles);
-    results.push_back({{"width", w}, {"height", h}, {"triangles", b.triangles},
-                       {"rgb_fps", b.rgb.fps}, {"rgb_median_ms", b.rgb.median_ms},
+    fmt::print(
+        "  {}x{}: RGB {:.0f} fps (median {:.2f} ms), RGB+depth+mask {:.0f} fps (median "
+        "{:.2f} ms), {} triangles\n",
+        w, h, b.rgb.fps, b.rgb.median_ms, b.rgb_depth_mask.fps, b.rgb_depth_mask.median_ms,
+        b.triangles);
+    results.push_back({{"width", w},
+                       {"height", h},
+                       {"triangles", b.triangles},
+                       {"rgb_fps", b.rgb.fps},
+                       {"rgb_median_ms", b.rgb.median_ms},
                        {"rgb_depth_mask_fps", b.rgb_depth_mask.fps},
-                       {"rgb_depth_mask_median_ms", b.rgb_depth_mask.median_ms}, {"gl", b.gl}});
+                       {"rgb_depth_mask_median_ms", b.rgb_depth_mask.median_ms},
+                       {"gl", b.gl}});
   }
   fmt::print("machine: {}\n", MachineDescription());
   if (options.out) {
     StagedOutputDir staging(*options.out, kBenchRender);
-    const nlohmann::json j = {{"benchmark", "render"}, {"scenario", scenario.name},
-                              {"frames", options.frames}, {"results", results},
-                              {"machine", MachineDescription()},
-                              {"vfgrasp_version", VersionString()}};
+    const nlohmann::json j = {
+        {"benchmark", "render"},           {"scenario", scenario.name},
+        {"frames", options.frames},        {"results", results},
+        {"machine", MachineDescription()}, {"vfgrasp_version", VersionString()}};
     std::ofstream(staging.path() / "bench_render.json") << j.dump(2) << '\n';
     staging.Commit();
   }
@@ -141,25 +147,30 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
   scenario.duration_s = options.duration_s;
   if (!scenario.camera)
-    throw vfg::ConfigError(scenario.file.string(), 0, "camera", "the loop benchmark needs a camera");
+    throw vfg::ConfigError(scenario.file.string(), 0, "camera",
+                           "the loop benchmark needs a camera");
   cosim::Episode episode(scenario);
   const cosim::EpisodeSummary s = episode.Run();
   const cosim::StageTimes& st = s.stage_times;
   const double other = s.wall_time_s - st.physics - st.control - st.scene - st.render - st.detect -
                        st.pose - st.video;
   const cam::Intrinsics& k = scenario.camera->camera.intrinsics;
-  fmt::print("bench loop: {} for {:.1f} s simulated, {}x{} at {:g} fps, dt {} s, control {} Hz ({})\n",
-             scenario.name, s.sim_time_s, k.width, k.height, scenario.camera->camera.timing.fps,
-             scenario.physics.dt_s, scenario.controller.rate_hz, cosim::ToString(s.status));
+  fmt::print(
+      "bench loop: {} for {:.1f} s simulated, {}x{} at {:g} fps, dt {} s, control {} Hz ({})\n",
+      scenario.name, s.sim_time_s, k.width, k.height, scenario.camera->camera.timing.fps,
+      scenario.physics.dt_s, scenario.controller.rate_hz, cosim::ToString(s.status));
   fmt::print("  real-time factor {:.2f} ({:.1f} s wall, {} frames)\n", s.real_time_factor,
              s.wall_time_s, s.camera_frames);
   const auto row = [&](const char* name, double t) {
     fmt::print("  {:<9} {:7.2f} s  {:5.1f} %  {:7.3f} ms per {}\n", name, t,
                100 * t / s.wall_time_s,
-               1e3 * t / (std::string(name) == "physics" ? s.physics_steps
-                          : std::string(name) == "control" ? s.control_steps
-                                                           : std::max<std::int64_t>(1, s.camera_frames)),
-               std::string(name) == "physics" ? "step" : std::string(name) == "control" ? "update" : "frame");
+               1e3 * t /
+                   (std::string(name) == "physics"   ? s.physics_steps
+                    : std::string(name) == "control" ? s.control_steps
+                                                     : std::max<std::int64_t>(1, s.camera_frames)),
+               std::string(name) == "physics"   ? "step"
+               : std::string(name) == "control" ? "update"
+                                                : "frame");
   };
   row("physics", st.physics);
   row("control", st.control);
@@ -171,14 +182,22 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
   fmt::print("machine: {}\n", MachineDescription());
   if (options.out) {
     StagedOutputDir staging(*options.out, kBenchLoop);
-    const nlohmann::json j = {
-        {"benchmark", "loop"}, {"scenario", scenario.name}, {"sim_time_s", s.sim_time_s},
-        {"wall_time_s", s.wall_time_s}, {"real_time_factor", s.real_time_factor},
-        {"camera_frames", s.camera_frames},
-        {"stage_wall_time_s", {{"physics", st.physics}, {"control", st.control}, {"scene", st.scene},
-                               {"render", st.render}, {"detect", st.detect}, {"pose", st.pose},
-                               {"other", other}}},
-        {"machine", MachineDescription()}, {"vfgrasp_version", VersionString()}};
+    const nlohmann::json j = {{"benchmark", "loop"},
+                              {"scenario", scenario.name},
+                              {"sim_time_s", s.sim_time_s},
+                              {"wall_time_s", s.wall_time_s},
+                              {"real_time_factor", s.real_time_factor},
+                              {"camera_frames", s.camera_frames},
+                              {"stage_wall_time_s",
+                               {{"physics", st.physics},
+                                {"control", st.control},
+                                {"scene", st.scene},
+                                {"render", st.render},
+                                {"detect", st.detect},
+                                {"pose", st.pose},
+                                {"other", other}}},
+                              {"machine", MachineDescription()},
+                              {"vfgrasp_version", VersionString()}};
     std::ofstream(staging.path() / "bench_loop.json") << j.dump(2) << '\n';
     staging.Commit();
   }
@@ -219,9 +238,10 @@ int BenchVisionCommand(const BenchVisionOptions& options) {
     renderer.Render(scene, Eigen::Isometry3d::Identity(), cam::RenderOutputs::kRgb, &frame);
     return frame.rgb.clone();
   };
-  const cam::VisionBenchmarkResult r = cam::RunVisionBenchmark(
-      config, vision, camera, tags, source,
-      [&](const std::string& line) { if (!options.quiet) fmt::print(stderr, "{}\n", line); });
+  const cam::VisionBenchmarkResult r =
+      cam::RunVisionBenchmark(config, vision, camera, tags, source, [&](const std::string& line) {
+        if (!options.quiet) fmt::print(stderr, "{}\n", line);
+      });
 
   StagedOutputDir staging(options.out, kBenchVision);
   nlohmann::json j = cam::ToJson(r);
@@ -236,9 +256,10 @@ int BenchVisionCommand(const BenchVisionOptions& options) {
   if (!problem.empty()) fmt::print(stderr, "warning: figures not written: {}\n", problem);
   staging.Commit();
   fmt::print("bench vision ({} images, {}):\n", r.clean.images, MachineDescription());
-  fmt::print("  clean: median {:.2f} mm / {:.3f} deg, p95 {:.2f} mm / {:.3f} deg, {} of {} measured\n",
-             r.clean.median_translation_mm, r.clean.median_rotation_deg, r.clean.p95_translation_mm,
-             r.clean.p95_rotation_deg, r.clean.accepted, r.clean.images);
+  fmt::print(
+      "  clean: median {:.2f} mm / {:.3f} deg, p95 {:.2f} mm / {:.3f} deg, {} of {} measured\n",
+      r.clean.median_translation_mm, r.clean.median_rotation_deg, r.clean.p95_translation_mm,
+      r.clean.p95_rotation_deg, r.clean.accepted, r.clean.images);
   fmt::print("  false-accept rate under occlusion: {:.4f} (tag alone), {:.4f} (all tags)\n",
              r.false_accept_rate, r.false_accept_rate_all_tags);
   fmt::print("  detect + pose: median {:.2f} ms (detect {:.2f}, pose {:.2f}), p95 {:.2f} ms\n",

@@ -34,10 +34,11 @@ void PrintTimes(const GenerationSummary& s) {
   const GenerationTimes& t = s.times;
   const double total = t.loop + t.label + t.write;
   const double per = s.frames > 0 ? 1e3 / static_cast<double>(s.frames) : 0.0;
-  fmt::print("  worker time per image written: loop {:.1f} ms, labels {:.1f} ms, PNG+JSON {:.1f} ms "
-             "({:.0f} / {:.0f} / {:.0f} %)\n",
-             t.loop * per, t.label * per, t.write * per, 100 * t.loop / total,
-             100 * t.label / total, 100 * t.write / total);
+  fmt::print(
+      "  worker time per image written: loop {:.1f} ms, labels {:.1f} ms, PNG+JSON {:.1f} ms "
+      "({:.0f} / {:.0f} / {:.0f} %)\n",
+      t.loop * per, t.label * per, t.write * per, 100 * t.loop / total, 100 * t.label / total,
+      100 * t.write / total);
 }
 
 // Every regular file under `root`, by relative path, with its bytes.
@@ -77,11 +78,12 @@ int DatasetCommand(const DatasetOptions& options) {
     std::string status_text;
     for (const auto& [name, count] : statuses)
       status_text += fmt::format("{}{} {}", status_text.empty() ? "" : ", ", count, name);
-    fmt::print("dataset {}: {} episodes ({}), {} images in {:.1f} s ({:.1f} images/s, {} "
-               "worker{}) -> {}\n",
-               config.name, s.episodes.size(), status_text, s.frames, s.wall_time_s,
-               static_cast<double>(s.frames) / s.wall_time_s, options.workers,
-               options.workers == 1 ? "" : "s", staging.target().string());
+    fmt::print(
+        "dataset {}: {} episodes ({}), {} images in {:.1f} s ({:.1f} images/s, {} "
+        "worker{}) -> {}\n",
+        config.name, s.episodes.size(), status_text, s.frames, s.wall_time_s,
+        static_cast<double>(s.frames) / s.wall_time_s, options.workers,
+        options.workers == 1 ? "" : "s", staging.target().string());
     PrintTimes(s);
   }
   return 0;
@@ -98,17 +100,18 @@ int BenchDatasetCommand(const BenchDatasetOptions& options) {
     overrides.push_back(fmt::format("save_every_k_frames={}", *options.save_every_k_frames));
   const DatasetConfig config = LoadDatasetConfig(options.config, overrides);
   const cam::Intrinsics& k = config.base.camera->camera.intrinsics;
-  fmt::print("bench dataset: {} ({}), {} episodes x {:g} s, every {} frame(s) of {}x{} at {:g} "
-             "fps\n",
-             config.name, options.config.string(), config.episodes, config.EpisodeDuration(),
-             config.save_every_k_frames, k.width, k.height, config.base.camera->camera.timing.fps);
+  fmt::print(
+      "bench dataset: {} ({}), {} episodes x {:g} s, every {} frame(s) of {}x{} at {:g} "
+      "fps\n",
+      config.name, options.config.string(), config.episodes, config.EpisodeDuration(),
+      config.save_every_k_frames, k.width, k.height, config.base.camera->camera.timing.fps);
 
   nlohmann::json results = nlohmann::json::array();
   std::optional<std::map<std::string, std::string>> reference;
   bool identical = true;
   for (int workers : options.workers) {
-    const fs::path dir = fs::temp_directory_path() /
-                         fmt::format("vfgrasp_bench_dataset_{}_{}", ::getpid(), workers);
+    const fs::path dir =
+        fs::temp_directory_path() / fmt::format("vfgrasp_bench_dataset_{}_{}", ::getpid(), workers);
     fs::remove_all(dir);
     GenerateOptions generate;
     generate.workers = workers;
@@ -122,13 +125,13 @@ int BenchDatasetCommand(const BenchDatasetOptions& options) {
     if (reference && tree != *reference) identical = false;
     if (!reference) reference = std::move(tree);
     fs::remove_all(dir);
-    results.push_back({{"workers", workers},
-                       {"images", s.frames},
-                       {"wall_time_s", s.wall_time_s},
-                       {"images_per_s", fps},
-                       {"worker_seconds", {{"loop", s.times.loop},
-                                           {"label", s.times.label},
-                                           {"write", s.times.write}}}});
+    results.push_back(
+        {{"workers", workers},
+         {"images", s.frames},
+         {"wall_time_s", s.wall_time_s},
+         {"images_per_s", fps},
+         {"worker_seconds",
+          {{"loop", s.times.loop}, {"label", s.times.label}, {"write", s.times.write}}}});
   }
   fmt::print("  datasets written with {} worker counts are {}\nmachine: {}\n",
              options.workers.size(), identical ? "byte-identical" : "DIFFERENT",

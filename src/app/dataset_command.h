@@ -13,10 +13,10 @@
 namespace vfg::app {
 
 struct DatasetOptions {
-  std::filesystem::path config;  ///< the dataset YAML file
+  std::filesystem::path config;              ///< the dataset YAML file
   std::optional<std::filesystem::path> out;  ///< default results/<dataset name>/
-  int workers = 1;  ///< episodes run in parallel (threads)
-  bool quiet = false;  ///< no progress line or final report
+  int workers = 1;                           ///< episodes run in parallel (threads)
+  bool quiet = false;                        ///< no progress line or final report
   bool force = false;  ///< replace an --out folder that is not a previous result of this command
 };
 
@@ -25,11 +25,11 @@ struct DatasetOptions {
 int DatasetCommand(const DatasetOptions& options);
 
 struct BenchDatasetOptions {
-  std::filesystem::path config;  ///< default experiments/dataset.yaml
-  int episodes = 4;  ///< episodes per timing (overrides the file's)
-  double duration_s = 4.0;  ///< simulated seconds per episode
-  std::optional<int> save_every_k_frames;  ///< default: the file's
-  std::vector<int> workers = {1, 2};  ///< one timing per entry
+  std::filesystem::path config;              ///< default experiments/dataset.yaml
+  int episodes = 4;                          ///< episodes per timing (overrides the file's)
+  double duration_s = 4.0;                   ///< simulated seconds per episode
+  std::optional<int> save_every_k_frames;    ///< default: the file's
+  std::vector<int> workers = {1, 2};         ///< one timing per entry
   std::optional<std::filesystem::path> out;  ///< writes bench_dataset.json there
 };
 

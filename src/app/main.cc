@@ -1,11 +1,10 @@
 // vfgrasp: the command-line front end. Each subcommand lives in its own file; this one only
 // parses arguments and turns errors into messages and exit codes (0 ok, 1 run failed, 2 input).
 
-#include <CLI/CLI.hpp>
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 
-#include <malloc.h>
-
+#include <CLI/CLI.hpp>
 #include <cstdio>
 
 #include "app/bench_command.h"
@@ -23,16 +22,19 @@ int main(int argc, char** argv) {
   // instead of 1.0 ms per detection).
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  CLI::App app{"vfgrasp: vision-in-the-loop grasping and manipulation simulator\n"
-               "(Kawamura, Tahara, Kurazume, Hasegawa: robust grasping against lack of real-time "
-               "object information)"};
+  CLI::App app{
+      "vfgrasp: vision-in-the-loop grasping and manipulation simulator\n"
+      "(Kawamura, Tahara, Kurazume, Hasegawa: robust grasping against lack of real-time "
+      "object information)"};
   app.set_version_flag("--version", vfg::app::VersionString());
   app.require_subcommand(1);
 
   vfg::app::RunOptions run;
   std::string run_out;
   CLI::App* run_cmd = app.add_subcommand("run", "Run one scenario and write its results");
-  run_cmd->add_option("scenario", run.scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("scenario", run.scenario, "Scenario YAML file")
+      ->required()
+      ->check(CLI::ExistingFile);
   run_cmd->add_option("--out", run_out, "Output folder (default results/<scenario name>/)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress display or final report");
   run_cmd->add_flag("--no-video", run.no_video, "Do not write camera.mp4");
@@ -47,10 +49,12 @@ int main(int argc, char** argv) {
   CLI::App* render_cmd =
       app.add_subcommand("render", "Render the camera's view of a scenario at one instant");
   render_cmd->add_option("scenario", render.scenario, "Scenario YAML file (needs a camera)")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   render_cmd->add_option("--at", render.at_s, "Simulated time to render [s], in [0, duration_s]")
       ->capture_default_str();
-  render_cmd->add_option("--out", render_out, "Output folder (default results/<name>/render_<T>s/)");
+  render_cmd->add_option("--out", render_out,
+                         "Output folder (default results/<name>/render_<T>s/)");
   render_cmd->add_option("--set", render.overrides, "Override a scenario field (repeatable)");
   render_cmd->add_flag("--quiet,-q", render.quiet, "No progress display");
   render_cmd->add_flag("--force", render.force,
@@ -60,25 +64,32 @@ int main(int argc, char** argv) {
   std::string sweep_out;
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "Run a sweep of episodes (parallel, resumable, shardable) and report on it");
-  sweep_cmd->add_option("sweep", sweep.sweep, "Sweep YAML file")->required()->check(CLI::ExistingFile);
+  sweep_cmd->add_option("sweep", sweep.sweep, "Sweep YAML file")
+      ->required()
+      ->check(CLI::ExistingFile);
   sweep_cmd->add_option("--out", sweep_out, "Output folder (default results/<sweep name>/)");
   sweep_cmd->add_option("--workers", sweep.workers, "Episodes run at once")
-      ->check(CLI::Range(1, 64))->capture_default_str();
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   sweep_cmd->add_option("--shard", sweep.shard, "Run every N-th episode: i/N with 0 <= i < N");
-  sweep_cmd->add_flag("--smoke", sweep.smoke, "A few short episodes, to check the sweep end to end");
+  sweep_cmd->add_flag("--smoke", sweep.smoke,
+                      "A few short episodes, to check the sweep end to end");
   sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "No progress display");
-  sweep_cmd->add_flag("--no-retry", sweep.no_retry,
-                      "On resume, keep episodes that ended in 'error' instead of running them again");
+  sweep_cmd->add_flag(
+      "--no-retry", sweep.no_retry,
+      "On resume, keep episodes that ended in 'error' instead of running them again");
 
   vfg::app::DatasetOptions dataset;
   std::string dataset_out;
   CLI::App* dataset_cmd = app.add_subcommand(
       "dataset", "Generate a BOP dataset of randomised vision-in-the-loop episodes");
   dataset_cmd->add_option("dataset", dataset.config, "Dataset YAML file")
-      ->required()->check(CLI::ExistingFile);
+      ->required()
+      ->check(CLI::ExistingFile);
   dataset_cmd->add_option("--out", dataset_out, "Output folder (default results/<dataset name>/)");
   dataset_cmd->add_option("--workers", dataset.workers, "Episodes generated at once (threads)")
-      ->check(CLI::Range(1, 64))->capture_default_str();
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   dataset_cmd->add_flag("--quiet,-q", dataset.quiet, "No progress display or final report");
   dataset_cmd->add_flag("--force", dataset.force,
                         "Replace an --out folder even if it does not hold a previous dataset");
@@ -86,7 +97,9 @@ int main(int argc, char** argv) {
   vfg::app::MergeOptions merge;
   std::string merge_out;
   CLI::App* merge_cmd = app.add_subcommand("merge", "Join the shard folders of one sweep");
-  merge_cmd->add_option("shards", merge.shards, "Shard folders")->required()->check(CLI::ExistingDirectory);
+  merge_cmd->add_option("shards", merge.shards, "Shard folders")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   merge_cmd->add_option("--out", merge_out, "Merged folder (default: the first shard folder)");
   merge_cmd->add_flag("--quiet,-q", merge.quiet, "No summary line");
 
@@ -98,11 +111,14 @@ int main(int argc, char** argv) {
   CLI::App* bench_sim_cmd =
       bench_cmd->add_subcommand("sim", "Physics + control steps per second and real-time factor");
   bench_sim_cmd->add_option("--scenario", bench_sim.scenario, "Scenario to time")
-      ->check(CLI::ExistingFile)->capture_default_str();
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   bench_sim_cmd->add_option("--duration", bench_sim.duration_s, "Simulated seconds per repeat")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   bench_sim_cmd->add_option("--repeat", bench_sim.repeat, "Repeats (the median is reported)")
-      ->check(CLI::Range(1, 100))->capture_default_str();
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   bench_sim_cmd->add_option("--out", bench_sim_out, "Folder for bench_sim.json");
 
   vfg::app::BenchRenderOptions bench_render;
@@ -111,9 +127,11 @@ int main(int argc, char** argv) {
   CLI::App* bench_render_cmd = bench_cmd->add_subcommand(
       "render", "Frames per second of the camera's view of a scenario (640x480, 1280x720)");
   bench_render_cmd->add_option("--scenario", bench_render.scenario, "Scenario with a camera")
-      ->check(CLI::ExistingFile)->capture_default_str();
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   bench_render_cmd->add_option("--frames", bench_render.frames, "Frames timed per mode")
-      ->check(CLI::Range(1, 100000))->capture_default_str();
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   bench_render_cmd->add_option("--out", bench_render_out, "Folder for bench_render.json");
 
   vfg::app::BenchLoopOptions bench_loop;
@@ -122,9 +140,11 @@ int main(int argc, char** argv) {
   CLI::App* bench_loop_cmd = bench_cmd->add_subcommand(
       "loop", "Real-time factor of the closed vision loop, split by stage");
   bench_loop_cmd->add_option("--scenario", bench_loop.scenario, "Scenario with a camera")
-      ->check(CLI::ExistingFile)->capture_default_str();
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   bench_loop_cmd->add_option("--duration", bench_loop.duration_s, "Simulated seconds")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   bench_loop_cmd->add_option("--out", bench_loop_out, "Folder for bench_loop.json");
 
   vfg::app::BenchSweepOptions bench_sweep;
@@ -132,11 +152,14 @@ int main(int argc, char** argv) {
   CLI::App* bench_sweep_cmd =
       bench_cmd->add_subcommand("sweep", "Episodes per minute of a sweep with 1 and 2 workers");
   bench_sweep_cmd->add_option("--sweep", bench_sweep.sweep, "Sweep file")
-      ->check(CLI::ExistingFile)->capture_default_str();
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   bench_sweep_cmd->add_option("--episodes", bench_sweep.episodes, "Episodes per run")
-      ->check(CLI::Range(1, 1000))->capture_default_str();
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   bench_sweep_cmd->add_option("--duration", bench_sweep.duration_s, "Simulated seconds per episode")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
 
   vfg::app::BenchDatasetOptions bench_dataset;
   bench_dataset.config = vfg::app::SourceRoot() / "experiments" / "dataset.yaml";
@@ -145,17 +168,23 @@ int main(int argc, char** argv) {
   CLI::App* bench_dataset_cmd = bench_cmd->add_subcommand(
       "dataset", "Dataset frames written per second (RGB, depth, masks, labels), 1 and 2 workers");
   bench_dataset_cmd->add_option("--config", bench_dataset.config, "Dataset file")
-      ->check(CLI::ExistingFile)->capture_default_str();
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   bench_dataset_cmd->add_option("--episodes", bench_dataset.episodes, "Episodes per timing")
-      ->check(CLI::Range(1, 1000))->capture_default_str();
-  bench_dataset_cmd->add_option("--duration", bench_dataset.duration_s,
-                                "Simulated seconds per episode")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  bench_dataset_cmd->add_option("--every", bench_dataset_every,
-                                "Write every K-th camera frame (default: the file's)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  bench_dataset_cmd
+      ->add_option("--duration", bench_dataset.duration_s, "Simulated seconds per episode")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  bench_dataset_cmd
+      ->add_option("--every", bench_dataset_every,
+                   "Write every K-th camera frame (default: the file's)")
       ->check(CLI::Range(1, 1000));
   bench_dataset_cmd->add_option("--workers", bench_dataset.workers, "Worker counts to time")
-      ->delimiter(',')->check(CLI::Range(1, 64))->capture_default_str();
+      ->delimiter(',')
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   bench_dataset_cmd->add_option("--out", bench_dataset_out, "Folder for bench_dataset.json");
 
   vfg::app::BenchVisionOptions bench_vision;
@@ -168,16 +197,21 @@ int main(int argc, char** argv) {
   CLI::App* bench_vision_cmd = bench_cmd->add_subcommand(
       "vision", "Pose accuracy, occlusion/noise/blur robustness and speed on renders");
   bench_vision_cmd->add_option("--camera", bench_vision.camera, "Camera YAML")
-      ->check(CLI::ExistingFile)->capture_default_str();
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   bench_vision_cmd->add_option("--vision", bench_vision.vision, "Detector and gates YAML")
-      ->check(CLI::ExistingFile)->capture_default_str();
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   bench_vision_cmd->add_option("--object", bench_vision.object, "Object URDF")
-      ->check(CLI::ExistingFile)->capture_default_str();
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   bench_vision_cmd->add_option("--tags", bench_vision.tags, "Tag layout YAML")
-      ->check(CLI::ExistingFile)->capture_default_str();
-  bench_vision_cmd->add_option("--poses", bench_vision.poses_per_distance,
-                               "Object orientations per distance")
-      ->check(CLI::Range(1, 1000))->capture_default_str();
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  bench_vision_cmd
+      ->add_option("--poses", bench_vision.poses_per_distance, "Object orientations per distance")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   bench_vision_cmd->add_option("--out", bench_vision_out, "Folder for vision.json and figures")
       ->capture_default_str();
   bench_vision_cmd->add_flag("--quiet,-q", bench_vision.quiet, "No progress lines");
@@ -186,8 +220,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::fprintf(stderr, "error: %s\nRun with --help for the subcommands and options.\n",
-                 e.what());
+    std::fprintf(stderr, "error: %s\nRun with --help for the subcommands and options.\n", e.what());
     return 2;
   }
   spdlog::set_pattern("[%l] %v");

@@ -113,8 +113,8 @@ StagedOutputDir::StagedOutputDir(const fs::path& target, const OutputKind& kind,
   std::error_code ec;
   fs::create_directories(target_.parent_path(), ec);
   if (ec)
-    throw vfg::Error(fmt::format("cannot create '{}': {}", target_.parent_path().string(),
-                                 ec.message()));
+    throw vfg::Error(
+        fmt::format("cannot create '{}': {}", target_.parent_path().string(), ec.message()));
   RemoveStaleStaging(target_);
   staging_ = SideFolder(target_, "partial", ::getpid());
   fs::remove_all(staging_, ec);
@@ -140,10 +140,13 @@ void StagedOutputDir::Commit() {
   const fs::path old = SideFolder(target_, "old", ::getpid());
   if (fs::exists(target_)) {
     fs::rename(target_, old, ec);
-    if (ec) throw vfg::Error(fmt::format("cannot replace '{}': {}", target_.string(), ec.message()));
+    if (ec)
+      throw vfg::Error(fmt::format("cannot replace '{}': {}", target_.string(), ec.message()));
   }
   fs::rename(staging_, target_, ec);
-  if (ec) throw vfg::Error(fmt::format("cannot move results to '{}': {}", target_.string(), ec.message()));
+  if (ec)
+    throw vfg::Error(
+        fmt::format("cannot move results to '{}': {}", target_.string(), ec.message()));
   committed_ = true;
   fs::remove_all(old, ec);
 }

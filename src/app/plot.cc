@@ -17,7 +17,8 @@ std::filesystem::path SourceRoot() {
 
 std::string RunPlotScript(const std::string& script, const std::vector<std::string>& args) {
   const std::filesystem::path path = SourceRoot() / "experiments" / "plots" / script;
-  if (!std::filesystem::exists(path)) return fmt::format("plot script '{}' not found", path.string());
+  if (!std::filesystem::exists(path))
+    return fmt::format("plot script '{}' not found", path.string());
   const std::string python = "/usr/bin/python3";
   std::vector<std::string> argv_store = {python, path.string()};
   argv_store.insert(argv_store.end(), args.begin(), args.end());

@@ -8,8 +8,11 @@
 namespace vfg::app {
 
 ProgressLine::ProgressLine(std::string label, double total, bool enabled)
-    : label_(std::move(label)), total_(total), enabled_(enabled),
-      interactive_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
+    : label_(std::move(label)),
+      total_(total),
+      enabled_(enabled),
+      interactive_(isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()) {}
 
 ProgressLine::~ProgressLine() { Finish(); }
 

@@ -41,9 +41,9 @@ int RenderCommand(const RenderOptions& options) {
   const double t = options.at_s;
   scenario.duration_s = t;
   cosim::Episode episode(scenario);
-  const std::filesystem::path out =
-      options.out ? *options.out
-                  : std::filesystem::path("results") / scenario.name / fmt::format("render_{:g}s", t);
+  const std::filesystem::path out = options.out ? *options.out
+                                                : std::filesystem::path("results") / scenario.name /
+                                                      fmt::format("render_{:g}s", t);
   StagedOutputDir staging(out, {"render", "render.json"}, options.force);
   cam::Renderer renderer(scenario.camera->camera);
 
@@ -79,8 +79,9 @@ int RenderCommand(const RenderOptions& options) {
   WritePng(staging.path() / "mask_ids.png", frame.mask);
   const Eigen::Isometry3d X_CO = X_WC.inverse() * sim.object().X_WO;
   nlohmann::json tags = nlohmann::json::array();
-  for (const cam::TagVisibility& v : cam::ComputeTagVisibility(
-           scenario.camera->camera, scenario.camera->tags, X_CO, frame.mask, cosim::instance::kObject)) {
+  for (const cam::TagVisibility& v :
+       cam::ComputeTagVisibility(scenario.camera->camera, scenario.camera->tags, X_CO, frame.mask,
+                                 cosim::instance::kObject)) {
     nlohmann::json corners = nlohmann::json::array();
     for (const Eigen::Vector2d& c : v.corners_px) corners.push_back({c.x(), c.y()});
     tags.push_back({{"id", v.id},
@@ -91,7 +92,8 @@ int RenderCommand(const RenderOptions& options) {
                     {"corners_px", corners}});
   }
   nlohmann::json legend;
-  for (std::uint16_t id : {0, 1, 2, 3, 4, 5, 6}) legend[std::to_string(id)] = cosim::SceneBuilder::InstanceName(id);
+  for (std::uint16_t id : {0, 1, 2, 3, 4, 5, 6})
+    legend[std::to_string(id)] = cosim::SceneBuilder::InstanceName(id);
   for (std::size_t k = 0; k < scenario.occluders.size(); ++k)
     legend[std::to_string(cosim::instance::kOccluderBase + k)] = scenario.occluders[k].name;
   const nlohmann::json info = {{"scenario", scenario.name},
@@ -105,8 +107,9 @@ int RenderCommand(const RenderOptions& options) {
                                {"vfgrasp_version", VersionString()}};
   std::ofstream(staging.path() / "render.json") << info.dump(2) << '\n';
   staging.Commit();
-  if (!options.quiet) fmt::print("rendered {} at t = {:g} s into {}\n", scenario.name, t_state,
-                                 staging.target().string());
+  if (!options.quiet)
+    fmt::print("rendered {} at t = {:g} s into {}\n", scenario.name, t_state,
+               staging.target().string());
   return 0;
 }
 

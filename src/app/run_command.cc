@@ -57,19 +57,19 @@ int RunCommand(const RunOptions& options) {
   summary_json["scenario"] = scenario.name;
   if (scenario.output.plot) {
     const std::string problem = RunPlotScript(
-        "plot_run.py", {(staging.path() / "trace.csv").string(),
-                        (staging.path() / "plot.png").string(), scenario.name,
-                        fmt::format("{}", scenario.termination.position_tolerance_m),
-                        fmt::format("{}", scenario.termination.attitude_tolerance_deg)});
+        "plot_run.py",
+        {(staging.path() / "trace.csv").string(), (staging.path() / "plot.png").string(),
+         scenario.name, fmt::format("{}", scenario.termination.position_tolerance_m),
+         fmt::format("{}", scenario.termination.attitude_tolerance_deg)});
     summary_json["plot"] = problem.empty() ? "plot.png" : "not written: " + problem;
     if (!problem.empty()) spdlog::warn("plot not written: {}", problem);
     if (scenario.camera) {
       const std::string fig4 = RunPlotScript(
-          "plot_fig4.py", {(staging.path() / "trace.csv").string(),
-                           (staging.path() / "fig4.png").string(), scenario.name,
-                           fmt::format("{}", scenario.controller.x_d.x()),
-                           fmt::format("{},{},{}", scenario.controller.R_d(0, 0),
-                                       scenario.controller.R_d(1, 0), scenario.controller.R_d(2, 0))});
+          "plot_fig4.py",
+          {(staging.path() / "trace.csv").string(), (staging.path() / "fig4.png").string(),
+           scenario.name, fmt::format("{}", scenario.controller.x_d.x()),
+           fmt::format("{},{},{}", scenario.controller.R_d(0, 0), scenario.controller.R_d(1, 0),
+                       scenario.controller.R_d(2, 0))});
       summary_json["fig4"] = fig4.empty() ? "fig4.png" : "not written: " + fig4;
       if (!fig4.empty()) spdlog::warn("fig4 not written: {}", fig4);
     }
@@ -80,13 +80,14 @@ int RunCommand(const RunOptions& options) {
 
   const bool ok = summary.status == cosim::RunStatus::kOk;
   if (!options.quiet || !ok) {
-    fmt::print("{}: status {}{}; grasp kept: {}; final error {:.2f} mm / {:.3f} deg; "
-               "dr in [{:.2f}, {:.2f}] mm; {:.1f} s simulated in {:.1f} s ({:.1f}x real time)\n",
-               scenario.name, cosim::ToString(summary.status),
-               summary.status_detail.empty() ? "" : " (" + summary.status_detail + ")",
-               summary.grasp_kept ? "yes" : "no", summary.final_position_error_m * 1e3,
-               summary.final_attitude_error_deg, summary.min_dr_m * 1e3, summary.max_dr_m * 1e3,
-               summary.sim_time_s, summary.wall_time_s, summary.real_time_factor);
+    fmt::print(
+        "{}: status {}{}; grasp kept: {}; final error {:.2f} mm / {:.3f} deg; "
+        "dr in [{:.2f}, {:.2f}] mm; {:.1f} s simulated in {:.1f} s ({:.1f}x real time)\n",
+        scenario.name, cosim::ToString(summary.status),
+        summary.status_detail.empty() ? "" : " (" + summary.status_detail + ")",
+        summary.grasp_kept ? "yes" : "no", summary.final_position_error_m * 1e3,
+        summary.final_attitude_error_deg, summary.min_dr_m * 1e3, summary.max_dr_m * 1e3,
+        summary.sim_time_s, summary.wall_time_s, summary.real_time_factor);
     fmt::print("results in {}\n", staging.target().string());
   }
   return ok ? 0 : 1;

@@ -1,13 +1,12 @@
 #include "app/sweep_command.h"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
 #include <memory>
 #include <sstream>
-
-#include <unistd.h>
 
 #include "app/machine.h"
 #include "app/output_dir.h"
@@ -92,8 +91,8 @@ int SweepCommand(const SweepOptions& options) {
   std::unique_ptr<ProgressLine> progress;
   int skipped = -1;
   const auto start = std::chrono::steady_clock::now();
-  const sweep::RunReport report = sweep::RunEpisodes(
-      config, episodes, runner, [&](const sweep::RunProgress& p) {
+  const sweep::RunReport report =
+      sweep::RunEpisodes(config, episodes, runner, [&](const sweep::RunProgress& p) {
         if (skipped < 0) {
           skipped = p.skipped;
           progress = std::make_unique<ProgressLine>(fmt::format("sweep {}", config.name),
@@ -103,15 +102,17 @@ int SweepCommand(const SweepOptions& options) {
                          fmt::format("{}/{} episodes, {} failed", p.finished, p.total, p.failed));
       });
   if (progress) progress->Finish();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const int ran = report.progress.finished - report.progress.skipped;
   if (!options.quiet && ran > 0)
     fmt::print("ran {} episodes in {:.1f} s with {} worker(s): {:.2f} episodes per minute\n", ran,
                wall, options.workers, 60.0 * ran / wall);
   WriteResults(out, config, episodes, options.quiet);
   if (report.interrupted) {
-    fmt::print(stderr, "interrupted: {} of {} episodes of this shard finished; run the same "
-                       "command again to resume\n",
+    fmt::print(stderr,
+               "interrupted: {} of {} episodes of this shard finished; run the same "
+               "command again to resume\n",
                report.progress.finished, report.progress.total);
     return 130;
   }
@@ -123,10 +124,11 @@ int BenchSweepCommand(const BenchSweepOptions& options) {
   config.smoke_episodes = options.episodes;
   config.smoke_duration_s = options.duration_s;
   const std::vector<sweep::EpisodeSpec> episodes = sweep::SmokeEpisodes(config);
-  fmt::print("bench sweep: {} episodes of {:g} s from {} ({})\n", episodes.size(), options.duration_s,
-             config.name, MachineDescription());
+  fmt::print("bench sweep: {} episodes of {:g} s from {} ({})\n", episodes.size(),
+             options.duration_s, config.name, MachineDescription());
   for (int workers : {1, 2}) {
-    const fs::path out = fs::temp_directory_path() / fmt::format("vfgrasp_bench_sweep_{}_{}", ::getpid(), workers);
+    const fs::path out =
+        fs::temp_directory_path() / fmt::format("vfgrasp_bench_sweep_{}_{}", ::getpid(), workers);
     fs::remove_all(out);
     sweep::RunnerOptions runner;
     runner.executable = fs::read_symlink("/proc/self/exe");
@@ -134,7 +136,8 @@ int BenchSweepCommand(const BenchSweepOptions& options) {
     runner.workers = workers;
     const auto start = std::chrono::steady_clock::now();
     const sweep::RunReport report = sweep::RunEpisodes(config, episodes, runner);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fs::remove_all(out);
     fmt::print("  {} worker(s): {:.1f} s, {:.2f} episodes per minute ({} failed)\n", workers, wall,
                60.0 * report.progress.finished / wall, report.progress.failed);

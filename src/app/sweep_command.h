@@ -34,8 +34,8 @@ int MergeCommand(const MergeOptions& options);
 
 struct BenchSweepOptions {
   std::filesystem::path sweep;  ///< default experiments/occlusion_sweep.yaml
-  int episodes = 8;  ///< spread over the sweep's list
-  double duration_s = 10.0;  ///< per episode
+  int episodes = 8;             ///< spread over the sweep's list
+  double duration_s = 10.0;     ///< per episode
 };
 
 /// Episodes per minute of a sweep with 1 and 2 workers (runs into temporary folders).

@@ -10,9 +10,9 @@ ControllerConfig PaperTable2() {
   ControllerConfig c;
   c.damping.resize(18);
   c.damping << 1.003e-1, 0.651e-1, 0.735e-1, 0.278e-1, 0.177e-1,  // C_a
-      0.606e-2, 0.687e-2, 0.786e-2, 0.642e-2, 0.198e-2,             // C_1 (thumb)
-      0.468e-2, 0.780e-2, 0.318e-2, 0.099e-2,                       // C_2
-      0.648e-2, 0.780e-2, 0.318e-2, 0.099e-2;                       // C_3
+      0.606e-2, 0.687e-2, 0.786e-2, 0.642e-2, 0.198e-2,           // C_1 (thumb)
+      0.468e-2, 0.780e-2, 0.318e-2, 0.099e-2,                     // C_2
+      0.648e-2, 0.780e-2, 0.318e-2, 0.099e-2;                     // C_3
   c.R_d_given << 0.88, -0.32, -0.34, 0.34, 0.94, 0.00, 0.32, -0.12, 0.94;
   c.R_d = ProjectToSO3(c.R_d_given);
   c.R_d_projection_residual = (c.R_d - c.R_d_given).norm();
@@ -33,9 +33,9 @@ GraspGains ControllerConfig::Gains(const model::HandArmModel& model) const {
 
 ControllerConfig ParseControllerConfig(const vfg::ConfigNode& node, int num_dofs) {
   ControllerConfig c = PaperTable2();
-  node.Require(num_dofs == 18, "damping",
-               fmt::format("the controller expects the paper's 18 joints, the model has {}",
-                           num_dofs));
+  node.Require(
+      num_dofs == 18, "damping",
+      fmt::format("the controller expects the paper's 18 joints, the model has {}", num_dofs));
   c.rate_hz = node.Get<double>("rate_hz", c.rate_hz);
   node.Require(c.rate_hz > 0.0 && c.rate_hz <= 1e5, "rate_hz", "must be in (0, 1e5] Hz");
   c.f_d = node.Get<double>("f_d", c.f_d);
@@ -85,7 +85,8 @@ ControllerConfig ParseControllerConfig(const vfg::ConfigNode& node, int num_dofs
                  fmt::format("must be paper, hold_last, grasp_only or oracle, got '{}'", v));
     c.variant_given = true;
   }
-  const std::string vf = node.Get<std::string>("virtual_frame", ToString(c.switching.virtual_frame));
+  const std::string vf =
+      node.Get<std::string>("virtual_frame", ToString(c.switching.virtual_frame));
   c.switching.virtual_frame = ParseVirtualFrameKind(vf, &ok);
   node.Require(ok, "virtual_frame",
                fmt::format("must be attitudes, attitudes_from_object or positions, got '{}'", vf));

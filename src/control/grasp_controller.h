@@ -20,18 +20,18 @@ namespace vfg::control {
 
 /// Gains and damping (Table 2) plus the fingertip radii r_i.
 struct GraspGains {
-  double f_d = 10.0;  ///< desired grasping force [N]
-  double K_p = 4.762;  ///< position gain
-  double K_o = 0.238;  ///< attitude gain
-  Eigen::VectorXd damping;  ///< diagonal of C, one per joint [N m s/rad]
+  double f_d = 10.0;          ///< desired grasping force [N]
+  double K_p = 4.762;         ///< position gain
+  double K_o = 0.238;         ///< attitude gain
+  Eigen::VectorXd damping;    ///< diagonal of C, one per joint [N m s/rad]
   std::vector<double> radii;  ///< fingertip radii r_i [m]
 };
 
 /// What the position and attitude terms drive: a frame (position, attitude) toward a goal.
 struct ControlTarget {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< x (or x_c)
-  Eigen::Matrix3d attitude = Eigen::Matrix3d::Identity();  ///< R (or R_vir)
-  Eigen::Vector3d goal_position = Eigen::Vector3d::Zero();  ///< x_d (or x_d,vir)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();           ///< x (or x_c)
+  Eigen::Matrix3d attitude = Eigen::Matrix3d::Identity();       ///< R (or R_vir)
+  Eigen::Vector3d goal_position = Eigen::Vector3d::Zero();      ///< x_d (or x_d,vir)
   Eigen::Matrix3d goal_attitude = Eigen::Matrix3d::Identity();  ///< R_d (or R_d,vir)
 };
 

@@ -14,20 +14,28 @@ ControllerVariant ParseControllerVariant(const std::string& name, bool* ok) {
 
 const char* ToString(ControllerVariant v) {
   switch (v) {
-    case ControllerVariant::kPaper: return "paper";
-    case ControllerVariant::kHoldLast: return "hold_last";
-    case ControllerVariant::kGraspOnly: return "grasp_only";
-    case ControllerVariant::kOracle: return "oracle";
+    case ControllerVariant::kPaper:
+      return "paper";
+    case ControllerVariant::kHoldLast:
+      return "hold_last";
+    case ControllerVariant::kGraspOnly:
+      return "grasp_only";
+    case ControllerVariant::kOracle:
+      return "oracle";
   }
   return "?";
 }
 
 const char* ToString(ControlMode m) {
   switch (m) {
-    case ControlMode::kObject: return "object";
-    case ControlMode::kVirtualFrame: return "virtual_frame";
-    case ControlMode::kStaleObject: return "stale_object";
-    case ControlMode::kGraspOnly: return "grasp_only";
+    case ControlMode::kObject:
+      return "object";
+    case ControlMode::kVirtualFrame:
+      return "virtual_frame";
+    case ControlMode::kStaleObject:
+      return "stale_object";
+    case ControlMode::kGraspOnly:
+      return "grasp_only";
   }
   return "?";
 }
@@ -84,7 +92,7 @@ void SwitchingController::Update(const model::KinematicsData& kin, const Eigen::
       const Eigen::Matrix3d& R_vir = state->anchor.R_vir;
       state->x_d_vir = x_c + (x_d_ - state->last->x);  // eq. 18
       state->R_d_vir = config_.virtual_goal == VirtualGoalRule::kPaper
-                           ? Eigen::Matrix3d(R_vir * R.transpose() * R_d_)   // eq. 20
+                           ? Eigen::Matrix3d(R_vir * R.transpose() * R_d_)  // eq. 20
                            : Eigen::Matrix3d(R_d_ * R.transpose() * R_vir);
     }
     state->mode = ControlMode::kVirtualFrame;

@@ -57,18 +57,18 @@ struct PoseMeasurement {
 /// Mutable state carried between control updates.
 struct SwitchingState {
   ControlMode mode = ControlMode::kGraspOnly;
-  std::optional<PoseMeasurement> last;  ///< last valid measurement
-  Eigen::Vector3d x_d_vir = Eigen::Vector3d::Zero();  ///< latched at the loss (eq. 18)
+  std::optional<PoseMeasurement> last;                    ///< last valid measurement
+  Eigen::Vector3d x_d_vir = Eigen::Vector3d::Zero();      ///< latched at the loss (eq. 18)
   Eigen::Matrix3d R_d_vir = Eigen::Matrix3d::Identity();  ///< latched at the loss (eq. 20)
-  VirtualFrameAnchor anchor;  ///< for option B
-  int switches = 0;  ///< object <-> virtual-frame transitions
+  VirtualFrameAnchor anchor;                              ///< for option B
+  int switches = 0;                                       ///< object <-> virtual-frame transitions
 };
 
 /// What one update did (for logging).
 struct SwitchingOutput {
   ControlMode mode = ControlMode::kGraspOnly;
-  bool switched = false;  ///< the mode changed in this update
-  ControlTarget target;  ///< what the position/attitude terms used
+  bool switched = false;                                ///< the mode changed in this update
+  ControlTarget target;                                 ///< what the position/attitude terms used
   Eigen::Matrix3d R_vir = Eigen::Matrix3d::Identity();  ///< virtual frame attitude now
 };
 

@@ -15,9 +15,12 @@ VirtualFrameKind ParseVirtualFrameKind(const std::string& name, bool* ok) {
 
 const char* ToString(VirtualFrameKind kind) {
   switch (kind) {
-    case VirtualFrameKind::kFingertipPositions: return "positions";
-    case VirtualFrameKind::kFingertipAttitudes: return "attitudes";
-    case VirtualFrameKind::kFingertipAttitudesFromObject: return "attitudes_from_object";
+    case VirtualFrameKind::kFingertipPositions:
+      return "positions";
+    case VirtualFrameKind::kFingertipAttitudes:
+      return "attitudes";
+    case VirtualFrameKind::kFingertipAttitudesFromObject:
+      return "attitudes_from_object";
   }
   return "?";
 }
@@ -51,7 +54,8 @@ void VirtualFrameMotion(VirtualFrameKind kind, const FingertipSnapshot& then,
     return;
   }
   Eigen::Matrix3d mean = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < now.size(); ++i) mean += now[i].linear() * then.X_WT[i].linear().transpose();
+  for (std::size_t i = 0; i < now.size(); ++i)
+    mean += now[i].linear() * then.X_WT[i].linear().transpose();
   *rotation = ProjectToSO3(mean / static_cast<double>(now.size()));
 }
 

@@ -36,7 +36,7 @@ Eigen::Matrix3d VirtualAttitudeFromPositions(const model::KinematicsData& kin);
 /// What option B remembers from the switching instant.
 struct VirtualFrameAnchor {
   Eigen::Matrix3d R_vir = Eigen::Matrix3d::Identity();  ///< R_vir at t_s (option A)
-  std::vector<Eigen::Matrix3d> R_tip;  ///< fingertip attitudes R_0i at t_s
+  std::vector<Eigen::Matrix3d> R_tip;                   ///< fingertip attitudes R_0i at t_s
 };
 
 /// Anchor for option B taken now.

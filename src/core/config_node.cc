@@ -1,8 +1,7 @@
 #include "core/config_node.h"
 
-#include <yaml-cpp/depthguard.h>
-
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 
 #include <cmath>
 #include <fstream>
@@ -19,9 +18,8 @@ ConfigError::ConfigError(const std::string& file, int line, const std::string& k
       key_(key),
       reason_(reason) {}
 
-ConfigError::ConfigError(const std::string& file, const std::string& key,
-                         const std::string& reason, const std::string& assignment,
-                         const std::string& origin)
+ConfigError::ConfigError(const std::string& file, const std::string& key, const std::string& reason,
+                         const std::string& assignment, const std::string& origin)
     : Error(fmt::format("{}: key '{}' (set by override '{}' from {}): {}", file, key, assignment,
                         origin, reason)),
       file_(file),
@@ -62,8 +60,8 @@ void CheckStructure(const YAML::Node& node, const std::string& origin, int depth
     const auto [it, fresh] = lines.emplace(key, MarkLine(entry.first));
     if (!fresh)
       throw ConfigError(origin, MarkLine(entry.first), key_path,
-                        fmt::format("given twice, on line {} and on line {} (keep one)",
-                                    it->second, MarkLine(entry.first)));
+                        fmt::format("given twice, on line {} and on line {} (keep one)", it->second,
+                                    MarkLine(entry.first)));
     CheckStructure(entry.second, origin, depth + 1, key_path);
   }
 }
@@ -178,8 +176,7 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file,
     while (true) {
       const std::size_t dot = path.find('.', start);
       const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
-      if (key.empty())
-        throw ConfigError(file.string(), path, "has an empty key", o, given.origin);
+      if (key.empty()) throw ConfigError(file.string(), path, "has an empty key", o, given.origin);
       if (dot == std::string::npos) {
         chain.back()[key] = value;
         break;

@@ -10,7 +10,7 @@
 namespace vfg {
 
 struct ObjGeometry {
-  std::vector<Eigen::Vector3d> vertices;  ///< in the file's units
+  std::vector<Eigen::Vector3d> vertices;      ///< in the file's units
   std::vector<std::array<int, 3>> triangles;  ///< 0-based indices, in the file's winding
 };
 

@@ -44,7 +44,7 @@ struct CapturedFrame {
   std::int64_t index = -1;
   TimeUs t_capture_us = 0;
   cam::RenderedFrame image;  ///< rgb as the detector saw it (noise, blur, distortion applied)
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();  ///< at mid-exposure
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();       ///< at mid-exposure
   Eigen::Isometry3d X_WO_true = Eigen::Isometry3d::Identity();  ///< at mid-exposure
   cam::PoseResult result;
   std::vector<cam::TagDetection> detections;

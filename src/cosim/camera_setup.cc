@@ -12,7 +12,8 @@ CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
   s.tags_file = node.GetExistingFile("tags");
   s.camera = cam::LoadCameraConfig(s.model_file);
   // The scenario may change the camera file's timing and image realism (sweeps vary them).
-  if (auto t = node.MaybeChild("timing")) s.camera.timing = cam::ParseCameraTiming(*t, s.camera.timing);
+  if (auto t = node.MaybeChild("timing"))
+    s.camera.timing = cam::ParseCameraTiming(*t, s.camera.timing);
   if (auto r = node.MaybeChild("realism"))
     s.camera.realism = cam::ParseImageRealism(*r, s.camera.realism, s.camera.timing.exposure_us);
   node.Require(s.camera.realism.blur_subframes == 1 || s.camera.timing.exposure_us > 0, "realism",
@@ -33,13 +34,15 @@ SceneLook ParseSceneLook(const vfg::ConfigNode& node) {
   SceneLook look;
   const auto colour = [&](const char* key, Eigen::Vector3f fallback) {
     const Eigen::Vector3d c = node.Get<Eigen::Vector3d>(key, fallback.cast<double>());
-    node.Require(c.minCoeff() >= 0.0 && c.maxCoeff() <= 1.0, key, "colour entries must be in [0, 1]");
+    node.Require(c.minCoeff() >= 0.0 && c.maxCoeff() <= 1.0, key,
+                 "colour entries must be in [0, 1]");
     return Eigen::Vector3f(c.cast<float>());
   };
   look.background_rgb = colour("background", look.background_rgb);
   look.light_direction = node.Get<Eigen::Vector3d>("light_direction", look.light_direction);
   node.Require(look.light_direction.norm() > 1e-9, "light_direction", "must not be zero");
-  look.light_intensity = static_cast<float>(node.Get<double>("light_intensity", look.light_intensity));
+  look.light_intensity =
+      static_cast<float>(node.Get<double>("light_intensity", look.light_intensity));
   node.Require(look.light_intensity >= 0.0f && look.light_intensity <= 4.0f, "light_intensity",
                "must be in [0, 4]");
   if (node.Has("table_top_z_m")) {
@@ -75,7 +78,8 @@ Backdrop ParseBackdrop(const vfg::ConfigNode& node) {
   b.tiles_v = static_cast<int>(tiles[1]);
   const auto colour = [&](const char* key, const Eigen::Vector3f& fallback) {
     const Eigen::Vector3d c = node.Get<Eigen::Vector3d>(key, fallback.cast<double>());
-    node.Require(c.minCoeff() >= 0.0 && c.maxCoeff() <= 1.0, key, "colour entries must be in [0, 1]");
+    node.Require(c.minCoeff() >= 0.0 && c.maxCoeff() <= 1.0, key,
+                 "colour entries must be in [0, 1]");
     return Eigen::Vector3f(c.cast<float>());
   };
   b.color_min = colour("color_min", b.color_min);
@@ -84,7 +88,8 @@ Backdrop ParseBackdrop(const vfg::ConfigNode& node) {
                "must be >= color_min in every channel");
   b.colors = node.Get<int>("colors", b.colors);
   node.Require(b.colors >= 1 && b.colors <= 64, "colors", "must be in [1, 64]");
-  b.seed = static_cast<std::uint64_t>(node.Get<std::int64_t>("seed", static_cast<std::int64_t>(b.seed)));
+  b.seed =
+      static_cast<std::uint64_t>(node.Get<std::int64_t>("seed", static_cast<std::int64_t>(b.seed)));
   node.Finish();
   return b;
 }

@@ -13,7 +13,8 @@ namespace vfg::cosim {
 CameraVideo::CameraVideo(const std::filesystem::path& file, const cam::CameraConfig& camera)
     : camera_(camera), writer_(std::make_unique<cv::VideoWriter>()) {
   const cv::Size size(camera.intrinsics.width, camera.intrinsics.height);
-  writer_->open(file.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), camera.timing.fps, size);
+  writer_->open(file.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), camera.timing.fps,
+                size);
   if (!writer_->isOpened())
     throw vfg::Error(fmt::format("{}: OpenCV cannot write an mp4v video here", file.string()));
 }
@@ -25,7 +26,8 @@ void CameraVideo::Add(const CapturedFrame& frame, const std::string& mode) {
   const cam::ObjectPoseMeasurement* m = cam::Measurement(frame.result);
   // Tag outlines: used (green) or detected but not used (orange).
   for (const cam::TagDetection& d : frame.detections) {
-    const bool used = m && std::find(m->tag_ids.begin(), m->tag_ids.end(), d.id) != m->tag_ids.end();
+    const bool used =
+        m && std::find(m->tag_ids.begin(), m->tag_ids.end(), d.id) != m->tag_ids.end();
     const cv::Scalar colour = used ? cv::Scalar(60, 220, 60) : cv::Scalar(0, 140, 255);
     for (int c = 0; c < 4; ++c)
       cv::line(img, d.corners[c], d.corners[(c + 1) % 4], colour, 2, cv::LINE_AA);
@@ -42,23 +44,26 @@ void CameraVideo::Add(const CapturedFrame& frame, const std::string& mode) {
       pts.emplace_back(q.x(), q.y(), q.z());
     }
     const Eigen::Matrix3d K = camera_.intrinsics.K();
-    const cv::Mat Kcv = (cv::Mat_<double>(3, 3) << K(0, 0), 0, K(0, 2), 0, K(1, 1), K(1, 2), 0, 0, 1);
+    const cv::Mat Kcv =
+        (cv::Mat_<double>(3, 3) << K(0, 0), 0, K(0, 2), 0, K(1, 1), K(1, 2), 0, 0, 1);
     const auto d = camera_.distortion.Coefficients();
     const cv::Mat dist = (cv::Mat_<double>(1, 5) << d[0], d[1], d[2], d[3], d[4]);
     std::vector<cv::Point2d> uv;
     cv::projectPoints(pts, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), Kcv, dist, uv);
     const cv::Scalar axes[3] = {{40, 40, 230}, {40, 200, 40}, {230, 90, 40}};
-    for (int a = 0; a < 3; ++a) cv::arrowedLine(img, uv[0], uv[a + 1], axes[a], 2, cv::LINE_AA, 0, 0.15);
+    for (int a = 0; a < 3; ++a)
+      cv::arrowedLine(img, uv[0], uv[a + 1], axes[a], 2, cv::LINE_AA, 0, 0.15);
   }
   // Banner: this frame's vision result, the controller's mode, the time.
   const int h = 44;
-  cv::rectangle(img, cv::Rect(0, 0, img.cols, h), m ? cv::Scalar(40, 120, 40) : cv::Scalar(40, 40, 170),
-                cv::FILLED);
+  cv::rectangle(img, cv::Rect(0, 0, img.cols, h),
+                m ? cv::Scalar(40, 120, 40) : cv::Scalar(40, 40, 170), cv::FILLED);
   const std::string status =
       m ? fmt::format("AVAILABLE  tags {}", fmt::join(m->tag_ids, ","))
-        : fmt::format("UNAVAILABLE  {}", cam::ToString(std::get<cam::Unavailable>(frame.result).reason));
-  cv::putText(img, status, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255),
-              1, cv::LINE_AA);
+        : fmt::format("UNAVAILABLE  {}",
+                      cam::ToString(std::get<cam::Unavailable>(frame.result).reason));
+  cv::putText(img, status, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.55,
+              cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   cv::putText(img, fmt::format("control target: {}", mode), cv::Point(8, 38),
               cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   const std::string time = fmt::format("t = {:6.2f} s", UsToSeconds(frame.t_capture_us));

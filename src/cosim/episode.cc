@@ -4,8 +4,8 @@
 
 #include <Eigen/SVD>
 #include <chrono>
-#include <deque>
 #include <cmath>
+#include <deque>
 #include <limits>
 
 #include "control/switching_controller.h"
@@ -20,10 +20,14 @@ namespace vfg::cosim {
 
 const char* ToString(RunStatus s) {
   switch (s) {
-    case RunStatus::kOk: return "ok";
-    case RunStatus::kDiverged: return "diverged";
-    case RunStatus::kDropped: return "dropped";
-    case RunStatus::kError: return "error";
+    case RunStatus::kOk:
+      return "ok";
+    case RunStatus::kDiverged:
+      return "diverged";
+    case RunStatus::kDropped:
+      return "dropped";
+    case RunStatus::kError:
+      return "error";
   }
   return "?";
 }
@@ -44,16 +48,20 @@ using Clock = std::chrono::steady_clock;
 constexpr double kMaxAllowedDr = 0.03;  // grasp_kept needs 0 < dr < 3 cm throughout
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 int VisionReasonCode(const std::string& name) {
   for (int r = 0; r <= static_cast<int>(cam::UnavailableReason::kInconsistentJump); ++r)
-    if (name == cam::ToString(static_cast<cam::UnavailableReason>(r))) return reason_code::kVisionBase + r;
+    if (name == cam::ToString(static_cast<cam::UnavailableReason>(r)))
+      return reason_code::kVisionBase + r;
   return reason_code::kVisionBase;
 }
 
 // Why the state has blown up (speeds beyond the termination limits), or "" if it has not.
-std::string BlownUp(const Termination& limits, const sim::ObjectState& o, const Eigen::VectorXd& qd) {
+std::string BlownUp(const Termination& limits, const sim::ObjectState& o,
+                    const Eigen::VectorXd& qd) {
   if (o.v_WO.norm() > limits.max_object_speed_m_s)
     return fmt::format("object speed {:.3g} m/s exceeds termination.max_object_speed_m_s = {:g}",
                        o.v_WO.norm(), limits.max_object_speed_m_s);
@@ -107,8 +115,8 @@ EquilibriumCheck CheckEquilibrium(const sim::Simulation& sim) {
     N.col(static_cast<Eigen::Index>(i)) = c.normal_W;
     total += c.normal_force;
     if (c.normal_force > 0)
-      eq.max_law_error = std::max(eq.max_law_error, std::abs(c.normal_force - eq.k_dr2_N.back()) /
-                                                        c.normal_force);
+      eq.max_law_error =
+          std::max(eq.max_law_error, std::abs(c.normal_force - eq.k_dr2_N.back()) / c.normal_force);
   }
   // Pure-normal balance: sum f_i n_i = 0 has the null vector of N = [n_1 n_2 n_3] as solution.
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(N, Eigen::ComputeFullV);
@@ -198,8 +206,21 @@ class PoseSource {
 }  // namespace
 
 std::vector<std::string> Episode::TraceColumns() {
-  std::vector<std::string> c = {"t", "x", "y", "z", "qw", "qx", "qy", "qz", "rx_x", "rx_y",
-                                "rx_z", "position_error_m", "attitude_error_deg", "xc_x", "xc_y",
+  std::vector<std::string> c = {"t",
+                                "x",
+                                "y",
+                                "z",
+                                "qw",
+                                "qx",
+                                "qy",
+                                "qz",
+                                "rx_x",
+                                "rx_y",
+                                "rx_z",
+                                "position_error_m",
+                                "attitude_error_deg",
+                                "xc_x",
+                                "xc_y",
                                 "xc_z"};
   for (int i = 1; i <= 3; ++i) c.push_back(fmt::format("dr_{}", i));
   for (int i = 1; i <= 3; ++i) c.push_back(fmt::format("fn_{}", i));
@@ -208,10 +229,10 @@ std::vector<std::string> Episode::TraceColumns() {
        {"u_s_norm", "u_p_norm", "u_o_norm", "u_norm", "E_kinetic", "P_elastic", "V_grasp",
         "V_position", "V_attitude", "E_total",
         // The pose-availability side.
-        "available", "mode", "unavailable_reason", "measurement_age_s", "est_x", "est_y",
-        "est_z", "est_qw", "est_qx", "est_qy", "est_qz", "est_rx_x", "est_rx_y", "est_rx_z",
-        "rvir_x_x", "rvir_x_y", "rvir_x_z", "xdvir_x", "xdvir_y", "xdvir_z", "rdvir_x_x",
-        "rdvir_x_y", "rdvir_x_z", "target_x", "target_y", "target_z"})
+        "available", "mode", "unavailable_reason", "measurement_age_s", "est_x", "est_y", "est_z",
+        "est_qw", "est_qx", "est_qy", "est_qz", "est_rx_x", "est_rx_y", "est_rx_z", "rvir_x_x",
+        "rvir_x_y", "rvir_x_z", "xdvir_x", "xdvir_y", "xdvir_z", "rdvir_x_x", "rdvir_x_y",
+        "rdvir_x_z", "target_x", "target_y", "target_z"})
     c.push_back(s);
   return c;
 }
@@ -290,11 +311,22 @@ EpisodeSummary Episode::Run(const EpisodeOutputs& outputs) {
     const Eigen::Quaterniond quat(o.X_WO.linear());
     const Eigen::Vector3d x = o.X_WO.translation();
     const EnergyTerms e = ComputeEnergy(hand_, object_, kin, sim, gains, out.target, torques.x_c);
-    std::vector<double> row = {UsToSeconds(sim.time_us()), x.x(), x.y(), x.z(), quat.w(), quat.x(),
-                               quat.y(), quat.z(), o.X_WO(0, 0), o.X_WO(1, 0), o.X_WO(2, 0),
+    std::vector<double> row = {UsToSeconds(sim.time_us()),
+                               x.x(),
+                               x.y(),
+                               x.z(),
+                               quat.w(),
+                               quat.x(),
+                               quat.y(),
+                               quat.z(),
+                               o.X_WO(0, 0),
+                               o.X_WO(1, 0),
+                               o.X_WO(2, 0),
                                (x - sc.controller.x_d).norm(),
                                Degrees(RotationDistance(o.X_WO.linear(), sc.controller.R_d)),
-                               torques.x_c.x(), torques.x_c.y(), torques.x_c.z()};
+                               torques.x_c.x(),
+                               torques.x_c.y(),
+                               torques.x_c.z()};
     for (const auto& c : sim.contacts()) row.push_back(c.dr);
     for (const auto& c : sim.contacts()) row.push_back(c.normal_force);
     for (const auto& c : sim.contacts()) row.push_back(c.tangential_force_W.norm());
@@ -335,8 +367,10 @@ EpisodeSummary Episode::Run(const EpisodeOutputs& outputs) {
       if (completed) {
         const CapturedFrame& f = rig->last_frame();
         ++s.camera_frames;
-        if (cam::Measurement(f.result)) ++s.valid_frames;
-        else ++s.unavailable_reasons[cam::ToString(std::get<cam::Unavailable>(f.result).reason)];
+        if (cam::Measurement(f.result))
+          ++s.valid_frames;
+        else
+          ++s.unavailable_reasons[cam::ToString(std::get<cam::Unavailable>(f.result).reason)];
         const auto tv = Clock::now();
         if (video) video->Add(f, control::ToString(state.mode));
         if (outputs.on_frame) outputs.on_frame(f, control::ToString(state.mode));
@@ -391,7 +425,8 @@ EpisodeSummary Episode::Run(const EpisodeOutputs& outputs) {
     const sim::ObjectState& o = sim.object();
     if (!o.X_WO.matrix().allFinite() || !sim.q().allFinite() || !sim.qd().allFinite()) {
       s.status = RunStatus::kDiverged;
-      s.status_detail = fmt::format("state is not finite at t = {:.4f} s", UsToSeconds(sim.time_us()));
+      s.status_detail =
+          fmt::format("state is not finite at t = {:.4f} s", UsToSeconds(sim.time_us()));
       break;
     }
     if (const std::string blown = BlownUp(sc.termination, o, sim.qd()); !blown.empty()) {
@@ -406,16 +441,16 @@ EpisodeSummary Episode::Run(const EpisodeOutputs& outputs) {
       s.max_dr_m = std::max(s.max_dr_m, c.dr);
       if (c.dr >= hand_.fingertips[i].radius) {
         s.status = RunStatus::kDiverged;
-        s.status_detail = fmt::format("fingertip {} pressed through the object (dr = {:.4f} m >= r)",
-                                      i + 1, c.dr);
+        s.status_detail = fmt::format(
+            "fingertip {} pressed through the object (dr = {:.4f} m >= r)", i + 1, c.dr);
         stop = true;
       } else if (!c.in_contact) {
         if (lost_since[i] < 0) lost_since[i] = sim.time_us();
         if (sim.time_us() - lost_since[i] > loss_timeout) {
           s.status = RunStatus::kDropped;
-          s.status_detail = fmt::format(
-              "fingertip {} out of contact for more than {} s (since t = {:.4f} s)", i + 1,
-              sc.termination.contact_loss_timeout_s, UsToSeconds(lost_since[i]));
+          s.status_detail =
+              fmt::format("fingertip {} out of contact for more than {} s (since t = {:.4f} s)",
+                          i + 1, sc.termination.contact_loss_timeout_s, UsToSeconds(lost_since[i]));
           stop = true;
         }
       } else {

@@ -33,12 +33,12 @@ const char* ToString(RunStatus s);
 
 /// Forces at the end of a run, compared with the soft-tip law and the pure-normal balance.
 struct EquilibriumCheck {
-  std::vector<double> normal_force_N;  ///< f_i
-  std::vector<double> k_dr2_N;  ///< k dr_i^2
-  std::vector<double> balance_force_N;  ///< forces with sum f_i n_i = 0 and the same total
+  std::vector<double> normal_force_N;          ///< f_i
+  std::vector<double> k_dr2_N;                 ///< k dr_i^2
+  std::vector<double> balance_force_N;         ///< forces with sum f_i n_i = 0 and the same total
   std::vector<double> tangential_over_normal;  ///< |f_t,i| / f_i
-  double max_law_error = 0.0;  ///< max_i |f_i - k dr_i^2| / f_i
-  double max_balance_error = 0.0;  ///< max_i |f_i - balance_i| / balance_i
+  double max_law_error = 0.0;                  ///< max_i |f_i - k dr_i^2| / f_i
+  double max_balance_error = 0.0;              ///< max_i |f_i - balance_i| / balance_i
 };
 
 /// Wall-clock time per stage of the loop [s].

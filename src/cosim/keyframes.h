@@ -29,7 +29,6 @@ class KeyframePath {
 };
 
 /// Reads a list of {t, <value_key>: [x, y, z]} mappings under `key`; times must increase.
-KeyframePath ParseKeyframePath(const vfg::ConfigNode& node, const char* key,
-                               const char* value_key);
+KeyframePath ParseKeyframePath(const vfg::ConfigNode& node, const char* key, const char* value_key);
 
 }  // namespace vfg::cosim

@@ -28,11 +28,13 @@ void OutageTracker::Update(double t_s, bool available, double position_error_m) 
     available_ = available;
   }
   if (available) ever_available_ = true;
-  if (!available && ever_available_) Max(&stats_.max_position_error_during_outage_m, position_error_m);
+  if (!available && ever_available_)
+    Max(&stats_.max_position_error_during_outage_m, position_error_m);
 }
 
 void OutageTracker::RecordSwitch(bool loss, double jump_ratio) {
-  Max(loss ? &stats_.max_loss_torque_jump_ratio : &stats_.max_recovery_torque_jump_ratio, jump_ratio);
+  Max(loss ? &stats_.max_loss_torque_jump_ratio : &stats_.max_recovery_torque_jump_ratio,
+      jump_ratio);
 }
 
 OutageStats OutageTracker::Finish(double t_end_s) {

@@ -12,7 +12,8 @@ namespace vfg::cosim {
 struct OutageStats {
   std::vector<std::pair<double, double>> unavailable_intervals;  ///< [t0, t1] [s]; t1 = end if open
   double position_error_at_loss_m = std::numeric_limits<double>::quiet_NaN();  ///< first loss
-  double position_error_at_recovery_m = std::numeric_limits<double>::quiet_NaN();  ///< first recovery
+  double position_error_at_recovery_m =
+      std::numeric_limits<double>::quiet_NaN();  ///< first recovery
   double max_position_error_during_outage_m = std::numeric_limits<double>::quiet_NaN();
   double max_loss_torque_jump_ratio = std::numeric_limits<double>::quiet_NaN();
   double max_recovery_torque_jump_ratio = std::numeric_limits<double>::quiet_NaN();

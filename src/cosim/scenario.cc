@@ -9,9 +9,9 @@
 namespace vfg::cosim {
 
 const std::vector<std::string>& PaperJointOrder() {
-  static const std::vector<std::string> order = {
-      "a1", "a2", "a3", "a4", "a5", "j11", "j12", "j13", "j14",
-      "j15", "j21", "j22", "j23", "j24", "j31", "j32", "j33", "j34"};
+  static const std::vector<std::string> order = {"a1",  "a2",  "a3",  "a4",  "a5",  "j11",
+                                                 "j12", "j13", "j14", "j15", "j21", "j22",
+                                                 "j23", "j24", "j31", "j32", "j33", "j34"};
   return order;
 }
 
@@ -25,8 +25,8 @@ ModelFiles ParseModel(const vfg::ConfigNode& m) {
   f.hand_arm_urdf = m.GetExistingFile("hand_arm");
   f.object_urdf = m.GetExistingFile("object");
   f.joint_order = m.Get<std::vector<std::string>>("joint_order", PaperJointOrder());
-  f.fingertip_links = m.Get<std::vector<std::string>>(
-      "fingertips", {"thumb_tip", "finger2_tip", "finger3_tip"});
+  f.fingertip_links =
+      m.Get<std::vector<std::string>>("fingertips", {"thumb_tip", "finger2_tip", "finger3_tip"});
   m.Require(f.fingertip_links.size() == 3, "fingertips",
             "the paper's controller needs exactly three fingertips");
   m.Finish();
@@ -52,9 +52,9 @@ InitialState ParseInitial(const vfg::ConfigNode& s, int num_dofs) {
                         kMaxWorkspaceRadiusM));
   init.object_rotation = s.Get<Eigen::Matrix3d>("object_rotation", init.object_rotation);
   const Eigen::Matrix3d& R = init.object_rotation;
-  s.Require((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9 &&
-                R.determinant() > 0.0,
-            "object_rotation", "must be a rotation matrix");
+  s.Require(
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9 && R.determinant() > 0.0,
+      "object_rotation", "must be a rotation matrix");
   s.Finish();
   return init;
 }
@@ -69,8 +69,7 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
                "must be a non-empty name without '/' (it names the output folder)");
   sc.description = root.Get<std::string>("description", "");
   sc.duration_s = root.GetSeconds("duration_s");
-  root.Require(sc.duration_s > 0.0 && sc.duration_s <= 1e5, "duration_s",
-               "must be in (0, 1e5] s");
+  root.Require(sc.duration_s > 0.0 && sc.duration_s <= 1e5, "duration_s", "must be in (0, 1e5] s");
   sc.seed = static_cast<std::uint64_t>(root.Get<std::int64_t>("seed", 1));
 
   sc.model = ParseModel(root.Child("model"));
@@ -81,7 +80,8 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
 
   const auto physics = root.MaybeChild("physics");
   const auto contact = root.MaybeChild("contact");
-  sc.physics = sim::ParsePhysicsConfig(physics ? &*physics : nullptr, contact ? &*contact : nullptr);
+  sc.physics =
+      sim::ParsePhysicsConfig(physics ? &*physics : nullptr, contact ? &*contact : nullptr);
 
   if (auto c = root.MaybeChild("controller")) {
     sc.controller = control::ParseControllerConfig(*c, num_dofs);
@@ -102,7 +102,8 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
     t->Require(term.contact_loss_timeout_s >= 0.0, "contact_loss_timeout_s", "must be >= 0 s");
     term.position_tolerance_m = t->Get<double>("position_tolerance_m", term.position_tolerance_m);
     t->Require(term.position_tolerance_m > 0.0, "position_tolerance_m", "must be > 0 m");
-    term.attitude_tolerance_deg = t->Get<double>("attitude_tolerance_deg", term.attitude_tolerance_deg);
+    term.attitude_tolerance_deg =
+        t->Get<double>("attitude_tolerance_deg", term.attitude_tolerance_deg);
     t->Require(term.attitude_tolerance_deg > 0.0, "attitude_tolerance_deg", "must be > 0 deg");
     term.max_object_speed_m_s = t->Get<double>("max_object_speed_m_s", term.max_object_speed_m_s);
     t->Require(term.max_object_speed_m_s > 0.0, "max_object_speed_m_s", "must be > 0 m/s");
@@ -142,7 +143,8 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
   // Without a camera only the oracle can know the pose; with one, the paper's scheme is default.
   using control::ControllerVariant;
   if (!sc.controller.variant_given)
-    sc.controller.switching.variant = sc.camera ? ControllerVariant::kPaper : ControllerVariant::kOracle;
+    sc.controller.switching.variant =
+        sc.camera ? ControllerVariant::kPaper : ControllerVariant::kOracle;
   root.Require(sc.camera || sc.controller.switching.variant == ControllerVariant::kOracle,
                "controller",
                fmt::format("variant '{}' needs the pose from a camera: add a camera: section",

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "control/controller_config.h"
 #include "camera/vision/vision_pipeline.h"
-#include "cosim/camera_setup.h"
+#include "control/controller_config.h"
 #include "core/config_node.h"
+#include "cosim/camera_setup.h"
 #include "sim/physics_config.h"
 
 namespace vfg::cosim {
@@ -28,7 +28,7 @@ struct ModelFiles {
 
 struct InitialState {
   Eigen::VectorXd q;  ///< joint angles in joint order [rad]; velocities start at zero (Table 3)
-  Eigen::Vector3d object_position = Eigen::Vector3d::Zero();  ///< x(0) [m]
+  Eigen::Vector3d object_position = Eigen::Vector3d::Zero();      ///< x(0) [m]
   Eigen::Matrix3d object_rotation = Eigen::Matrix3d::Identity();  ///< R(0)
 };
 

@@ -23,7 +23,8 @@ std::vector<cam::SceneShape> BackdropShapes(const Backdrop& b) {
   std::vector<Eigen::Vector3f> palette;
   for (int c = 0; c < b.colors; ++c) {
     Eigen::Vector3f rgb;
-    for (int i = 0; i < 3; ++i) rgb[i] = b.color_min[i] + (b.color_max[i] - b.color_min[i]) * uniform();
+    for (int i = 0; i < 3; ++i)
+      rgb[i] = b.color_min[i] + (b.color_max[i] - b.color_min[i]) * uniform();
     palette.push_back(rgb);
   }
   // Columns along up projected on the wall, rows along v x n: CCW seen from the scene.
@@ -39,7 +40,8 @@ std::vector<cam::SceneShape> BackdropShapes(const Backdrop& b) {
           b.center_m + (i * du - 0.5 * b.size_m.x()) * u + (j * dv - 0.5 * b.size_m.y()) * v;
       auto& p = positions[c];
       const auto first = static_cast<int>(p.size());
-      for (const auto& [a, e] : {std::pair{0, 0}, std::pair{1, 0}, std::pair{1, 1}, std::pair{0, 1}})
+      for (const auto& [a, e] :
+           {std::pair{0, 0}, std::pair{1, 0}, std::pair{1, 1}, std::pair{0, 1}})
         p.push_back(corner + a * du * u + e * dv * v);
       triangles[c].push_back({first, first + 1, first + 2});
       triangles[c].push_back({first, first + 2, first + 3});
@@ -73,7 +75,8 @@ SceneBuilder::SceneBuilder(const model::HandArmModel& hand, const model::RigidOb
     int owner = -1, count = 0;
     for (std::size_t f = 0; f < hand.fingertips.size(); ++f) {
       const auto& chain = hand.fingertips[f].chain;
-      if (std::find(chain.begin(), chain.end(), b) != chain.end()) owner = static_cast<int>(f), ++count;
+      if (std::find(chain.begin(), chain.end(), b) != chain.end())
+        owner = static_cast<int>(f), ++count;
     }
     if (count == 1) body_instance_[b] = static_cast<std::uint16_t>(instance::kFingerBase + owner);
   }
@@ -111,16 +114,23 @@ SceneBuilder::SceneBuilder(const model::HandArmModel& hand, const model::RigidOb
 
 std::string SceneBuilder::InstanceName(std::uint16_t id) {
   switch (id) {
-    case instance::kBackground: return "background";
-    case instance::kObject: return "object";
-    case instance::kFingerBase: return "thumb";
-    case instance::kFingerBase + 1: return "finger2";
-    case instance::kFingerBase + 2: return "finger3";
-    case instance::kArm: return "arm";
-    case instance::kTable: return "table";
-    default: return id >= instance::kOccluderBase
-                        ? fmt::format("occluder{}", id - instance::kOccluderBase)
-                        : fmt::format("instance{}", id);
+    case instance::kBackground:
+      return "background";
+    case instance::kObject:
+      return "object";
+    case instance::kFingerBase:
+      return "thumb";
+    case instance::kFingerBase + 1:
+      return "finger2";
+    case instance::kFingerBase + 2:
+      return "finger3";
+    case instance::kArm:
+      return "arm";
+    case instance::kTable:
+      return "table";
+    default:
+      return id >= instance::kOccluderBase ? fmt::format("occluder{}", id - instance::kOccluderBase)
+                                           : fmt::format("instance{}", id);
   }
 }
 
@@ -151,16 +161,17 @@ void SceneBuilder::Build(const model::KinematicsData& kin, const Eigen::Isometry
   for (std::size_t k = 0; k < occluders.size(); ++k) {
     cam::Material m;
     m.rgb = occluders[k].rgb;
-    scene->shapes.push_back(cam::SceneShape::Box(
-        occluders[k].half_extents_m, occluders[k].X_WS, m,
-        static_cast<std::uint16_t>(instance::kOccluderBase + k)));
+    scene->shapes.push_back(
+        cam::SceneShape::Box(occluders[k].half_extents_m, occluders[k].X_WS, m,
+                             static_cast<std::uint16_t>(instance::kOccluderBase + k)));
   }
   if (look_.table) {
     cam::Material m;
     m.rgb = look_.table_rgb;
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = Eigen::Vector3d(0.2, 0.5, look_.table_top_z_m - 0.02);
-    scene->shapes.push_back(cam::SceneShape::Box(Eigen::Vector3d(1.0, 1.0, 0.02), X, m, instance::kTable));
+    scene->shapes.push_back(
+        cam::SceneShape::Box(Eigen::Vector3d(1.0, 1.0, 0.02), X, m, instance::kTable));
   }
   for (const cam::SceneShape& s : backdrop_shapes_) scene->shapes.push_back(s);
 }

@@ -23,7 +23,7 @@ namespace instance {
 inline constexpr std::uint16_t kBackground = 0;
 inline constexpr std::uint16_t kObject = 1;
 inline constexpr std::uint16_t kFingerBase = 2;  ///< thumb = 2, finger 2 = 3, finger 3 = 4
-inline constexpr std::uint16_t kArm = 5;  ///< arm links and palm
+inline constexpr std::uint16_t kArm = 5;         ///< arm links and palm
 inline constexpr std::uint16_t kTable = 6;
 inline constexpr std::uint16_t kOccluderBase = 10;  ///< occluder k = 10 + k
 }  // namespace instance
@@ -44,10 +44,10 @@ struct OccluderPose {
 /// palette, both with a std::mt19937_64 seeded with `seed`.
 struct Backdrop {
   Eigen::Vector3d center_m = Eigen::Vector3d::Zero();  ///< centre of the wall (world) [m]
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit normal toward the scene (world)
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   ///< unit normal toward the scene (world)
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< the tile columns run along up's projection
   Eigen::Vector2d size_m = Eigen::Vector2d(4.0, 3.0);  ///< extents along rows and columns [m]
-  int tiles_u = 16, tiles_v = 12;  ///< tiles along the rows and the columns
+  int tiles_u = 16, tiles_v = 12;                      ///< tiles along the rows and the columns
   Eigen::Vector3f color_min = Eigen::Vector3f::Constant(0.1f);
   Eigen::Vector3f color_max = Eigen::Vector3f::Constant(0.9f);
   int colors = 8;  ///< palette size (one mesh, so one draw call, per palette colour)

@@ -4,7 +4,9 @@
 
 namespace vfg::cosim {
 
-nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json NumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
 namespace {
 
@@ -55,19 +57,19 @@ nlohmann::json SummaryToJson(const EpisodeSummary& s) {
   j["max_recovery_torque_jump_ratio"] = NumberOrNull(s.outage.max_recovery_torque_jump_ratio);
   j["position_error_at_loss_m"] = NumberOrNull(s.outage.position_error_at_loss_m);
   j["position_error_at_recovery_m"] = NumberOrNull(s.outage.position_error_at_recovery_m);
-  j["max_position_error_during_outage_m"] = NumberOrNull(s.outage.max_position_error_during_outage_m);
+  j["max_position_error_during_outage_m"] =
+      NumberOrNull(s.outage.max_position_error_during_outage_m);
   j["camera_frames"] = s.camera_frames;
   j["valid_frames"] = s.valid_frames;
   j["unavailable_reasons"] = s.unavailable_reasons;
   nlohmann::json legend;
   for (const auto& [code, name] : ReasonCodeLegend()) legend[std::to_string(code)] = name;
   j["trace_unavailable_reason_codes"] = legend;
-  j["trace_mode_codes"] = {{"0", "object"}, {"1", "virtual_frame"}, {"2", "stale_object"},
-                           {"3", "grasp_only"}};
+  j["trace_mode_codes"] = {
+      {"0", "object"}, {"1", "virtual_frame"}, {"2", "stale_object"}, {"3", "grasp_only"}};
   const StageTimes& st = s.stage_times;
-  j["stage_wall_time_s"] = {{"physics", st.physics}, {"control", st.control},
-                            {"scene", st.scene},     {"render", st.render},
-                            {"detect", st.detect},   {"pose", st.pose},
+  j["stage_wall_time_s"] = {{"physics", st.physics}, {"control", st.control}, {"scene", st.scene},
+                            {"render", st.render},   {"detect", st.detect},   {"pose", st.pose},
                             {"video", st.video}};
   const EquilibriumCheck& e = s.equilibrium;
   j["equilibrium"] = {{"normal_force_N", Numbers(e.normal_force_N)},
@@ -99,9 +101,9 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
                   {"solver", sim::ToString(p.solver)},
                   {"solver_iterations", p.solver_iterations}};
   const sim::ContactParams& c = p.contact;
-  j["contact"] = {{"stiffness_k", c.stiffness_k},   {"damping_law", sim::ToString(c.damping_law)},
-                  {"damping_c", c.damping_c},       {"friction_mu", c.friction_mu},
-                  {"spin_mu_m", c.spin_mu_m},       {"rolling_mu_m", c.rolling_mu_m}};
+  j["contact"] = {{"stiffness_k", c.stiffness_k}, {"damping_law", sim::ToString(c.damping_law)},
+                  {"damping_c", c.damping_c},     {"friction_mu", c.friction_mu},
+                  {"spin_mu_m", c.spin_mu_m},     {"rolling_mu_m", c.rolling_mu_m}};
   const control::ControllerConfig& k = s.controller;
   j["controller"] = {{"rate_hz", k.rate_hz},
                      {"f_d", k.f_d},
@@ -126,26 +128,34 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
                       {"attitude_tolerance_deg", s.termination.attitude_tolerance_deg},
                       {"max_object_speed_m_s", s.termination.max_object_speed_m_s},
                       {"max_joint_speed_rad_s", s.termination.max_joint_speed_rad_s}};
-  j["output"] = {{"trace_rate_hz", s.output.trace_rate_hz}, {"plot", s.output.plot},
+  j["output"] = {{"trace_rate_hz", s.output.trace_rate_hz},
+                 {"plot", s.output.plot},
                  {"video", s.output.video}};
   if (s.camera) {
     const cam::CameraConfig& c = s.camera->camera;
     const cam::Intrinsics& k = c.intrinsics;
-    j["camera"] = {
-        {"model", s.camera->model_file.string()},
-        {"tags", s.camera->tags_file.string()},
-        {"intrinsics", {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy},
-                        {"cx", k.cx}, {"cy", k.cy}}},
-        {"distortion", Vec(c.distortion.Coefficients())},
-        {"clip", {c.near_m, c.far_m}},
-        {"mount", {{"link", c.mount.link},
-                   {"position", Vec(c.mount.pose.translation())},
-                   {"rotation", Mat(c.mount.pose.linear())}}},
-        {"timing", {{"fps", c.timing.fps},
-                    {"capture_offset_s", c.timing.capture_offset_us * 1e-6},
-                    {"latency_s", c.timing.latency_us * 1e-6},
-                    {"exposure_s", c.timing.exposure_us * 1e-6}}},
-        {"realism", {{"noise_sigma", c.realism.noise_sigma},
+    j["camera"] = {{"model", s.camera->model_file.string()},
+                   {"tags", s.camera->tags_file.string()},
+                   {"intrinsics",
+                    {{"width", k.width},
+                     {"height", k.height},
+                     {"fx", k.fx},
+                     {"fy", k.fy},
+                     {"cx", k.cx},
+                     {"cy", k.cy}}},
+                   {"distortion", Vec(c.distortion.Coefficients())},
+                   {"clip", {c.near_m, c.far_m}},
+                   {"mount",
+                    {{"link", c.mount.link},
+                     {"position", Vec(c.mount.pose.translation())},
+                     {"rotation", Mat(c.mount.pose.linear())}}},
+                   {"timing",
+                    {{"fps", c.timing.fps},
+                     {"capture_offset_s", c.timing.capture_offset_us * 1e-6},
+                     {"latency_s", c.timing.latency_us * 1e-6},
+                     {"exposure_s", c.timing.exposure_us * 1e-6}}},
+                   {"realism",
+                    {{"noise_sigma", c.realism.noise_sigma},
                      {"blur_subframes", c.realism.blur_subframes},
                      {"seed", c.realism.seed}}}};
     nlohmann::json path = nlohmann::json::array();
@@ -172,7 +182,8 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   nlohmann::json occluders = nlohmann::json::array();
   for (const OccluderSpec& o : s.occluders) {
     nlohmann::json path = nlohmann::json::array();
-    for (const Keyframe& k : o.path.keys()) path.push_back({{"t", k.t_s}, {"position", Vec(k.value)}});
+    for (const Keyframe& k : o.path.keys())
+      path.push_back({{"t", k.t_s}, {"position", Vec(k.value)}});
     occluders.push_back({{"name", o.name},
                          {"size", Vec(2 * o.half_extents_m)},
                          {"color", Vec(o.rgb.cast<double>())},

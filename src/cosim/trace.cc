@@ -19,8 +19,8 @@ std::size_t Trace::Column(const std::string& name) const {
 
 void Trace::AddRow(const std::vector<double>& values) {
   if (values.size() != columns_.size())
-    throw vfg::Error(fmt::format("trace row has {} values for {} columns", values.size(),
-                                 columns_.size()));
+    throw vfg::Error(
+        fmt::format("trace row has {} values for {} columns", values.size(), columns_.size()));
   data_.insert(data_.end(), values.begin(), values.end());
 }
 
@@ -35,8 +35,10 @@ void Trace::WriteCsv(const std::filesystem::path& file) const {
     for (std::size_t c = 0; c < columns_.size(); ++c) {
       const double v = at(r, c);
       if (c) line.push_back(',');
-      if (std::isnan(v)) fmt::format_to(std::back_inserter(line), "nan");
-      else fmt::format_to(std::back_inserter(line), "{:.9g}", v);
+      if (std::isnan(v))
+        fmt::format_to(std::back_inserter(line), "nan");
+      else
+        fmt::format_to(std::back_inserter(line), "{:.9g}", v);
     }
     line.push_back('\n');
     out.write(line.data(), static_cast<std::streamsize>(line.size()));

@@ -17,7 +17,9 @@ class Trace {
   /// Index of a column by name (throws vfg::Error if unknown).
   std::size_t Column(const std::string& name) const;
   /// Value at (row, column).
-  double at(std::size_t row, std::size_t column) const { return data_[row * columns_.size() + column]; }
+  double at(std::size_t row, std::size_t column) const {
+    return data_[row * columns_.size() + column];
+  }
 
   /// Appends a row; `values` must have one entry per column.
   void AddRow(const std::vector<double>& values);

@@ -32,9 +32,10 @@ BopModel MakeBopModel(const model::RigidObjectModel& object) {
   for (int t = 0; t < static_cast<int>(mesh.triangles.size()); ++t) {
     const Eigen::Vector3d n = mesh.TriangleNormal(t);
     for (int c = 0; c < 3; ++c) {
-      m.vertices_mm.push_back(1e3 * (mesh.vertices[static_cast<std::size_t>(
-                                         mesh.triangles[static_cast<std::size_t>(t)][c])] -
-                                     centre));
+      m.vertices_mm.push_back(
+          1e3 *
+          (mesh.vertices[static_cast<std::size_t>(mesh.triangles[static_cast<std::size_t>(t)][c])] -
+           centre));
       m.normals.push_back(n);
     }
   }
@@ -73,8 +74,8 @@ void WriteModelsInfo(const std::filesystem::path& file, const BopModel& model) {
 
 void WriteCameraJson(const std::filesystem::path& file, const cam::Intrinsics& k,
                      double depth_scale) {
-  const nlohmann::json j = {{"cx", k.cx}, {"cy", k.cy},         {"depth_scale", depth_scale},
-                            {"fx", k.fx}, {"fy", k.fy},         {"height", k.height},
+  const nlohmann::json j = {{"cx", k.cx},      {"cy", k.cy}, {"depth_scale", depth_scale},
+                            {"fx", k.fx},      {"fy", k.fy}, {"height", k.height},
                             {"width", k.width}};
   WriteTextFile(file, j.dump(2) + "\n");
 }

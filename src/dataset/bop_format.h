@@ -31,10 +31,10 @@ struct BopModel {
   /// Flat-shaded triangles in M [mm]: three vertices per triangle, each with the face normal.
   std::vector<Eigen::Vector3d> vertices_mm;
   std::vector<Eigen::Vector3d> normals;
-  std::array<int, 3> rgb{};  ///< vertex colour, 0-255
-  Eigen::Vector3d min_mm = Eigen::Vector3d::Zero();  ///< bounding box corner in M
+  std::array<int, 3> rgb{};                           ///< vertex colour, 0-255
+  Eigen::Vector3d min_mm = Eigen::Vector3d::Zero();   ///< bounding box corner in M
   Eigen::Vector3d size_mm = Eigen::Vector3d::Zero();  ///< bounding box extents
-  double diameter_mm = 0.0;  ///< largest distance between two vertices
+  double diameter_mm = 0.0;                           ///< largest distance between two vertices
 };
 
 /// The BOP model of `object` (its mesh, in mm, in the bounding-box-centred frame M).

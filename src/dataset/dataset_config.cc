@@ -193,16 +193,16 @@ DatasetConfig ParseDatasetConfig(const vfg::ConfigNode& root) {
   c.episodes = root.Get<int>("episodes");
   root.Require(c.episodes >= 1 && c.episodes <= 100000, "episodes", "must be in [1, 100000]");
   c.first_scene_id = root.Get<int>("first_scene_id", c.first_scene_id);
-  root.Require(c.first_scene_id >= 0 && c.first_scene_id + c.episodes <= 1000000,
-               "first_scene_id", "scene ids (first_scene_id + episode) must be in [0, 999999]");
+  root.Require(c.first_scene_id >= 0 && c.first_scene_id + c.episodes <= 1000000, "first_scene_id",
+               "scene ids (first_scene_id + episode) must be in [0, 999999]");
   if (root.Has("duration_s")) {
     c.duration_s = root.GetSeconds("duration_s");
     root.Require(*c.duration_s > 0.0 && *c.duration_s <= 1e4, "duration_s",
                  "must be in (0, 1e4] s");
   }
   c.save_every_k_frames = root.Get<int>("save_every_k_frames", c.save_every_k_frames);
-  root.Require(c.save_every_k_frames >= 1 && c.save_every_k_frames <= 100000,
-               "save_every_k_frames", "must be in [1, 100000]");
+  root.Require(c.save_every_k_frames >= 1 && c.save_every_k_frames <= 100000, "save_every_k_frames",
+               "must be in [1, 100000]");
   c.skip_first_s = root.GetSeconds("skip_first_s", c.skip_first_s, 0.0);
   c.split = root.Get<std::string>("split", c.split);
   bool split_ok = !c.split.empty();

@@ -61,7 +61,7 @@ struct BackgroundRandomization {
   std::uint64_t seed = 1;
 };
 struct BackdropRandomization {
-  double probability = 1.0;  ///< of an episode having a backdrop
+  double probability = 1.0;       ///< of an episode having a backdrop
   Interval distance_m{2.5, 4.0};  ///< along the camera's optical axis
   int tiles_u = 16, tiles_v = 12;
   int colors = 8;

@@ -82,8 +82,7 @@ EpisodeResult RunEpisode(Shared* s, FrameLabeler* labeler, ImageWriter* images, 
         config.file.string(), e));
   cosim::Episode episode(scenario);
   SceneWriter writer(s->dir / config.split / fmt::format("{:06d}", plan.scene_id),
-                     camera.intrinsics, config.depth_scale, images,
-                     scenario.model.fingertip_links);
+                     camera.intrinsics, config.depth_scale, images, scenario.model.fingertip_links);
 
   // Every k-th frame from skip_first_s on is labelled and written as it completes.
   double label_s = 0.0, write_s = 0.0;
@@ -226,8 +225,9 @@ GenerationSummary GenerateDataset(const DatasetConfig& config, const fs::path& d
                         {"sim_time_s", r.sim_time_s}});
   const OutcomeThresholds& o = config.outcome;
   const nlohmann::json manifest = {
-      {"format", "BOP scenewise (bop_toolkit docs/bop_datasets_format.md) plus vfgrasp labels "
-                 "(scene_tags.json, scene_pose.json, scene_robot.json, scene_episode.json)"},
+      {"format",
+       "BOP scenewise (bop_toolkit docs/bop_datasets_format.md) plus vfgrasp labels "
+       "(scene_tags.json, scene_pose.json, scene_robot.json, scene_episode.json)"},
       {"name", config.name},
       {"dataset_file", config.file.filename().generic_string()},
       {"base_scenario", config.base_scenario_text},

@@ -20,14 +20,14 @@ struct EpisodeResult {
   int scene_id = 0;
   std::string status;  ///< cosim::RunStatus name
   std::string status_detail;
-  int frames = 0;  ///< images written
+  int frames = 0;                  ///< images written
   std::int64_t camera_frames = 0;  ///< frames the camera took
   double sim_time_s = 0.0;
 };
 
 /// Wall-clock seconds spent per stage, summed over workers (not written to the dataset).
 struct GenerationTimes {
-  double loop = 0.0;  ///< physics, control, the camera's render and the detector
+  double loop = 0.0;   ///< physics, control, the camera's render and the detector
   double label = 0.0;  ///< object-only render, BOP images, tag and pose labels
   double write = 0.0;  ///< PNG encoding and JSON
 };

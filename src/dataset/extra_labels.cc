@@ -15,9 +15,12 @@ nlohmann::json OrNull(bool present, const T& value) {
 
 const char* ResolutionName(cam::AmbiguityResolution r) {
   switch (r) {
-    case cam::AmbiguityResolution::kNone: return "none";
-    case cam::AmbiguityResolution::kPreviousEstimate: return "previous_estimate";
-    case cam::AmbiguityResolution::kUnresolved: return "unresolved";
+    case cam::AmbiguityResolution::kNone:
+      return "none";
+    case cam::AmbiguityResolution::kPreviousEstimate:
+      return "previous_estimate";
+    case cam::AmbiguityResolution::kUnresolved:
+      return "unresolved";
   }
   return "?";
 }

@@ -20,6 +20,7 @@ nlohmann::json TagsJson(const FrameLabels& labels);
 nlohmann::json PoseJson(const FrameLabels& labels);
 
 /// scene_robot.json's entry; `fingertip_names` name the contacts in order.
-nlohmann::json RobotJson(const FrameLabels& labels, const std::vector<std::string>& fingertip_names);
+nlohmann::json RobotJson(const FrameLabels& labels,
+                         const std::vector<std::string>& fingertip_names);
 
 }  // namespace vfg::dataset

@@ -63,14 +63,13 @@ FrameLabeler::FrameLabeler(const cam::CameraConfig& camera, const model::RigidOb
       hull_O_(object.mesh.vertices),
       renderer_(camera) {
   if (!camera.distortion.IsZero())
-    throw vfg::Error(fmt::format("camera '{}': datasets need a camera without lens distortion",
-                                 camera.name));
+    throw vfg::Error(
+        fmt::format("camera '{}': datasets need a camera without lens distortion", camera.name));
   // The object alone: its mesh and its tags, poses set per frame.
   cam::Material m;
   m.rgb = object.rgba.head<3>().cast<float>();
-  alone_.shapes.push_back(cam::SceneShape::MeshShape(cosim::RenderMesh(object.mesh),
-                                                     Eigen::Isometry3d::Identity(), m,
-                                                     cosim::instance::kObject));
+  alone_.shapes.push_back(cam::SceneShape::MeshShape(
+      cosim::RenderMesh(object.mesh), Eigen::Isometry3d::Identity(), m, cosim::instance::kObject));
   for (const cam::TagPlacement& t : tags.tags) {
     cam::SceneTag tag;
     tag.tag_id = t.id;
@@ -130,8 +129,8 @@ void FrameLabeler::RenderSilhouette(const cosim::CapturedFrame& frame,
     if (p.z() <= camera_.near_m) return;  // clipped by the near plane: in-image part only
     projected.emplace_back(k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy);
     const cv::Point2d& q = projected.back();
-    reaches_border = reaches_border || q.x < 0.0 || q.y < 0.0 || q.x > k.width - 1.0 ||
-                     q.y > k.height - 1.0;
+    reaches_border =
+        reaches_border || q.x < 0.0 || q.y < 0.0 || q.x > k.width - 1.0 || q.y > k.height - 1.0;
   }
   if (!reaches_border) return;
   ++truncated_frames_;
@@ -149,7 +148,8 @@ void FrameLabeler::RenderSilhouette(const cosim::CapturedFrame& frame,
       x_lo = std::min({x_lo, xa, xb});
       x_hi = std::max({x_hi, xa, xb});
     }
-    const long first = static_cast<long>(std::ceil(x_lo)), last = static_cast<long>(std::floor(x_hi));
+    const long first = static_cast<long>(std::ceil(x_lo)),
+               last = static_cast<long>(std::floor(x_hi));
     if (first > last) continue;
     const bool row_inside = y >= 0 && y < k.height;
     // Pixels of [first, last] outside [0, width - 1] (all of them on rows outside the image).
@@ -210,10 +210,9 @@ void FrameLabeler::ComputeBopImages(const cv::Mat& depth_m, const cv::Mat& ids) 
     all.Add(outside_box_.x_max, outside_box_.y_max);
   }
   if (info.px_count_all > 0) info.bbox_obj = all.Bop();
-  info.visib_fract = info.px_count_all > 0
-                         ? static_cast<double>(info.px_count_visib) /
-                               static_cast<double>(info.px_count_all)
-                         : 0.0;
+  info.visib_fract = info.px_count_all > 0 ? static_cast<double>(info.px_count_visib) /
+                                                 static_cast<double>(info.px_count_all)
+                                           : 0.0;
   // The toolkit gives both boxes only when some pixel is visible.
   if (info.px_count_visib > 0) {
     info.bbox_visib = visible.Bop();
@@ -224,8 +223,8 @@ void FrameLabeler::ComputeBopImages(const cv::Mat& depth_m, const cv::Mat& ids) 
 
 void FrameLabeler::LabelTags(const cosim::CapturedFrame& frame, const Eigen::Isometry3d& X_CO) {
   FrameLabels& l = labels_;
-  const std::vector<cam::TagVisibility> truth = cam::ComputeTagVisibility(
-      camera_, tags_, X_CO, frame.image.mask, cosim::instance::kObject);
+  const std::vector<cam::TagVisibility> truth =
+      cam::ComputeTagVisibility(camera_, tags_, X_CO, frame.image.mask, cosim::instance::kObject);
   const std::size_t n = tags_.tags.size();
   // Which tags lie wholly in front of the camera (their true corners mean something).
   std::vector<bool> in_front(n, true);
@@ -237,7 +236,8 @@ void FrameLabeler::LabelTags(const cosim::CapturedFrame& frame, const Eigen::Iso
   const std::vector<cam::TagRejection>& rejected =
       measurement ? measurement->rejected : std::get<cam::Unavailable>(frame.result).rejected;
   const Eigen::Matrix3d K = camera_.intrinsics.K();
-  const cv::Mat K_cv = (cv::Mat_<double>(3, 3) << K(0, 0), 0, K(0, 2), 0, K(1, 1), K(1, 2), 0, 0, 1);
+  const cv::Mat K_cv =
+      (cv::Mat_<double>(3, 3) << K(0, 0), 0, K(0, 2), 0, K(1, 1), K(1, 2), 0, 0, 1);
 
   l.detections.clear();
   for (const cam::TagDetection& d : frame.detections) {
@@ -310,8 +310,8 @@ void FrameLabeler::LabelTags(const cosim::CapturedFrame& frame, const Eigen::Iso
       dl.outcome = outcome::kFalsePositive;
     // What the pose estimator did with it.
     if (measurement)
-      dl.used_in_pose = std::find(measurement->tag_ids.begin(), measurement->tag_ids.end(),
-                                  d.id) != measurement->tag_ids.end();
+      dl.used_in_pose = std::find(measurement->tag_ids.begin(), measurement->tag_ids.end(), d.id) !=
+                        measurement->tag_ids.end();
     if (const cam::TagRejection* r = FindRejection(rejected, d.id); r && !dl.used_in_pose) {
       dl.rejected_reason = cam::ToString(r->reason);
       dl.rejected_value = r->value;

@@ -8,8 +8,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -32,10 +32,10 @@ namespace vfg::dataset {
 /// scene_gt_info.json's entry (BOP's definitions; bbox = [x, y, w, h] with w = x_max - x_min as
 /// the toolkit computes it, [-1, -1, -1, -1] when no pixel is visible).
 struct GtInfo {
-  std::int64_t px_count_all = 0;  ///< silhouette pixels, the part outside the image included
+  std::int64_t px_count_all = 0;    ///< silhouette pixels, the part outside the image included
   std::int64_t px_count_valid = 0;  ///< silhouette pixels in the image with depth > 0
   std::int64_t px_count_visib = 0;  ///< visible silhouette pixels (mask_visib)
-  double visib_fract = 0.0;  ///< px_count_visib / px_count_all (0 if px_count_all = 0)
+  double visib_fract = 0.0;         ///< px_count_visib / px_count_all (0 if px_count_all = 0)
   std::array<int, 4> bbox_obj{-1, -1, -1, -1};
   std::array<int, 4> bbox_visib{-1, -1, -1, -1};
 };
@@ -78,7 +78,7 @@ struct DetectionLabel {
   double corner_rms_error_px = 0.0;
   double translation_error_mm = 0.0;
   double rotation_error_deg = 0.0;
-  bool used_in_pose = false;  ///< its corners went into the accepted object pose
+  bool used_in_pose = false;    ///< its corners went into the accepted object pose
   std::string rejected_reason;  ///< the gate that dropped it ("" if not rejected)
   double rejected_value = 0.0;
   std::string rejected_measure;
@@ -103,7 +103,7 @@ struct PoseLabel {
   std::string detail;
   std::optional<cam::ObjectPoseMeasurement> measurement;
   Eigen::Isometry3d X_CM_estimated = Eigen::Isometry3d::Identity();  ///< model frame M
-  double translation_error_mm = 0.0;  ///< of M's origin
+  double translation_error_mm = 0.0;                                 ///< of M's origin
   double rotation_error_deg = 0.0;
 };
 
@@ -118,12 +118,12 @@ struct FrameLabels {
   std::vector<TagLabel> tags;
   std::vector<DetectionLabel> detections;
   PoseLabel pose;
-  std::string mode;  ///< controller mode
+  std::string mode;                         ///< controller mode
   std::vector<sim::ContactState> contacts;  ///< per fingertip, at the frame's completion
-  const cv::Mat* rgb = nullptr;  ///< CV_8UC3 B G R, as the detector saw it
-  cv::Mat depth;  ///< CV_16UC1, depth [mm] / depth_scale, 0 = none
-  cv::Mat mask;  ///< CV_8UC1, 255 on the object's silhouette
-  cv::Mat mask_visib;  ///< CV_8UC1, 255 where the object is seen
+  const cv::Mat* rgb = nullptr;             ///< CV_8UC3 B G R, as the detector saw it
+  cv::Mat depth;                            ///< CV_16UC1, depth [mm] / depth_scale, 0 = none
+  cv::Mat mask;                             ///< CV_8UC1, 255 on the object's silhouette
+  cv::Mat mask_visib;                       ///< CV_8UC1, 255 where the object is seen
 };
 
 class FrameLabeler {
@@ -152,7 +152,7 @@ class FrameLabeler {
   OutcomeThresholds thresholds_;
   double depth_scale_;
   std::vector<Eigen::Vector3d> hull_O_;  ///< the mesh's vertices (body frame)
-  cam::Scene alone_;  ///< the object and its tags, nothing else
+  cam::Scene alone_;                     ///< the object and its tags, nothing else
   cam::Renderer renderer_;
   cam::RenderedFrame alone_frame_;  ///< the object alone (its mask is the silhouette)
   std::int64_t outside_count_ = 0;  ///< silhouette pixels outside the image

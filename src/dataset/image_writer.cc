@@ -35,7 +35,8 @@ void ImageWriter::ThrowIfFailed() {
   if (error_) std::rethrow_exception(error_);
 }
 
-void ImageWriter::Submit(const std::vector<std::pair<std::filesystem::path, const cv::Mat*>>& files) {
+void ImageWriter::Submit(
+    const std::vector<std::pair<std::filesystem::path, const cv::Mat*>>& files) {
   int index = -1;
   {
     std::unique_lock<std::mutex> lock(mutex_);

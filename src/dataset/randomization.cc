@@ -32,7 +32,8 @@ void NormalBasis(const Eigen::Vector3d& n, Eigen::Vector3d* a, Eigen::Vector3d* 
 
 std::string YamlColour(const Eigen::Vector3d& c) { return YamlVector(c); }
 
-Eigen::Vector3d UniformColour(BlockRandom* r, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+Eigen::Vector3d UniformColour(BlockRandom* r, const Eigen::Vector3d& lo,
+                              const Eigen::Vector3d& hi) {
   Eigen::Vector3d c;
   for (int i = 0; i < 3; ++i) c[i] = r->Uniform(lo[i], hi[i]);
   return c;

@@ -22,8 +22,8 @@ namespace vfg::dataset {
 
 /// One episode of a dataset.
 struct EpisodePlan {
-  int episode = 0;  ///< index in [0, episodes)
-  int scene_id = 0;  ///< first_scene_id + episode
+  int episode = 0;         ///< index in [0, episodes)
+  int scene_id = 0;        ///< first_scene_id + episode
   std::uint64_t seed = 0;  ///< the episode's scenario seed and image-noise seed
   /// The dataset's fixed overrides, then the drawn ones, in a fixed order.
   std::vector<std::string> overrides;

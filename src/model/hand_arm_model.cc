@@ -105,12 +105,13 @@ HandArmModel LoadHandArmUrdf(const std::filesystem::path& urdf_file,
     Body& body = where.body < 0 ? model.base : model.bodies[where.body];
     model.link_to_body.emplace_back(name, where.body);
     if (link->inertial && link->inertial->mass > 0.0) {
-      const bool is_body_link = (where.body >= 0 && body.name == name) ||
-                                (where.body < 0 && name == root->name);
+      const bool is_body_link =
+          (where.body >= 0 && body.name == name) || (where.body < 0 && name == root->name);
       if (!is_body_link)
-        fail(fmt::format("link '{}' hangs from a fixed joint and has mass: merging masses is not "
-                         "supported; move its inertial into '{}'",
-                         name, body.name));
+        fail(
+            fmt::format("link '{}' hangs from a fixed joint and has mass: merging masses is not "
+                        "supported; move its inertial into '{}'",
+                        name, body.name));
       const MassProperties mp = ReadDiagonalInertial(*link, file);
       body.mass = mp.mass;
       body.com_B = mp.com;
@@ -121,9 +122,10 @@ HandArmModel LoadHandArmUrdf(const std::filesystem::path& urdf_file,
     const bool is_tip =
         std::find(fingertip_links.begin(), fingertip_links.end(), name) != fingertip_links.end();
     if (!link->collision_array.empty() && !is_tip)
-      fail(fmt::format("link '{}' has collision geometry, but only the fingertip spheres collide "
-                       "in this model (list it under fingertips or remove it)",
-                       name));
+      fail(
+          fmt::format("link '{}' has collision geometry, but only the fingertip spheres collide "
+                      "in this model (list it under fingertips or remove it)",
+                      name));
   }
   std::sort(model.link_to_body.begin(), model.link_to_body.end());
 
@@ -139,8 +141,7 @@ HandArmModel LoadHandArmUrdf(const std::filesystem::path& urdf_file,
     Fingertip tip;
     tip.link_name = name;
     tip.body = it->second.body;
-    tip.radius =
-        std::static_pointer_cast<urdf::Sphere>(link->collision_array[0]->geometry)->radius;
+    tip.radius = std::static_pointer_cast<urdf::Sphere>(link->collision_array[0]->geometry)->radius;
     const Eigen::Isometry3d X_LC = ToIsometry(link->collision_array[0]->origin);
     tip.X_BT = it->second.X_BL;
     tip.X_BT.translation() = it->second.X_BL * X_LC.translation();

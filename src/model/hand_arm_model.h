@@ -20,9 +20,9 @@ namespace vfg::model {
 
 /// Mass properties and looks of one rigid body.
 struct Body {
-  std::string name;  ///< URDF link name
+  std::string name;   ///< URDF link name
   double mass = 0.0;  ///< [kg]; 0 for massless frames between co-located joints
-  Eigen::Vector3d com_B = Eigen::Vector3d::Zero();  ///< centre of mass in the body frame [m]
+  Eigen::Vector3d com_B = Eigen::Vector3d::Zero();         ///< centre of mass in the body frame [m]
   Eigen::Vector3d inertia_diag = Eigen::Vector3d::Zero();  ///< about the CoM, body axes [kg m^2]
   std::vector<VisualGeometry> visuals;
 };
@@ -38,19 +38,19 @@ struct Joint {
 /// A hemispherical (modelled as spherical) soft fingertip.
 struct Fingertip {
   std::string link_name;
-  int body = -1;  ///< body the tip is rigidly attached to
+  int body = -1;                                           ///< body the tip is rigidly attached to
   Eigen::Isometry3d X_BT = Eigen::Isometry3d::Identity();  ///< tip frame: origin = sphere centre
-  double radius = 0.0;  ///< [m]
-  std::vector<int> chain;  ///< joints that move this tip, ascending
+  double radius = 0.0;                                     ///< [m]
+  std::vector<int> chain;                                  ///< joints that move this tip, ascending
 };
 
 /// The whole hand-arm description.
 struct HandArmModel {
   std::string name;
   std::filesystem::path urdf_file;
-  Body base;  ///< fixed to the world at the origin
-  std::vector<Joint> joints;  ///< controller order
-  std::vector<Body> bodies;  ///< bodies[i] moves with joints[i]
+  Body base;                          ///< fixed to the world at the origin
+  std::vector<Joint> joints;          ///< controller order
+  std::vector<Body> bodies;           ///< bodies[i] moves with joints[i]
   std::vector<Fingertip> fingertips;  ///< in finger order (thumb first)
 
   int num_dofs() const { return static_cast<int>(joints.size()); }

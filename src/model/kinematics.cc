@@ -13,7 +13,8 @@ void ComputeKinematics(const HandArmModel& model, const Eigen::VectorXd& q, Kine
   // Bodies in order (parents come first): X_WB = X_WP * X_PJ * Rot(axis, q).
   for (int i = 0; i < model.num_dofs(); ++i) {
     const Joint& j = model.joints[i];
-    const Eigen::Isometry3d& X_WP = j.parent < 0 ? Eigen::Isometry3d::Identity() : data->X_WB[j.parent];
+    const Eigen::Isometry3d& X_WP =
+        j.parent < 0 ? Eigen::Isometry3d::Identity() : data->X_WB[j.parent];
     Eigen::Isometry3d X_WJ = X_WP * j.X_PJ;
     data->axis_W[i] = X_WJ.linear() * j.axis;
     X_WJ.linear() = X_WJ.linear() * Eigen::AngleAxisd(q[i], j.axis).toRotationMatrix();
@@ -52,8 +53,8 @@ double KineticEnergy(const HandArmModel& model, const KinematicsData& data,
     }
     const Eigen::Matrix3d& R = data.X_WB[b].linear();
     const Eigen::Vector3d w_B = R.transpose() * w;
-    energy += 0.5 * body.mass * v.squaredNorm() +
-              0.5 * w_B.dot(body.inertia_diag.cwiseProduct(w_B));
+    energy +=
+        0.5 * body.mass * v.squaredNorm() + 0.5 * w_B.dot(body.inertia_diag.cwiseProduct(w_B));
   }
   return energy;
 }

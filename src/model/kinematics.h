@@ -23,8 +23,8 @@ struct KinematicsData {
   std::vector<Eigen::Isometry3d> X_WB;  ///< body frames in the world
   std::vector<Eigen::Vector3d> axis_W;  ///< joint axes z_k in the world
   std::vector<Eigen::Isometry3d> X_WT;  ///< fingertip frames (origin x_0i, attitude R_0i)
-  std::vector<Matrix3X> J_tip;  ///< J_0i, one per fingertip
-  std::vector<Matrix3X> J_omega;  ///< J_Omega_i, one per fingertip
+  std::vector<Matrix3X> J_tip;          ///< J_0i, one per fingertip
+  std::vector<Matrix3X> J_omega;        ///< J_Omega_i, one per fingertip
 };
 
 /// Fills `data` for joint angles q (size model.num_dofs()).

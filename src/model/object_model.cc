@@ -20,7 +20,9 @@ int RigidObjectModel::NearestFace(const Eigen::Vector3d& normal_O) const {
 
 RigidObjectModel LoadObjectUrdf(const std::filesystem::path& urdf_file) {
   const std::string file = urdf_file.string();
-  const auto fail = [&](const std::string& why) { throw vfg::Error(fmt::format("{}: {}", file, why)); };
+  const auto fail = [&](const std::string& why) {
+    throw vfg::Error(fmt::format("{}: {}", file, why));
+  };
   const urdf::ModelInterfaceSharedPtr urdf = ParseUrdfFile(urdf_file);
   if (urdf->links_.size() != 1) fail("the object URDF must have exactly one link");
   const urdf::LinkConstSharedPtr link = urdf->getRoot();
@@ -46,8 +48,9 @@ RigidObjectModel LoadObjectUrdf(const std::filesystem::path& urdf_file) {
     fail(fmt::format("mesh '{}' does not exist", obj.mesh_file.string()));
   obj.mesh = LoadObj(obj.mesh_file);
   for (const urdf::VisualSharedPtr& v : link->visual_array)
-    if (v->material) obj.rgba = Eigen::Vector4d(v->material->color.r, v->material->color.g,
-                                                v->material->color.b, v->material->color.a);
+    if (v->material)
+      obj.rgba = Eigen::Vector4d(v->material->color.r, v->material->color.g, v->material->color.b,
+                                 v->material->color.a);
 
   // Merge coplanar triangles into faces.
   for (int t = 0; t < static_cast<int>(obj.mesh.triangles.size()); ++t) {

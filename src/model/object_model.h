@@ -18,13 +18,13 @@ namespace vfg::model {
 /// A planar face of the object's mesh: points p on it satisfy normal . p = offset (body frame).
 struct ObjectFace {
   Eigen::Vector3d normal;  ///< outward unit normal
-  double offset = 0.0;  ///< distance from the CoM to the face plane [m] (Y_i in the paper)
+  double offset = 0.0;     ///< distance from the CoM to the face plane [m] (Y_i in the paper)
 };
 
 struct RigidObjectModel {
   std::string name;
   std::filesystem::path urdf_file;
-  double mass = 0.0;  ///< [kg]
+  double mass = 0.0;                                       ///< [kg]
   Eigen::Vector3d inertia_diag = Eigen::Vector3d::Zero();  ///< principal inertia [kg m^2]
   TriangleMesh mesh;  ///< collision and visual mesh, body frame [m]
   std::filesystem::path mesh_file;

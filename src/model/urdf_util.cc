@@ -1,7 +1,7 @@
 #include "model/urdf_util.h"
 
-#include <fmt/format.h>
 #include <console_bridge/console.h>
+#include <fmt/format.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
@@ -48,7 +48,8 @@ urdf::ModelInterfaceSharedPtr ParseUrdfFile(const std::filesystem::path& file) {
   }
   if (!model) {
     std::string why;
-    for (const std::string& m : handler.messages) why += fmt::format("{}{}", why.empty() ? "" : "; ", m);
+    for (const std::string& m : handler.messages)
+      why += fmt::format("{}{}", why.empty() ? "" : "; ", m);
     throw vfg::Error(fmt::format("{}: not a valid URDF (urdfdom: {})", file.string(),
                                  why.empty() ? "could not parse it" : why));
   }
@@ -57,10 +58,10 @@ urdf::ModelInterfaceSharedPtr ParseUrdfFile(const std::filesystem::path& file) {
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                                  pose.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .normalized()
+          .toRotationMatrix();
   X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
   return X;
 }
@@ -69,12 +70,13 @@ MassProperties ReadDiagonalInertial(const urdf::Link& link, const std::string& f
   const urdf::Inertial& in = *link.inertial;
   const Eigen::Isometry3d X = ToIsometry(in.origin);
   if ((X.linear() - Eigen::Matrix3d::Identity()).norm() > 1e-9)
-    throw vfg::Error(fmt::format("{}: link '{}': inertial origin must have rpy = 0 (the inertia "
-                                 "axes must be the link axes)",
-                                 file, link.name));
+    throw vfg::Error(
+        fmt::format("{}: link '{}': inertial origin must have rpy = 0 (the inertia "
+                    "axes must be the link axes)",
+                    file, link.name));
   if (std::abs(in.ixy) > 1e-12 || std::abs(in.ixz) > 1e-12 || std::abs(in.iyz) > 1e-12)
-    throw vfg::Error(fmt::format("{}: link '{}': inertia must be diagonal in the link frame", file,
-                                 link.name));
+    throw vfg::Error(
+        fmt::format("{}: link '{}': inertia must be diagonal in the link frame", file, link.name));
   if (in.ixx <= 0.0 || in.iyy <= 0.0 || in.izz <= 0.0)
     throw vfg::Error(
         fmt::format("{}: link '{}': inertia diagonal must be positive", file, link.name));

@@ -19,12 +19,12 @@ namespace vfg::sim {
 /// Contact frame and limits for one step.
 struct FingertipContactRows {
   bool active = false;
-  btVector3 point;  ///< contact centre p (world)
-  btVector3 normal;  ///< object's outward normal n (world)
-  btVector3 t1, t2;  ///< tangents
+  btVector3 point;                ///< contact centre p (world)
+  btVector3 normal;               ///< object's outward normal n (world)
+  btVector3 t1, t2;               ///< tangents
   btScalar tangential_limit = 0;  ///< max impulse per tangential row [N s]
-  btScalar spin_limit = 0;  ///< max angular impulse about n [N m s]
-  btScalar rolling_limit = 0;  ///< max angular impulse about t1, t2 [N m s]; 0 = free rolling
+  btScalar spin_limit = 0;        ///< max angular impulse about n [N m s]
+  btScalar rolling_limit = 0;     ///< max angular impulse about t1, t2 [N m s]; 0 = free rolling
 };
 
 class FingertipConstraint : public btMultiBodyConstraint {

@@ -19,9 +19,12 @@ PhysicsConfig ParsePhysicsConfig(const vfg::ConfigNode* physics, const vfg::Conf
     p.Require(IsWholeMicroseconds(c.dt_s), "dt_s", "must be a whole number of microseconds");
     c.gravity = p.Get<Eigen::Vector3d>("gravity", c.gravity);
     const std::string solver = p.Get<std::string>("solver", ToString(c.solver));
-    if (solver == "mlcp") c.solver = SolverKind::kMlcp;
-    else if (solver == "sequential_impulse") c.solver = SolverKind::kSequentialImpulse;
-    else p.Fail("solver", fmt::format("must be 'mlcp' or 'sequential_impulse', got '{}'", solver));
+    if (solver == "mlcp")
+      c.solver = SolverKind::kMlcp;
+    else if (solver == "sequential_impulse")
+      c.solver = SolverKind::kSequentialImpulse;
+    else
+      p.Fail("solver", fmt::format("must be 'mlcp' or 'sequential_impulse', got '{}'", solver));
     c.solver_iterations = p.Get<int>("solver_iterations", c.solver_iterations);
     p.Require(c.solver_iterations >= 1 && c.solver_iterations <= 10000, "solver_iterations",
               "must be in [1, 10000]");

@@ -9,12 +9,12 @@
 namespace vfg::sim {
 
 enum class SolverKind {
-  kMlcp,  ///< btMultiBodyMLCPConstraintSolver + Dantzig: exact for the few contact rows
+  kMlcp,              ///< btMultiBodyMLCPConstraintSolver + Dantzig: exact for the few contact rows
   kSequentialImpulse  ///< btMultiBodyConstraintSolver (projected Gauss-Seidel)
 };
 
 struct PhysicsConfig {
-  double dt_s = 2.5e-4;  ///< physics step [s]
+  double dt_s = 2.5e-4;                               ///< physics step [s]
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< [m/s^2]; the paper ignores gravity
   SolverKind solver = SolverKind::kMlcp;
   int solver_iterations = 50;  ///< sequential-impulse iterations (also MLCP's fallback)

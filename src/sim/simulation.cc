@@ -270,8 +270,8 @@ void Simulation::Reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        const ObjectState& object) {
   Impl& m = *impl_;
   if (q.size() != m.hand_model.num_dofs() || qd.size() != m.hand_model.num_dofs())
-    throw vfg::Error(fmt::format("Simulation::Reset: q and qd need {} entries",
-                                 m.hand_model.num_dofs()));
+    throw vfg::Error(
+        fmt::format("Simulation::Reset: q and qd need {} entries", m.hand_model.num_dofs()));
   for (int i = 0; i < m.hand_model.num_dofs(); ++i) {
     m.hand->setJointPos(i, q[i]);
     m.hand->setJointVel(i, qd[i]);
@@ -317,7 +317,8 @@ void Simulation::Step() {
     ContactState& c = m.contacts[f];
     if (!rows.active) continue;
     const double dt = m.config.dt_s;
-    c.tangential_force_W = (ToEigen(rows.t1) * k.RowImpulse(0) + ToEigen(rows.t2) * k.RowImpulse(1)) / dt;
+    c.tangential_force_W =
+        (ToEigen(rows.t1) * k.RowImpulse(0) + ToEigen(rows.t2) * k.RowImpulse(1)) / dt;
     c.spin_torque = k.RowImpulse(2) / dt;
     const double limit = rows.tangential_limit * (1.0 - 1e-9);
     c.tangential_saturated =

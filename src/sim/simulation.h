@@ -32,13 +32,13 @@ struct ObjectState {
 /// One fingertip's contact as used in the last step.
 struct ContactState {
   bool in_contact = false;
-  double dr = 0.0;  ///< deformation r - distance(centre, object) [m]; < 0 is a gap
-  double dr_dot = 0.0;  ///< deformation rate [m/s]
+  double dr = 0.0;            ///< deformation r - distance(centre, object) [m]; < 0 is a gap
+  double dr_dot = 0.0;        ///< deformation rate [m/s]
   double normal_force = 0.0;  ///< f [N]
   Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  ///< object's outward normal
-  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();  ///< contact centre on the object surface
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();   ///< contact centre on the object surface
   Eigen::Vector3d tangential_force_W = Eigen::Vector3d::Zero();  ///< on the tip, from rows [N]
-  double spin_torque = 0.0;  ///< about the normal, on the tip [N m]
+  double spin_torque = 0.0;           ///< about the normal, on the tip [N m]
   bool tangential_saturated = false;  ///< the friction bound was reached (slip possible)
 };
 

@@ -42,9 +42,12 @@ ContactDampingLaw ParseContactDampingLaw(const std::string& name, bool* ok) {
 
 const char* ToString(ContactDampingLaw law) {
   switch (law) {
-    case ContactDampingLaw::kArea: return "area";
-    case ContactDampingLaw::kPrinted: return "printed";
-    case ContactDampingLaw::kNone: return "none";
+    case ContactDampingLaw::kArea:
+      return "area";
+    case ContactDampingLaw::kPrinted:
+      return "printed";
+    case ContactDampingLaw::kNone:
+      return "none";
   }
   return "?";
 }

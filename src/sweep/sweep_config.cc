@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <random>
 #include <map>
+#include <random>
 #include <set>
 
 #include "cosim/scenario.h"
@@ -19,8 +19,8 @@ bool IsDerived(const std::string& name) {
 
 const std::set<std::string>& DerivedNames() {
   static const std::set<std::string> names = {
-      "outage.onset_s",   "outage.duration_s",   "outage.travel_s", "frameout.onset_s",
-      "frameout.duration_s", "frameout.turn_s", "blur.exposure_s"};
+      "outage.onset_s",      "outage.duration_s", "outage.travel_s", "frameout.onset_s",
+      "frameout.duration_s", "frameout.turn_s",   "blur.exposure_s"};
   return names;
 }
 
@@ -31,7 +31,8 @@ void CheckParameterName(const vfg::ConfigNode& node, const std::string& name) {
                  "frameout.onset_s|duration_s|turn_s, blur.exposure_s)");
   } else {
     bool ok = !name.empty() && name.front() != '.' && name.back() != '.';
-    for (char c : name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.');
+    for (char c : name)
+      ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.');
     node.Require(ok, name, "a parameter is a scenario field path like controller.variant");
   }
 }
@@ -83,7 +84,8 @@ SweepBlock ParseBlock(const vfg::ConfigNode& b, std::size_t index) {
         rp.kind = log ? RandomParameter::Kind::kLogUniform : RandomParameter::Kind::kUniform;
         const char* key = log ? "log_uniform" : "uniform";
         const std::vector<double> range = p.Get<std::vector<double>>(key);
-        p.Require(range.size() == 2 && range[0] <= range[1], key, "must be [low, high] with low <= high");
+        p.Require(range.size() == 2 && range[0] <= range[1], key,
+                  "must be [low, high] with low <= high");
         p.Require(!log || range[0] > 0.0, key, "log_uniform needs low > 0");
         rp.low = range[0];
         rp.high = range[1];
@@ -110,8 +112,10 @@ std::vector<std::string> Overrides(const SweepConfig& c,
   for (const auto& [k, v] : c.fixed) out.push_back(k + "=" + v);
   std::map<std::string, double> derived;
   for (const auto& [name, value] : params) {
-    if (IsDerived(name)) derived[name] = YAML::Load(value).as<double>();
-    else out.push_back(name + "=" + value);
+    if (IsDerived(name))
+      derived[name] = YAML::Load(value).as<double>();
+    else
+      out.push_back(name + "=" + value);
   }
   const auto get = [&](const char* name, double fallback) {
     const auto it = derived.find(name);
@@ -135,7 +139,8 @@ std::vector<std::string> Overrides(const SweepConfig& c,
   if (frameout) {
     const FrameoutTemplate& f = c.frameout;
     const double t0 = get("frameout.onset_s", f.onset_s),
-                 d = get("frameout.duration_s", f.duration_s), tr = get("frameout.turn_s", f.turn_s);
+                 d = get("frameout.duration_s", f.duration_s),
+                 tr = get("frameout.turn_s", f.turn_s);
     out.push_back(fmt::format(
         "camera.look_at_path=[{{t: 0, look_at: {}}}, {{t: {}, look_at: {}}}, {{t: {}, look_at: "
         "{}}}, {{t: {}, look_at: {}}}, {{t: {}, look_at: {}}}]",
@@ -231,8 +236,9 @@ SweepConfig LoadSweepConfig(const std::filesystem::path& file) {
     try {
       cosim::LoadScenario(c.base_scenario, overrides);
     } catch (const vfg::ConfigError& err) {
-      throw vfg::ConfigError(file.string(), line, fmt::format("blocks.{}", e.block),
-                             fmt::format("episode {} is not a valid scenario: {}", e.index, err.what()));
+      throw vfg::ConfigError(
+          file.string(), line, fmt::format("blocks.{}", e.block),
+          fmt::format("episode {} is not a valid scenario: {}", e.index, err.what()));
     }
   }
   return c;
@@ -253,7 +259,8 @@ std::vector<EpisodeSpec> EnumerateEpisodes(const SweepConfig& config) {
             v = Number(rp.low + Unit(rng) * (rp.high - rp.low));
             break;
           case RandomParameter::Kind::kLogUniform:
-            v = Number(std::exp(std::log(rp.low) + Unit(rng) * (std::log(rp.high) - std::log(rp.low))));
+            v = Number(
+                std::exp(std::log(rp.low) + Unit(rng) * (std::log(rp.high) - std::log(rp.low))));
             break;
           case RandomParameter::Kind::kChoice:
             v = rp.choices[rng() % rp.choices.size()];

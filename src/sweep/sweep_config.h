@@ -26,7 +26,7 @@ namespace vfg::sweep {
 struct RandomParameter {
   std::string name;
   enum class Kind { kUniform, kLogUniform, kChoice } kind = Kind::kUniform;
-  double low = 0.0, high = 1.0;  ///< uniform / log-uniform bounds
+  double low = 0.0, high = 1.0;      ///< uniform / log-uniform bounds
   std::vector<std::string> choices;  ///< YAML values, for kChoice
 };
 
@@ -41,15 +41,15 @@ struct SweepBlock {
 
 /// Geometry of the derived outage and frame-out parameters.
 struct OutageTemplate {
-  Eigen::Vector3d size = Eigen::Vector3d(0.8, 0.02, 0.8);  ///< plate extents [m]
+  Eigen::Vector3d size = Eigen::Vector3d(0.8, 0.02, 0.8);           ///< plate extents [m]
   Eigen::Vector3d out_before = Eigen::Vector3d(-1.05, 0.06, 0.41);  ///< outside the view, start
-  Eigen::Vector3d covering = Eigen::Vector3d(0.31, 0.06, 0.41);  ///< on the line of sight
-  Eigen::Vector3d out_after = Eigen::Vector3d(1.55, 0.06, 0.41);  ///< outside the view, end
-  double onset_s = 3.0, duration_s = 2.0, travel_s = 0.3;  ///< defaults of the parameters
+  Eigen::Vector3d covering = Eigen::Vector3d(0.31, 0.06, 0.41);     ///< on the line of sight
+  Eigen::Vector3d out_after = Eigen::Vector3d(1.55, 0.06, 0.41);    ///< outside the view, end
+  double onset_s = 3.0, duration_s = 2.0, travel_s = 0.3;           ///< defaults of the parameters
 };
 struct FrameoutTemplate {
   Eigen::Vector3d look_at = Eigen::Vector3d(0.13, 0.50, 0.69);  ///< the object
-  Eigen::Vector3d away = Eigen::Vector3d(0.93, 0.50, 0.69);  ///< the object out of view
+  Eigen::Vector3d away = Eigen::Vector3d(0.93, 0.50, 0.69);     ///< the object out of view
   double onset_s = 4.0, duration_s = 2.0, turn_s = 0.5;
 };
 
@@ -73,7 +73,7 @@ struct EpisodeSpec {
   std::string block;
   std::vector<std::pair<std::string, std::string>> parameters;  ///< name -> YAML value
   std::vector<std::string> overrides;  ///< "key.path=value" for `vfgrasp run --set`
-  std::string id;  ///< 16 hex digits of a hash of the base and the overrides
+  std::string id;                      ///< 16 hex digits of a hash of the base and the overrides
 };
 
 /// Loads and validates a sweep file (ConfigError naming file, line and key).

@@ -98,7 +98,8 @@ void WriteResultsCsv(const fs::path& file, const std::vector<std::string>& param
         << Cell(r.position_error_at_recovery_m) << ',' << Cell(r.max_position_error_during_outage_m)
         << ',' << fmt::format("{:.9g}", r.unavailable_total_s) << ',' << (r.reacquired ? 1 : 0)
         << ',' << Cell(r.reacquire_time_s) << ',' << r.switch_count << ','
-        << fmt::format("{:.9g}", r.sim_time_s) << ',' << fmt::format("{:.4f}", r.wall_time_s) << '\n';
+        << fmt::format("{:.9g}", r.sim_time_s) << ',' << fmt::format("{:.4f}", r.wall_time_s)
+        << '\n';
   }
   const fs::path tmp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());
   {
@@ -147,7 +148,8 @@ fs::path MergeShards(const std::vector<fs::path>& shards, const fs::path& out) {
           throw vfg::Error(fmt::format("merge: episode {} differs between shards", name));
         continue;
       }
-      fs::copy(entry.path(), out / "episodes" / fmt::format(".{}.merge", name), fs::copy_options::recursive);
+      fs::copy(entry.path(), out / "episodes" / fmt::format(".{}.merge", name),
+               fs::copy_options::recursive);
       fs::rename(out / "episodes" / fmt::format(".{}.merge", name), target);
     }
   }

@@ -19,7 +19,7 @@ struct EpisodeResult {
       position_error_at_recovery_m, max_position_error_during_outage_m;
   int switch_count = 0;
   double unavailable_total_s = 0.0;
-  bool reacquired = true;  ///< every outage ended before the run did
+  bool reacquired = true;                  ///< every outage ended before the run did
   std::optional<double> reacquire_time_s;  ///< longest outage that ended [s]
   double sim_time_s = 0.0, wall_time_s = 0.0;
 };

@@ -37,7 +37,10 @@ void OnSignal(int) { InterruptFlag() = true; }
 nlohmann::json ParamsJson(const EpisodeSpec& e) {
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [name, value] : e.parameters) params[name] = value;
-  return {{"index", e.index}, {"id", e.id}, {"block", e.block}, {"parameters", params},
+  return {{"index", e.index},
+          {"id", e.id},
+          {"block", e.block},
+          {"parameters", params},
           {"overrides", e.overrides}};
 }
 
@@ -73,10 +76,11 @@ std::string ReadText(const fs::path& file) {
 }
 
 // One child `vfgrasp run`; returns its wait status. stderr goes to `log`.
-int RunChild(const RunnerOptions& o, const SweepConfig& c, const EpisodeSpec& e, const fs::path& log,
-             std::atomic<pid_t>* pid_out) {
-  std::vector<std::string> args = {o.executable.string(), "run", c.base_scenario.string(),
-                                   "--quiet", "--no-video", "--out", EpisodeDir(o.out, e.index).string()};
+int RunChild(const RunnerOptions& o, const SweepConfig& c, const EpisodeSpec& e,
+             const fs::path& log, std::atomic<pid_t>* pid_out) {
+  std::vector<std::string> args = {
+      o.executable.string(), "run",   c.base_scenario.string(),           "--quiet",
+      "--no-video",          "--out", EpisodeDir(o.out, e.index).string()};
   for (const std::string& s : o.extra_overrides) args.insert(args.end(), {"--set", s});
   for (const std::string& s : e.overrides) args.insert(args.end(), {"--set", s});
   std::vector<char*> argv;
@@ -100,7 +104,8 @@ void RecordError(const fs::path& out, const EpisodeSpec& e, const std::string& d
   const fs::path staging = dir.parent_path() / fmt::format(".{}.error", dir.filename().string());
   fs::remove_all(staging);
   fs::create_directories(staging);
-  const nlohmann::json summary = {{"status", "error"}, {"status_detail", detail}, {"grasp_kept", false}};
+  const nlohmann::json summary = {
+      {"status", "error"}, {"status_detail", detail}, {"grasp_kept", false}};
   std::ofstream(staging / "summary.json") << summary.dump(2) << '\n';
   std::ofstream(staging / "params.json") << ParamsJson(e).dump(2) << '\n';
   fs::remove_all(dir);
@@ -127,7 +132,8 @@ void RemoveLeftovers(const RunnerOptions& o) {
 bool FinishedWithError(const fs::path& out, const EpisodeSpec& e) {
   if (!IsFinished(out, e)) return false;
   try {
-    const nlohmann::json s = nlohmann::json::parse(ReadText(EpisodeDir(out, e.index) / "summary.json"));
+    const nlohmann::json s =
+        nlohmann::json::parse(ReadText(EpisodeDir(out, e.index) / "summary.json"));
     return s.is_object() && s.contains("status") && s["status"] == "error";
   } catch (const nlohmann::json::exception&) {
     return true;  // an unreadable summary is no result
@@ -148,7 +154,8 @@ bool IsFinished(const fs::path& out, const EpisodeSpec& e) {
 RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>& episodes,
                       const RunnerOptions& options,
                       const std::function<void(const RunProgress&)>& on_progress) {
-  if (options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count)
+  if (options.shard_count < 1 || options.shard_index < 0 ||
+      options.shard_index >= options.shard_count)
     throw vfg::Error(fmt::format("bad shard {}/{}", options.shard_index, options.shard_count));
   fs::create_directories(options.out / "episodes");
 
@@ -204,10 +211,12 @@ RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>&
         const bool has_summary = fs::exists(EpisodeDir(options.out, e.index) / "summary.json");
         bool failed = false;
         if (exited && (code == 0 || code == 1) && has_summary) {
-          WriteAtomically(EpisodeDir(options.out, e.index) / "params.json", ParamsJson(e).dump(2) + "\n");
+          WriteAtomically(EpisodeDir(options.out, e.index) / "params.json",
+                          ParamsJson(e).dump(2) + "\n");
         } else {
-          std::string detail = exited ? fmt::format("vfgrasp run exited with {}", code)
-                                      : fmt::format("vfgrasp run died of signal {}", WTERMSIG(status));
+          std::string detail = exited
+                                   ? fmt::format("vfgrasp run exited with {}", code)
+                                   : fmt::format("vfgrasp run died of signal {}", WTERMSIG(status));
           const std::string err = ReadText(log);
           if (!err.empty()) detail = fmt::format("{}: {}", detail, err.substr(0, 2000));
           RecordError(options.out, e, detail);

@@ -31,10 +31,10 @@ struct RunnerOptions {
 };
 
 struct RunProgress {
-  int total = 0;  ///< episodes of this shard
+  int total = 0;     ///< episodes of this shard
   int finished = 0;  ///< including those found finished from an earlier run
-  int failed = 0;  ///< status "error" (child failed or crashed)
-  int skipped = 0;  ///< found finished at start
+  int failed = 0;    ///< status "error" (child failed or crashed)
+  int skipped = 0;   ///< found finished at start
 };
 
 struct RunReport {

@@ -15,7 +15,8 @@
 namespace vfg::app {
 namespace {
 
-std::filesystem::path ScenarioCopy(const std::filesystem::path& dir, const std::string& extra = "") {
+std::filesystem::path ScenarioCopy(const std::filesystem::path& dir,
+                                   const std::string& extra = "") {
   std::string text =
       testing::ReadFile(testing::SourceRoot() / "experiments" / "paper_ground_truth.yaml");
   text = std::regex_replace(text, std::regex("\\.\\./assets/"),

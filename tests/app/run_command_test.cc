@@ -7,8 +7,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
 #include <chrono>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <thread>
 
@@ -30,7 +30,8 @@ std::filesystem::path ShortScenario(const std::filesystem::path& dir, const std:
 }
 
 int Exec(const std::string& args) {
-  const int status = std::system((std::string(VFGRASP_EXECUTABLE) + " " + args + " >/dev/null 2>&1").c_str());
+  const int status =
+      std::system((std::string(VFGRASP_EXECUTABLE) + " " + args + " >/dev/null 2>&1").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 

@@ -48,14 +48,17 @@ faces:
   - {name: f, origin: [0, 0, 0], normal: [0, 0, 1], u_axis: [1, 0, 0], u_range: [-0.1, 0.1],
      v_range: [-0.1, 0.1]}
 )";
-  EXPECT_NO_THROW(LoadTagLayout(write(faces + "tags: [{id: 1, face: f, size: 0.1, position: [0, 0]}]")));
+  EXPECT_NO_THROW(
+      LoadTagLayout(write(faces + "tags: [{id: 1, face: f, size: 0.1, position: [0, 0]}]")));
   EXPECT_THROW(LoadTagLayout(write(faces + "tags: [{id: 1, face: f, size: 0.1, position: [0, 0]},"
                                            " {id: 1, face: f, size: 0.01, position: [0, 0]}]")),
                ConfigError);
-  EXPECT_THROW(LoadTagLayout(write(faces + "tags: [{id: 1, face: f, size: 0.1, position: [0.05, 0]}]")),
-               ConfigError);
-  EXPECT_THROW(LoadTagLayout(write(faces + "tags: [{id: 1, face: g, size: 0.1, position: [0, 0]}]")),
-               ConfigError);
+  EXPECT_THROW(
+      LoadTagLayout(write(faces + "tags: [{id: 1, face: f, size: 0.1, position: [0.05, 0]}]")),
+      ConfigError);
+  EXPECT_THROW(
+      LoadTagLayout(write(faces + "tags: [{id: 1, face: g, size: 0.1, position: [0, 0]}]")),
+      ConfigError);
 }
 
 }  // namespace

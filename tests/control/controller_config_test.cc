@@ -43,7 +43,7 @@ TEST(ControllerConfig, RejectsBadValues) {
   EXPECT_THROW(parse("K_p: -1\n"), ConfigError);
   EXPECT_THROW(parse("damping: {arm: [1, 2]}\n"), ConfigError);
   EXPECT_THROW(parse("damping: {pinky: [1, 2, 3, 4]}\n"), ConfigError);
-  EXPECT_THROW(parse("R_d: [[1, 0, 0], [0, 1, 0], [0, 0, -1]]\n"), ConfigError);  // reflection
+  EXPECT_THROW(parse("R_d: [[1, 0, 0], [0, 1, 0], [0, 0, -1]]\n"), ConfigError);   // reflection
   EXPECT_THROW(parse("R_d: [[1, 0.2, 0], [0, 1, 0], [0, 0, 1]]\n"), ConfigError);  // far off
   EXPECT_THROW(parse("rate_hz: 0\n"), ConfigError);
 }

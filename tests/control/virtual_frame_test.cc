@@ -24,16 +24,18 @@ TEST(VirtualFrame, OptionBTurnsWithTheFingertipsAndStartsAsOptionA) {
   model::KinematicsData kin(hand);
   model::ComputeKinematics(hand, testing::Table3Q(), &kin);
   const VirtualFrameAnchor anchor = AnchorVirtualFrame(kin);
-  EXPECT_LT((VirtualAttitude(VirtualFrameKind::kFingertipAttitudes, kin, anchor) - anchor.R_vir).norm(),
-            1e-12);
+  EXPECT_LT(
+      (VirtualAttitude(VirtualFrameKind::kFingertipAttitudes, kin, anchor) - anchor.R_vir).norm(),
+      1e-12);
   // Turn every fingertip frame by the same Q: the virtual frame turns by Q.
   const Eigen::Matrix3d Q = ExpSO3(Eigen::Vector3d(0.2, -0.4, 0.1));
   for (auto& X : kin.X_WT) X.linear() = Q * X.linear();
   const Eigen::Matrix3d R_B = VirtualAttitude(VirtualFrameKind::kFingertipAttitudes, kin, anchor);
   EXPECT_LT((R_B - Q * anchor.R_vir).norm(), 1e-12);
   // Option A ignores attitudes: unchanged.
-  EXPECT_LT((VirtualAttitude(VirtualFrameKind::kFingertipPositions, kin, anchor) - anchor.R_vir).norm(),
-            1e-12);
+  EXPECT_LT(
+      (VirtualAttitude(VirtualFrameKind::kFingertipPositions, kin, anchor) - anchor.R_vir).norm(),
+      1e-12);
 }
 
 }  // namespace

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "core/time.h"
@@ -71,8 +71,7 @@ namespace {
 TEST(ConfigNode, OverridesReplaceAndAddNestedKeys) {
   const auto file = std::filesystem::temp_directory_path() / "vfg_override.yaml";
   { std::ofstream(file) << "a: 1\nsub:\n  k: 2\n"; }
-  const ConfigNode n =
-      ConfigNode::LoadFile(file, {"sub.k=5", "a=[1, 2]", "new.deep.key=true"});
+  const ConfigNode n = ConfigNode::LoadFile(file, {"sub.k=5", "a=[1, 2]", "new.deep.key=true"});
   EXPECT_EQ(n.Child("sub").Get<int>("k"), 5);
   EXPECT_EQ(n.Get<std::vector<double>>("a"), (std::vector<double>{1, 2}));
   EXPECT_TRUE(n.Child("new").Child("deep").Get<bool>("key"));
@@ -107,11 +106,13 @@ TEST(ConfigNode, NonScalarKeysAndDeepNestingAreClearErrors) {
   EXPECT_EQ(ConfigErrorOf([] { ConfigNode::LoadString("? [1, 2]\n: 3\n", "t.yaml"); }),
             "t.yaml:1: a mapping key must be a plain name, not a list or a mapping");
   const std::string deep = "a: " + std::string(3000, '[') + std::string(3000, ']') + "\n";
-  EXPECT_NE(ConfigErrorOf([&] { ConfigNode::LoadString(deep, "t.yaml"); }).find("nested too deeply"),
-            std::string::npos);
+  EXPECT_NE(
+      ConfigErrorOf([&] { ConfigNode::LoadString(deep, "t.yaml"); }).find("nested too deeply"),
+      std::string::npos);
   const std::string nested = "a: " + std::string(70, '[') + std::string(70, ']') + "\n";
-  EXPECT_NE(ConfigErrorOf([&] { ConfigNode::LoadString(nested, "t.yaml"); })
-                .find("nested deeper than 64 levels"),
+  EXPECT_NE(ConfigErrorOf([&] {
+              ConfigNode::LoadString(nested, "t.yaml");
+            }).find("nested deeper than 64 levels"),
             std::string::npos);
 }
 

@@ -29,7 +29,7 @@ TEST(Episode, GroundTruthGraspHoldsAndMovesTowardTheTarget) {
   EXPECT_LT(s.max_dr_m, 0.012);
   EXPECT_EQ(s.slip_steps, 0);
   EXPECT_EQ(s.physics_steps, 24000);  // dt = 0.5 ms
-  EXPECT_EQ(trace.rows(), 1201u);  // 100 Hz incl. t = 0 and t = 12 s
+  EXPECT_EQ(trace.rows(), 1201u);     // 100 Hz incl. t = 0 and t = 12 s
   EXPECT_DOUBLE_EQ(trace.at(trace.rows() - 1, trace.Column("t")), 12.0);
   EXPECT_NEAR(trace.at(0, trace.Column("position_error_m")), 0.0611, 1e-3);
   // The errors' envelope shrinks (it oscillates at ~1 Hz while converging; ~23 s to 5 mm/2 deg):

@@ -74,10 +74,11 @@ TEST_F(PaperView, OccluderOverATagHalvesItsVisibleFraction) {
   b.Build(kin, X_WO, {}, &scene);
   const cam::RenderedFrame clear = renderer.Render(scene, X_WC, cam::RenderOutputs::kRgbDepthMask);
   const Eigen::Isometry3d X_CO = X_WC.inverse() * X_WO;
-  const auto before = cam::ComputeTagVisibility(scenario.camera->camera, scenario.camera->tags, X_CO,
-                                                clear.mask, instance::kObject);
+  const auto before = cam::ComputeTagVisibility(scenario.camera->camera, scenario.camera->tags,
+                                                X_CO, clear.mask, instance::kObject);
   // The end-cap tag (id 6) is fully visible from the default camera at the start pose.
-  const auto tag6 = std::find_if(before.begin(), before.end(), [](const auto& v) { return v.id == 6; });
+  const auto tag6 =
+      std::find_if(before.begin(), before.end(), [](const auto& v) { return v.id == 6; });
   ASSERT_NE(tag6, before.end());
   ASSERT_TRUE(tag6->faces_camera);
   EXPECT_GT(tag6->visible_fraction, 0.97);
@@ -92,10 +93,12 @@ TEST_F(PaperView, OccluderOverATagHalvesItsVisibleFraction) {
   plate.half_extents_m = Eigen::Vector3d(0.05, 0.001, 0.08);
   plate.X_WS.translation() = X_WT.translation() + Eigen::Vector3d(0.05, -0.003, 0.0);
   b.Build(kin, X_WO, {plate}, &scene);
-  const cam::RenderedFrame covered = renderer.Render(scene, X_WC, cam::RenderOutputs::kRgbDepthMask);
+  const cam::RenderedFrame covered =
+      renderer.Render(scene, X_WC, cam::RenderOutputs::kRgbDepthMask);
   const auto after = cam::ComputeTagVisibility(scenario.camera->camera, scenario.camera->tags, X_CO,
                                                covered.mask, instance::kObject);
-  const auto tag6_after = std::find_if(after.begin(), after.end(), [](const auto& v) { return v.id == 6; });
+  const auto tag6_after =
+      std::find_if(after.begin(), after.end(), [](const auto& v) { return v.id == 6; });
   EXPECT_NEAR(tag6_after->visible_fraction, 0.5 * tag6->visible_fraction, 0.08);
   EXPECT_GT(cv::countNonZero(covered.mask == instance::kOccluderBase), 100);
 }

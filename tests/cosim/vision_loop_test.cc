@@ -33,7 +33,7 @@ TEST(VisionLoop, UnavailableIntervalMatchesTheFramesWhoseMaskShowsTheTagsCovered
     bool any_clear = false;
     for (const cam::TagVisibility& v : visibility)
       any_clear = any_clear || (v.faces_camera && v.in_frame_fraction > 0.999 &&
-                               v.visible_fraction_with_quiet_zone > 0.98);
+                                v.visible_fraction_with_quiet_zone > 0.98);
     frames.push_back({UsToSeconds(f.t_capture_us), !any_clear});
   };
   const EpisodeSummary summary = episode.Run(out);

@@ -79,11 +79,11 @@ TEST_F(BadDatasetFiles, WrongTypesAndImpossibleValuesAreRejected) {
   ExpectKey("episodes: 1\nrandomize:\n  target: {rotation_deg: 270}\n",
             "randomize.target.rotation_deg");
   ExpectKey("episodes: 1\nrandomize:\n  light: {intensity: [1]}\n", "randomize.light.intensity");
-  ExpectKey("episodes: 1\nrandomize:\n  background: {color_min: [0.5, 0.5, 0.5], "
-            "color_max: [0.4, 0.9, 0.9]}\n",
-            "randomize.background.color_max");
-  ExpectKey("episodes: 1\nrandomize:\n  occluders: {count: [2, 1]}\n",
-            "randomize.occluders.count");
+  ExpectKey(
+      "episodes: 1\nrandomize:\n  background: {color_min: [0.5, 0.5, 0.5], "
+      "color_max: [0.4, 0.9, 0.9]}\n",
+      "randomize.background.color_max");
+  ExpectKey("episodes: 1\nrandomize:\n  occluders: {count: [2, 1]}\n", "randomize.occluders.count");
   ExpectKey("episodes: 1\nrandomize:\n  occluders: {count: [0, 1.5]}\n",
             "randomize.occluders.count");
   ExpectKey("episodes: 1\nrandomize:\n  backdrop: {probability: 1.5}\n",
@@ -118,8 +118,8 @@ TEST_F(BadDatasetFiles, TheBaseScenarioMustExistAndHaveAPinholeCamera) {
   std::string camera = testing::ReadFile(testing::Asset("cameras/default.yaml"));
   camera.replace(camera.find("k1: 0.0"), 7, "k1: -0.2");
   const auto camera_file = testing::WriteFile(dir / "distorted.yaml", camera);
-  const ConfigError e = Expect(fmt::format("episodes: 1\nset: [\"camera.model={}\"]\n",
-                                           camera_file.string()));
+  const ConfigError e =
+      Expect(fmt::format("episodes: 1\nset: [\"camera.model={}\"]\n", camera_file.string()));
   EXPECT_EQ(e.key(), "base_scenario") << e.what();
   EXPECT_NE(std::string(e.what()).find("distortion"), std::string::npos) << e.what();
   // A fixed override that makes the scenario invalid: the scenario's own error.

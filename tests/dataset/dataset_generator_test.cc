@@ -3,8 +3,9 @@
 // frame's pose and units computed by hand, byte-identical output for one seed with 1 and 2
 // workers, the vfgrasp labels' consistency, and bad input through the command.
 
-#include <gtest/gtest.h>
+#include "dataset/dataset_generator.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -15,7 +16,6 @@
 #include "core/error.h"
 #include "cosim/scenario.h"
 #include "dataset/dataset_config.h"
-#include "dataset/dataset_generator.h"
 #include "dataset_test_support.h"
 
 namespace vfg::dataset {
@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 
 struct ModelView {
   cv::Mat depth_mm;  ///< CV_32FC1, the model's nearest surface along each pixel's ray, 0 = none
-  cv::Mat mask;  ///< CV_8UC1, 255 where depth_mm > 0
+  cv::Mat mask;      ///< CV_8UC1, 255 where depth_mm > 0
 };
 
 // The PLY model (mm) at R, t through K: a pixel is covered when its centre falls in a projected
@@ -41,13 +41,13 @@ ModelView ViewModel(const testing::PlyMesh& mesh, const Eigen::Matrix3d& K,
       c[static_cast<std::size_t>(i)] = R * mesh.vertices[static_cast<std::size_t>(f[i])] + t;
     const Eigen::Vector3d n = (c[1] - c[0]).cross(c[2] - c[0]);
     if (n.norm() < 1e-9) continue;
-    const cv::Mat one = testing::RasteriseModel(
-        testing::PlyMesh{{mesh.vertices[static_cast<std::size_t>(f[0])],
-                          mesh.vertices[static_cast<std::size_t>(f[1])],
-                          mesh.vertices[static_cast<std::size_t>(f[2])]},
-                         {},
-                         {{0, 1, 2}}},
-        K, R, t, width, height);
+    const cv::Mat one =
+        testing::RasteriseModel(testing::PlyMesh{{mesh.vertices[static_cast<std::size_t>(f[0])],
+                                                  mesh.vertices[static_cast<std::size_t>(f[1])],
+                                                  mesh.vertices[static_cast<std::size_t>(f[2])]},
+                                                 {},
+                                                 {{0, 1, 2}}},
+                                K, R, t, width, height);
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x) {
         if (!one.at<std::uint8_t>(y, x)) continue;
@@ -124,12 +124,12 @@ TEST_F(GeneratedDataset, HasTheBopLayout) {
     const int n = e.at("images").get<int>();
     EXPECT_GE(n, 10);  // 1 s at 30 fps, every 2nd frame
     images += n;
-    for (const char* f : {"scene_camera.json", "scene_gt.json", "scene_gt_info.json",
-                          "scene_tags.json", "scene_pose.json", "scene_robot.json",
-                          "scene_episode.json"})
+    for (const char* f :
+         {"scene_camera.json", "scene_gt.json", "scene_gt_info.json", "scene_tags.json",
+          "scene_pose.json", "scene_robot.json", "scene_episode.json"})
       EXPECT_TRUE(fs::is_regular_file(scene / f)) << scene / f;
     for (const char* key : {"scene_camera.json", "scene_gt.json", "scene_gt_info.json",
-                                   "scene_tags.json", "scene_pose.json", "scene_robot.json"})
+                            "scene_tags.json", "scene_pose.json", "scene_robot.json"})
       EXPECT_EQ(testing::ReadJson(scene / key).size(), static_cast<std::size_t>(n)) << key;
     for (int i = 0; i < n; ++i) {
       EXPECT_TRUE(fs::is_regular_file(scene / "rgb" / fmt::format("{:06d}.png", i)));
@@ -216,7 +216,8 @@ TEST_F(GeneratedDataset, GtInfoIsThePixelCountsOfTheMasks) {
       // px_count_all adds the silhouette's part outside the image (truncated frames).
       EXPECT_GE(all, n_mask);
       if (all > 0) {
-        EXPECT_NEAR(info.at("visib_fract").get<double>(), static_cast<double>(n_visib) / all, 1e-12);
+        EXPECT_NEAR(info.at("visib_fract").get<double>(), static_cast<double>(n_visib) / all,
+                    1e-12);
       }
       if (all == n_mask && n_mask > 0) {
         EXPECT_NEAR(info.at("visib_fract").get<double>(), static_cast<double>(n_visib) / n_mask,
@@ -275,7 +276,8 @@ TEST_F(GeneratedDataset, DetectorOutcomeLabelsAreConsistent) {
 // Table 3 pose (R = I).
 TEST(HandComputedFrame, PoseUnitsAndRowMajorLayout) {
   const fs::path dir = testing::FreshDir("dataset_hand");
-  const cosim::Scenario fig4 = cosim::LoadScenario(testing::SourceRoot() / "experiments" / "fig4.yaml");
+  const cosim::Scenario fig4 =
+      cosim::LoadScenario(testing::SourceRoot() / "experiments" / "fig4.yaml");
   const Eigen::Vector3d x0 = fig4.initial.object_position;
   const Eigen::Vector3d c = x0 + Eigen::Vector3d(1.0, 0.0, 0.0);
   const std::string body = fmt::format(
@@ -318,7 +320,8 @@ TEST(HandComputedFrame, PoseUnitsAndRowMajorLayout) {
   EXPECT_EQ(cam.at("cam_K"), nlohmann::json({700.0, 0.0, 319.5, 0.0, 700.0, 239.5, 0.0, 0.0, 1.0}));
 
   // The model in mm: its extents are the prism's in metres times 1000.
-  const nlohmann::json info = testing::ReadJson(dir / "out" / "models" / "models_info.json").at("1");
+  const nlohmann::json info =
+      testing::ReadJson(dir / "out" / "models" / "models_info.json").at("1");
   EXPECT_NEAR(info.at("size_x").get<double>(), 1e3 * (hi - lo).x(), 1e-3);
   EXPECT_NEAR(info.at("size_y").get<double>(), 1e3 * (hi - lo).y(), 1e-3);
   EXPECT_NEAR(info.at("size_z").get<double>(), 1e3 * (hi - lo).z(), 1e-3);
@@ -329,9 +332,9 @@ TEST(HandComputedFrame, PoseUnitsAndRowMajorLayout) {
   const double scale = cam.at("depth_scale");
   const testing::PlyMesh mesh =
       ModelWithTags(testing::ReadAsciiPly(dir / "out" / "models" / "obj_000001.ply"));
-  const ModelView model = ViewModel(mesh, testing::RowMajor3(cam.at("cam_K")),
-                                    testing::RowMajor3(gt.at("cam_R_m2c")),
-                                    testing::Vec3(gt.at("cam_t_m2c")), 640, 480);
+  const ModelView model =
+      ViewModel(mesh, testing::RowMajor3(cam.at("cam_K")), testing::RowMajor3(gt.at("cam_R_m2c")),
+                testing::Vec3(gt.at("cam_t_m2c")), 640, 480);
   int compared = 0;
   for (int y = 200; y < 280; ++y)
     for (int x = 280; x < 360; ++x) {

@@ -135,7 +135,8 @@ inline cv::Mat RasteriseModel(const PlyMesh& mesh, const Eigen::Matrix3d& K,
     p.emplace_back(c.x() / c.z(), c.y() / c.z());
   }
   for (const auto& f : mesh.faces) {
-    const Eigen::Vector2d a = p[static_cast<std::size_t>(f[0])], b = p[static_cast<std::size_t>(f[1])],
+    const Eigen::Vector2d a = p[static_cast<std::size_t>(f[0])],
+                          b = p[static_cast<std::size_t>(f[1])],
                           c = p[static_cast<std::size_t>(f[2])];
     const auto edge = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v,
                          const Eigen::Vector2d& q) {
@@ -144,13 +145,16 @@ inline cv::Mat RasteriseModel(const PlyMesh& mesh, const Eigen::Matrix3d& K,
     const double area = edge(a, b, c);
     if (std::abs(area) < 1e-12) continue;
     const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a.x(), b.x(), c.x()}))));
-    const int x1 = std::min(width - 1, static_cast<int>(std::ceil(std::max({a.x(), b.x(), c.x()}))));
+    const int x1 =
+        std::min(width - 1, static_cast<int>(std::ceil(std::max({a.x(), b.x(), c.x()}))));
     const int y0 = std::max(0, static_cast<int>(std::floor(std::min({a.y(), b.y(), c.y()}))));
-    const int y1 = std::min(height - 1, static_cast<int>(std::ceil(std::max({a.y(), b.y(), c.y()}))));
+    const int y1 =
+        std::min(height - 1, static_cast<int>(std::ceil(std::max({a.y(), b.y(), c.y()}))));
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         const Eigen::Vector2d q(x, y);
-        const double w0 = edge(b, c, q) / area, w1 = edge(c, a, q) / area, w2 = edge(a, b, q) / area;
+        const double w0 = edge(b, c, q) / area, w1 = edge(c, a, q) / area,
+                     w2 = edge(a, b, q) / area;
         if (w0 >= 0 && w1 >= 0 && w2 >= 0) out.at<std::uint8_t>(y, x) = 255;
       }
   }

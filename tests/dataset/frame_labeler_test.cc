@@ -33,7 +33,8 @@ class Labeler : public ::testing::Test {
   // The prism (and an occluder box of these half-extents at `occluder_at`) through the camera.
   cosim::CapturedFrame Frame(const Eigen::Isometry3d& X_WC_frame,
                              const std::optional<Eigen::Vector3d>& occluder_at = {},
-                             const Eigen::Vector3d& occluder_half = Eigen::Vector3d(0.05, 0.05, 0.01)) {
+                             const Eigen::Vector3d& occluder_half = Eigen::Vector3d(0.05, 0.05,
+                                                                                    0.01)) {
     cam::Scene scene = PrismScene();
     if (occluder_at) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -108,11 +109,14 @@ TEST_F(Labeler, UnoccludedMasksAreTheRendersObjectPixels) {
     for (int x = 0; x < f.image.depth.cols; x += 7) {
       const float z = f.image.depth.at<float>(y, x);
       const int d = l.depth.at<std::uint16_t>(y, x);
-      if (z == 0.0f) EXPECT_EQ(d, 0);
-      else EXPECT_NEAR(d, z * 1e4, 0.5001);
+      if (z == 0.0f)
+        EXPECT_EQ(d, 0);
+      else
+        EXPECT_NEAR(d, z * 1e4, 0.5001);
     }
   // The model frame M: the body frame moved to the bounding-box centre.
-  EXPECT_TRUE((l.X_CM.translation() - (X_WC.inverse() * X_WO * bop.X_OM).translation()).isZero(1e-12));
+  EXPECT_TRUE(
+      (l.X_CM.translation() - (X_WC.inverse() * X_WO * bop.X_OM).translation()).isZero(1e-12));
 }
 
 TEST_F(Labeler, AnOccluderLeavesTheMaskAndShrinksMaskVisib) {
@@ -155,7 +159,10 @@ TEST_F(Labeler, TruncatedSilhouetteCountsAsOnALargerCanvas) {
   const std::array<int, 4> expected = {box.x - camera.intrinsics.width,
                                        box.y - camera.intrinsics.height, box.width - 1,
                                        box.height - 1};
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(l.info.bbox_obj[static_cast<std::size_t>(i)], expected[static_cast<std::size_t>(i)], 1) << i;
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(l.info.bbox_obj[static_cast<std::size_t>(i)], expected[static_cast<std::size_t>(i)],
+                1)
+        << i;
   EXPECT_NEAR(l.info.visib_fract, static_cast<double>(Count(l.mask_visib)) / reference, 0.005);
 }
 

@@ -19,9 +19,10 @@ class Randomisation : public ::testing::Test {
  protected:
   void SetUp() override {
     dir = testing::FreshDir("randomization");
-    config = LoadDatasetConfig(
-        testing::WriteDatasetFile(dir, "r", testing::SmallRandomisedBody(2.0) + "first_scene_id: 40\n"),
-        {"episodes=60"});
+    config =
+        LoadDatasetConfig(testing::WriteDatasetFile(
+                              dir, "r", testing::SmallRandomisedBody(2.0) + "first_scene_id: 40\n"),
+                          {"episodes=60"});
   }
   // The scenario of episode e.
   cosim::Scenario Scenario(int e) const {
@@ -52,13 +53,14 @@ TEST_F(Randomisation, EveryEpisodeIsAValidScenarioInsideTheRanges) {
     // Camera.
     const Eigen::Isometry3d& X0 = base.camera->camera.mount.pose;
     const Eigen::Isometry3d& X = s.camera->camera.mount.pose;
-    EXPECT_LE(((X.translation() - X0.translation()).cwiseAbs() - r.camera->position_offset_m)
-                  .maxCoeff(),
-              1e-12);
+    EXPECT_LE(
+        ((X.translation() - X0.translation()).cwiseAbs() - r.camera->position_offset_m).maxCoeff(),
+        1e-12);
     EXPECT_LE(Degrees(RotationDistance(X.linear(), X0.linear())), r.camera->rotation_deg + 1e-9);
     // Light and background.
-    const double turn = std::acos(std::clamp(
-        s.look.light_direction.normalized().dot(base.look.light_direction.normalized()), -1.0, 1.0));
+    const double turn = std::acos(
+        std::clamp(s.look.light_direction.normalized().dot(base.look.light_direction.normalized()),
+                   -1.0, 1.0));
     EXPECT_LE(Degrees(turn), r.light->direction_deg + 1e-6);
     EXPECT_GE(s.look.light_intensity, 0.7f - 1e-6f);
     EXPECT_LE(s.look.light_intensity, 1.3f + 1e-6f);

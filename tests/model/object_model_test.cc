@@ -24,8 +24,10 @@ TEST(ObjectModel, PrismMatchesTable1AndTheDerivedGeometry) {
   EXPECT_NEAR(prism.faces[f2].offset, 0.048, 1e-7);
   EXPECT_NEAR(prism.faces[f3].offset, 0.048, 1e-7);
   // External angles 105, 105, 150 deg between the side faces' normals.
-  EXPECT_NEAR(std::acos(prism.faces[f1].normal.dot(prism.faces[f2].normal)) * 180 / M_PI, 105, 1e-5);
-  EXPECT_NEAR(std::acos(prism.faces[f2].normal.dot(prism.faces[f3].normal)) * 180 / M_PI, 150, 1e-5);
+  EXPECT_NEAR(std::acos(prism.faces[f1].normal.dot(prism.faces[f2].normal)) * 180 / M_PI, 105,
+              1e-5);
+  EXPECT_NEAR(std::acos(prism.faces[f2].normal.dot(prism.faces[f3].normal)) * 180 / M_PI, 150,
+              1e-5);
   // The mesh's volume centroid is the body origin (the inertial origin).
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   double volume = 0;

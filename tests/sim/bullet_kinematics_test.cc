@@ -27,12 +27,13 @@ TEST(BulletKinematics, OwnFkMatchesBulletLinkTransformsForRandomPostures) {
     model::ComputeKinematics(hand, q, &kin);
     for (int b = 0; b < 18; ++b) {
       const Eigen::Isometry3d X = sim.BulletBodyPose(b);
-      worst_position = std::max(worst_position, (X.translation() - kin.X_WB[b].translation()).norm());
+      worst_position =
+          std::max(worst_position, (X.translation() - kin.X_WB[b].translation()).norm());
       worst_rotation = std::max(worst_rotation, (X.linear() - kin.X_WB[b].linear()).norm());
     }
     for (int f = 0; f < 3; ++f)
-      worst_position = std::max(
-          worst_position, (sim.BulletFingertipCentre(f) - kin.X_WT[f].translation()).norm());
+      worst_position = std::max(worst_position,
+                                (sim.BulletFingertipCentre(f) - kin.X_WT[f].translation()).norm());
   }
   EXPECT_LT(worst_position, 1e-9);
   EXPECT_LT(worst_rotation, 1e-9);

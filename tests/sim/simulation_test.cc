@@ -19,7 +19,7 @@ TEST(Simulation, FreeObjectFallsWithGravityAndSpinsFreely) {
   Simulation sim(testing::PaperHand(), testing::PaperPrism(), config);
   ObjectState o;
   o.X_WO.translation() = Eigen::Vector3d(5, 5, 5);  // far from the hand
-  o.w_WO = Eigen::Vector3d(0, 3.0, 0);  // about the principal axis y: stays constant
+  o.w_WO = Eigen::Vector3d(0, 3.0, 0);              // about the principal axis y: stays constant
   sim.Reset(testing::Table3Q(), Eigen::VectorXd::Zero(18), o);
   const int steps = 4000;  // 1 s
   for (int i = 0; i < steps; ++i) sim.Step();

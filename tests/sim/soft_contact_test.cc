@@ -15,7 +15,7 @@ namespace {
 TEST(SoftContactLaw, QuadraticStiffnessAndAreaDamping) {
   ContactParams p;
   EXPECT_DOUBLE_EQ(ContactNormalForce(p, 0.07, 0.01, 0.0), 1e5 * 1e-4);  // 10 N at 10 mm
-  EXPECT_DOUBLE_EQ(ContactNormalForce(p, 0.07, -0.001, 5.0), 0.0);  // no contact, no force
+  EXPECT_DOUBLE_EQ(ContactNormalForce(p, 0.07, -0.001, 5.0), 0.0);       // no contact, no force
   EXPECT_NEAR(ContactDamping(p, 0.07, 0.01), M_PI * (2 * 0.07 * 0.01 - 1e-4), 1e-15);
   p.damping_law = ContactDampingLaw::kPrinted;
   EXPECT_NEAR(ContactDamping(p, 0.07, 0.01), M_PI * (0.07 * 0.07 - 1e-4), 1e-15);
@@ -62,8 +62,8 @@ TEST(SoftContactLaw, FingertipPressedAKnownDepthGivesKDr2) {
 TEST(SoftContactLaw, GapIsNegativeDeformationWithoutForce) {
   const model::HandArmModel hand = testing::PaperHand();
   Simulation sim(hand, testing::PaperPrism(), PhysicsConfig{});
-  const ContactState c = PressInto(sim, hand, 0, -0.004, Eigen::Vector3d(0, 0, -1),
-                                   0.0927288793, Eigen::Matrix3d::Identity());
+  const ContactState c = PressInto(sim, hand, 0, -0.004, Eigen::Vector3d(0, 0, -1), 0.0927288793,
+                                   Eigen::Matrix3d::Identity());
   EXPECT_FALSE(c.in_contact);
   EXPECT_NEAR(c.dr, -0.004, 1e-8);
   EXPECT_EQ(c.normal_force, 0.0);

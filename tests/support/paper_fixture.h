@@ -12,12 +12,14 @@
 namespace vfg::testing {
 
 inline std::filesystem::path SourceRoot() { return VFGRASP_SOURCE_ROOT; }
-inline std::filesystem::path Asset(const std::string& name) { return SourceRoot() / "assets" / name; }
+inline std::filesystem::path Asset(const std::string& name) {
+  return SourceRoot() / "assets" / name;
+}
 
 inline const std::vector<std::string>& JointOrder() {
-  static const std::vector<std::string> order = {
-      "a1", "a2", "a3", "a4", "a5", "j11", "j12", "j13", "j14",
-      "j15", "j21", "j22", "j23", "j24", "j31", "j32", "j33", "j34"};
+  static const std::vector<std::string> order = {"a1",  "a2",  "a3",  "a4",  "a5",  "j11",
+                                                 "j12", "j13", "j14", "j15", "j21", "j22",
+                                                 "j23", "j24", "j31", "j32", "j33", "j34"};
   return order;
 }
 
@@ -41,7 +43,8 @@ inline Eigen::Vector3d Table3X() { return Eigen::Vector3d(0.158, 0.501, 0.681); 
 
 /// A fresh empty folder under the system temp dir.
 inline std::filesystem::path FreshDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("vfgrasp_test_" + name);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("vfgrasp_test_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

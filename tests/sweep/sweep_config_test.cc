@@ -21,7 +21,8 @@ TEST(SweepConfig, GridTimesRandomSamplesInAFixedOrder) {
   const SweepConfig c = LoadSweepConfig(file);
   const std::vector<EpisodeSpec> e = EnumerateEpisodes(c);
   ASSERT_EQ(e.size(), 2u * 3u * 2u + 2u);
-  EXPECT_EQ(e[0].parameters[0], (std::pair<std::string, std::string>{"controller.variant", "paper"}));
+  EXPECT_EQ(e[0].parameters[0],
+            (std::pair<std::string, std::string>{"controller.variant", "paper"}));
   EXPECT_EQ(e[1].parameters[1].second, "2");  // the last axis runs fastest
   EXPECT_EQ(e[3].parameters[0].second, "oracle");
   // The same random onset for every grid cell of a sample: paired comparisons.
@@ -32,13 +33,15 @@ TEST(SweepConfig, GridTimesRandomSamplesInAFixedOrder) {
   EXPECT_LT(onset, 3.0);
   // The derived outage parameters became one occluder override; ids differ per episode.
   bool has_plate = false;
-  for (const std::string& o : e[0].overrides) has_plate = has_plate || o.rfind("occluders=[{name: plate", 0) == 0;
+  for (const std::string& o : e[0].overrides)
+    has_plate = has_plate || o.rfind("occluders=[{name: plate", 0) == 0;
   EXPECT_TRUE(has_plate);
   EXPECT_NE(e[0].id, e[1].id);
   EXPECT_EQ(EnumerateEpisodes(c)[7].id, e[7].id);  // deterministic
   EXPECT_EQ(e.back().block, "noise");
-  EXPECT_EQ(ParameterNames(e), (std::vector<std::string>{"controller.variant", "outage.duration_s",
-                                                        "outage.onset_s", "camera.realism.noise_sigma"}));
+  EXPECT_EQ(ParameterNames(e),
+            (std::vector<std::string>{"controller.variant", "outage.duration_s", "outage.onset_s",
+                                      "camera.realism.noise_sigma"}));
   const std::vector<EpisodeSpec> smoke = SmokeEpisodes(c);
   ASSERT_EQ(smoke.size(), 2u);
   EXPECT_EQ(smoke[0].overrides.back(), "duration_s=0.5");
@@ -59,9 +62,11 @@ TEST(SweepConfig, BadSweepFilesAreRejectedWithFileLineAndKey) {
   expect_error("  - {name: a, grid: {controller.variant: [magic]}}\n", "not a valid scenario");
   expect_error("  - {name: a, grid: {controler.variant: [paper]}}\n", "not a valid scenario");
   expect_error("  - {name: a, gird: {controller.variant: [paper]}}\n", "gird");
-  expect_error("  - {name: a, random: {samples: 2, parameters: {seed: {uniform: [3, 1]}}}}\n", "uniform");
-  expect_error("  - {name: a, grid: {seed: [1]}, random: {samples: 1, parameters: {seed: {choice: [2]}}}}\n",
-               "both on the grid and random");
+  expect_error("  - {name: a, random: {samples: 2, parameters: {seed: {uniform: [3, 1]}}}}\n",
+               "uniform");
+  expect_error(
+      "  - {name: a, grid: {seed: [1]}, random: {samples: 1, parameters: {seed: {choice: [2]}}}}\n",
+      "both on the grid and random");
 }
 
 }  // namespace

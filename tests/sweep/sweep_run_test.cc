@@ -1,11 +1,10 @@
 // `vfgrasp sweep` end to end: smoke, resume after an interruption, shards + merge, workers.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
-
-#include <fcntl.h>
 
 #include <algorithm>
 #include <chrono>
@@ -127,7 +126,9 @@ class SweepRun : public ::testing::Test {
 };
 
 TEST_F(SweepRun, SmokeRunsAFewShortEpisodesEndToEnd) {
-  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--smoke", "--quiet", "--out", (dir / "smoke").string()}), 0);
+  EXPECT_EQ(
+      Vfgrasp({"sweep", file.string(), "--smoke", "--quiet", "--out", (dir / "smoke").string()}),
+      0);
   EXPECT_EQ(Rows(dir / "smoke"), 2);
   EXPECT_TRUE(fs::exists(dir / "smoke" / "report.md"));
   EXPECT_TRUE(fs::exists(dir / "smoke" / "sweep.json"));
@@ -135,18 +136,27 @@ TEST_F(SweepRun, SmokeRunsAFewShortEpisodesEndToEnd) {
 }
 
 TEST_F(SweepRun, OneAndTwoWorkersGiveTheSameResultsAndShardsMergeToTheSame) {
-  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--workers", "1", "--out", (dir / "w1").string()}), 0);
-  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--workers", "2", "--out", (dir / "w2").string()}), 0);
+  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--workers", "1", "--out",
+                     (dir / "w1").string()}),
+            0);
+  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--workers", "2", "--out",
+                     (dir / "w2").string()}),
+            0);
   EXPECT_EQ(Rows(dir / "w1"), 6);
   EXPECT_EQ(Results(dir / "w1"), Results(dir / "w2"));
   EXPECT_TRUE(fs::exists(dir / "w1" / "report.md"));
   // Two shards in two folders, merged into a third.
-  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--shard", "0/2", "--out", (dir / "s0").string()}), 0);
-  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--shard", "1/2", "--out", (dir / "s1").string()}), 0);
+  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--shard", "0/2", "--out",
+                     (dir / "s0").string()}),
+            0);
+  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--shard", "1/2", "--out",
+                     (dir / "s1").string()}),
+            0);
   EXPECT_EQ(Rows(dir / "s0"), 3);
   EXPECT_FALSE(fs::exists(dir / "s0" / "report.md"));  // incomplete alone
   EXPECT_EQ(Vfgrasp({"merge", (dir / "s0").string(), (dir / "s1").string(), "--quiet", "--out",
-                 (dir / "merged").string()}), 0);
+                     (dir / "merged").string()}),
+            0);
   EXPECT_EQ(Results(dir / "merged"), Results(dir / "w1"));
   EXPECT_TRUE(fs::exists(dir / "merged" / "report.md"));
 }
@@ -180,7 +190,8 @@ TEST_F(SweepRun, ResumesAfterAnInterruptionWithoutLostOrDuplicatedRows) {
 
 TEST_F(SweepRun, SweepKilledWithSigkillLeavesNoChildAndResumes) {
   const fs::path out = dir / "out";
-  const pid_t pid = Spawn({"sweep", file.string(), "--quiet", "--workers", "2", "--out", out.string()});
+  const pid_t pid =
+      Spawn({"sweep", file.string(), "--quiet", "--workers", "2", "--out", out.string()});
   ASSERT_NE(WaitForChild(pid), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ::kill(pid, SIGKILL);
@@ -216,9 +227,11 @@ TEST_F(SweepRun, ACrashedEpisodeIsRetriedOnResumeUnlessNoRetry) {
 }
 
 TEST_F(SweepRun, AChangedSweepFileIsNotMixedIntoOldResults) {
-  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--smoke", "--quiet", "--out", (dir / "a").string()}), 0);
+  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--smoke", "--quiet", "--out", (dir / "a").string()}),
+            0);
   testing::WriteSweep(dir, kBlocks, 2.0);  // different fixed duration: different episodes
-  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--smoke", "--quiet", "--out", (dir / "a").string()}), 2);
+  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--smoke", "--quiet", "--out", (dir / "a").string()}),
+            2);
 }
 
 }  // namespace

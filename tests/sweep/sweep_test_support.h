@@ -14,10 +14,15 @@ inline std::filesystem::path WriteSweep(const std::filesystem::path& dir, const 
                                         double duration_s = 1.0) {
   return WriteFile(dir / "sweep.yaml",
                    "name: test_sweep\n"
-                   "base: " + (SourceRoot() / "experiments" / "fig4.yaml").string() + "\n"
-                   "fixed: {duration_s: " + std::to_string(duration_s) + ", occluders: []}\n"
-                   "smoke: {episodes: 2, duration_s: 0.5}\n"
-                   "blocks:\n" + blocks);
+                   "base: " +
+                       (SourceRoot() / "experiments" / "fig4.yaml").string() +
+                       "\n"
+                       "fixed: {duration_s: " +
+                       std::to_string(duration_s) +
+                       ", occluders: []}\n"
+                       "smoke: {episodes: 2, duration_s: 0.5}\n"
+                       "blocks:\n" +
+                       blocks);
 }
 
 }  // namespace vfg::testing
