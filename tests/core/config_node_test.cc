@@ -99,7 +99,7 @@ std::string ConfigErrorOf(F&& f) {
 TEST(ConfigNode, DuplicateKeysNameBothLines) {
   const std::string e = ConfigErrorOf(
       [] { ConfigNode::LoadString("a: 1\nsub:\n  k: 1\n  j: 2\n  k: 3\n", "t.yaml"); });
-  EXPECT_EQ(e, "t.yaml:5: key 'k': given twice, on line 3 and on line 5 (keep one)");
+  EXPECT_EQ(e, "t.yaml:5: key 'sub.k': given twice, on line 3 and on line 5 (keep one)");
 }
 
 TEST(ConfigNode, NonScalarKeysAndDeepNestingAreClearErrors) {
