@@ -324,36 +324,6 @@ PoseEstimatorConfig ParsePoseEstimatorConfig(const vfg::ConfigNode& node) {
   return c;
 }
 
-const char* ToString(UnavailableReason reason) {
-  switch (reason) {
-    case UnavailableReason::kDetectorFailure:
-      return "detector_failure";
-    case UnavailableReason::kNoTag:
-      return "no_tag";
-    case UnavailableReason::kDuplicateTag:
-      return "duplicate_tag";
-    case UnavailableReason::kHamming:
-      return "hamming";
-    case UnavailableReason::kDecisionMargin:
-      return "decision_margin";
-    case UnavailableReason::kImageBorder:
-      return "image_border";
-    case UnavailableReason::kTooFewPixels:
-      return "too_few_pixels";
-    case UnavailableReason::kEdgeCheck:
-      return "edge_check";
-    case UnavailableReason::kReprojectionError:
-      return "reprojection_error";
-    case UnavailableReason::kImprecise:
-      return "imprecise";
-    case UnavailableReason::kAmbiguous:
-      return "ambiguous";
-    case UnavailableReason::kInconsistentJump:
-      return "inconsistent_jump";
-  }
-  return "unknown";
-}
-
 PoseEstimator::PoseEstimator(const PoseEstimatorConfig& config, const CameraConfig& camera,
                              const TagLayout& layout)
     : config_(config),
@@ -452,7 +422,7 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
   const auto reject_summary = [&]() {
     std::string s;
     for (const TagRejection& r : rejected)
-      s += fmt::format("{}tag {}: {} ({} {})", s.empty() ? "" : "; ", r.id, ToString(r.reason),
+      s += fmt::format("{}tag {}: {} ({} {})", s.empty() ? "" : "; ", r.id, EnumName(r.reason),
                        r.measure, vfg::FormatNumber(r.value));
     return s;
   };

@@ -29,6 +29,7 @@
 #include "camera/tag_layout.h"
 #include "camera/vision/tag_detector.h"
 #include "core/config_node.h"
+#include "core/enum_names.h"
 #include "core/time.h"
 
 namespace vfg::cam {
@@ -117,8 +118,21 @@ enum class UnavailableReason {
   kInconsistentJump,   ///< the pose jumped too far from the previous estimate
 };
 
-/// Stable lower-case name of a reason ("decision_margin", ...), for logs and JSON.
-const char* ToString(UnavailableReason reason);
+/// Stable lower-case names of the reasons ("decision_margin", ...), for logs and JSON.
+inline constexpr EnumTable<UnavailableReason, 12> kUnavailableReasonNames = {
+    {{UnavailableReason::kDetectorFailure, "detector_failure"},
+     {UnavailableReason::kNoTag, "no_tag"},
+     {UnavailableReason::kDuplicateTag, "duplicate_tag"},
+     {UnavailableReason::kHamming, "hamming"},
+     {UnavailableReason::kDecisionMargin, "decision_margin"},
+     {UnavailableReason::kImageBorder, "image_border"},
+     {UnavailableReason::kTooFewPixels, "too_few_pixels"},
+     {UnavailableReason::kEdgeCheck, "edge_check"},
+     {UnavailableReason::kReprojectionError, "reprojection_error"},
+     {UnavailableReason::kImprecise, "imprecise"},
+     {UnavailableReason::kAmbiguous, "ambiguous"},
+     {UnavailableReason::kInconsistentJump, "inconsistent_jump"}}};
+constexpr const auto& NamesOf(UnavailableReason) { return kUnavailableReasonNames; }
 
 /// A detected layout tag that was not used, and the value that failed its gate.
 struct TagRejection {

@@ -411,7 +411,7 @@ VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
         if (clean.Add(*m, X_CO, config)) record("clean", z, *m, X_CO, img);
         (m->tag_ids.size() == 1 ? single : multi).Add(*m, X_CO, config);
       } else {
-        ++result.clean_unavailable[ToString(std::get<Unavailable>(r).reason)];
+        ++result.clean_unavailable[EnumName(std::get<Unavailable>(r).reason)];
       }
       count_sizes(Truth(camera, layout, X_CO, view));
     }

@@ -50,14 +50,14 @@ int BenchSimCommand(const BenchSimOptions& options) {
       "bench sim: {} for {:.1f} s simulated, {} repeats, dt = {} s, control {} Hz, "
       "solver {}\n",
       scenario.name, scenario.duration_s, options.repeat, scenario.physics.dt_s,
-      scenario.controller.rate_hz, sim::ToString(scenario.physics.solver));
+      scenario.controller.rate_hz, EnumName(scenario.physics.solver));
   std::string last_status;
   for (int r = 0; r < options.repeat; ++r) {
     cosim::Episode episode(scenario);
     const cosim::EpisodeSummary s = episode.Run();
     rtf.push_back(s.real_time_factor);
     steps_per_s.push_back(static_cast<double>(s.physics_steps) / s.wall_time_s);
-    last_status = cosim::ToString(s.status);
+    last_status = EnumName(s.status);
     fmt::print("  repeat {}: {:.0f} physics+control steps/s, real-time factor {:.2f} ({})\n", r + 1,
                steps_per_s.back(), rtf.back(), last_status);
   }
@@ -158,7 +158,7 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
   fmt::print(
       "bench loop: {} for {:.1f} s simulated, {}x{} at {:g} fps, dt {} s, control {} Hz ({})\n",
       scenario.name, s.sim_time_s, k.width, k.height, scenario.camera->camera.timing.fps,
-      scenario.physics.dt_s, scenario.controller.rate_hz, cosim::ToString(s.status));
+      scenario.physics.dt_s, scenario.controller.rate_hz, EnumName(s.status));
   fmt::print("  real-time factor {:.2f} ({:.1f} s wall, {} frames)\n", s.real_time_factor,
              s.wall_time_s, s.camera_frames);
   const auto row = [&](const char* name, double t) {

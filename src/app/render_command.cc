@@ -56,7 +56,7 @@ int RenderCommand(const RenderOptions& options) {
   progress.Finish();
   if (summary.status != cosim::RunStatus::kOk)
     fmt::print(stderr, "note: the run {} before {:g} s ({}); rendering its last state at {:g} s\n",
-               cosim::ToString(summary.status), t, summary.status_detail, summary.sim_time_s);
+               EnumName(summary.status), t, summary.status_detail, summary.sim_time_s);
 
   const sim::Simulation& sim = episode.simulation();
   model::KinematicsData kin(episode.hand());

@@ -83,7 +83,7 @@ int RunCommand(const RunOptions& options) {
     fmt::print(
         "{}: status {}{}; grasp kept: {}; final error {:.2f} mm / {:.3f} deg; "
         "dr in [{:.2f}, {:.2f}] mm; {:.1f} s simulated in {:.1f} s ({:.1f}x real time)\n",
-        scenario.name, cosim::ToString(summary.status),
+        scenario.name, EnumName(summary.status),
         summary.status_detail.empty() ? "" : " (" + summary.status_detail + ")",
         summary.grasp_kept ? "yes" : "no", summary.final_position_error_m * 1e3,
         summary.final_attitude_error_deg, summary.min_dr_m * 1e3, summary.max_dr_m * 1e3,

@@ -43,7 +43,7 @@ int WriteResults(const fs::path& out, const sweep::SweepConfig& config,
   const std::vector<sweep::EpisodeResult> results = sweep::CollectResults(out, episodes);
   sweep::WriteResultsCsv(out / "results.csv", sweep::ParameterNames(episodes), results);
   int failed = 0;
-  for (const auto& r : results) failed += r.status == "error";
+  for (const auto& r : results) failed += r.summary.status == cosim::RunStatus::kError;
   if (results.size() == episodes.size()) {
     const std::string problem = RunPlotScript("sweep_report.py", {out.string(), config.name});
     if (!problem.empty()) fmt::print(stderr, "warning: report not written: {}\n", problem);

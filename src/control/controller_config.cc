@@ -1,7 +1,9 @@
 #include "control/controller_config.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include "control/controller_registry.h"
 #include "core/rotation.h"
 
 namespace vfg::control {
@@ -29,6 +31,10 @@ GraspGains ControllerConfig::Gains(const model::HandArmModel& model) const {
   g.damping.tail(g.damping.size() - 5) *= finger_damping_scale;
   for (const model::Fingertip& tip : model.fingertips) g.radii.push_back(tip.radius);
   return g;
+}
+
+ControllerContext ControllerConfig::Context(const model::HandArmModel& model) const {
+  return {Gains(model), x_d, R_d, virtual_frame, virtual_goal};
 }
 
 ControllerConfig ParseControllerConfig(const vfg::ConfigNode& node, int num_dofs) {
@@ -77,22 +83,15 @@ ControllerConfig ParseControllerConfig(const vfg::ConfigNode& node, int num_dofs
                fmt::format("is {} (Frobenius) away from the nearest rotation; give it to at least "
                            "two decimals",
                            FormatNumber(c.R_d_projection_residual)));
-  bool ok = true;
   if (node.Has("variant")) {
-    const std::string v = node.Get<std::string>("variant");
-    c.switching.variant = ParseControllerVariant(v, &ok);
-    node.Require(ok, "variant",
-                 fmt::format("must be paper, hold_last, grasp_only or oracle, got '{}'", v));
+    c.variant = node.Get<std::string>("variant");
+    node.Require(FindController(c.variant) != nullptr, "variant",
+                 fmt::format("must be a registered controller ({}), got '{}'",
+                             fmt::join(ControllerNames(), " | "), c.variant));
     c.variant_given = true;
   }
-  const std::string vf =
-      node.Get<std::string>("virtual_frame", ToString(c.switching.virtual_frame));
-  c.switching.virtual_frame = ParseVirtualFrameKind(vf, &ok);
-  node.Require(ok, "virtual_frame",
-               fmt::format("must be attitudes, attitudes_from_object or positions, got '{}'", vf));
-  const std::string vg = node.Get<std::string>("virtual_goal", ToString(c.switching.virtual_goal));
-  c.switching.virtual_goal = ParseVirtualGoalRule(vg, &ok);
-  node.Require(ok, "virtual_goal", fmt::format("must be paper or world_error, got '{}'", vg));
+  c.virtual_frame = node.GetEnum("virtual_frame", c.virtual_frame);
+  c.virtual_goal = node.GetEnum("virtual_goal", c.virtual_goal);
   node.Finish();
   return c;
 }

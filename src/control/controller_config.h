@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "control/grasp_controller.h"
-#include "control/switching_controller.h"
+#include "control/controller.h"
 #include "core/config_node.h"
 #include "model/hand_arm_model.h"
 
@@ -29,13 +29,18 @@ struct ControllerConfig {
   Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();
   /// Distance of the given R_d from the nearest rotation (Frobenius norm).
   double R_d_projection_residual = 0.0;
-  /// What happens while the object's pose is unavailable (variant, virtual frame option, R_d,vir
-  /// rule). `variant_given` is false when the scenario left the variant to its default.
-  SwitchingConfig switching;
+  /// The registered controller (control/controller_registry.h) that runs; `variant_given` is
+  /// false when the scenario left it to its default (paper with a camera, oracle without).
+  std::string variant = "paper";
   bool variant_given = false;
+  /// The virtual frame option and the R_d,vir rule (for the paper's controller).
+  VirtualFrameKind virtual_frame = VirtualFrameKind::kFingertipAttitudes;
+  VirtualGoalRule virtual_goal = VirtualGoalRule::kPaper;
 
   /// Gains in the form the control law takes (scales applied, radii from the model).
   GraspGains Gains(const model::HandArmModel& model) const;
+  /// What the controller is built from.
+  ControllerContext Context(const model::HandArmModel& model) const;
 };
 
 /// Table 2 of the paper, exactly as printed (R_d not yet projected).
@@ -43,8 +48,9 @@ ControllerConfig PaperTable2();
 
 /// Reads `controller:` over the Table 2 defaults. The damping lists are `damping: {arm: [..5],
 /// thumb: [..5], finger2: [..4], finger3: [..4]}`; R_d is projected to the nearest rotation.
-/// `variant` (paper | hold_last | grasp_only | oracle), `virtual_frame` (attitudes | positions)
-/// and `virtual_goal` (paper | world_error) choose the behaviour without the object's pose.
+/// `variant` (a registered controller: paper | hold_last | grasp_only | oracle | yours),
+/// `virtual_frame` (attitudes | positions | attitudes_from_object) and `virtual_goal`
+/// (paper | world_error) choose the behaviour without the object's pose.
 ControllerConfig ParseControllerConfig(const vfg::ConfigNode& node, int num_dofs);
 
 }  // namespace vfg::control

@@ -4,27 +4,6 @@
 
 namespace vfg::control {
 
-VirtualFrameKind ParseVirtualFrameKind(const std::string& name, bool* ok) {
-  *ok = true;
-  if (name == "positions") return VirtualFrameKind::kFingertipPositions;
-  if (name == "attitudes") return VirtualFrameKind::kFingertipAttitudes;
-  if (name == "attitudes_from_object") return VirtualFrameKind::kFingertipAttitudesFromObject;
-  *ok = false;
-  return VirtualFrameKind::kFingertipPositions;
-}
-
-const char* ToString(VirtualFrameKind kind) {
-  switch (kind) {
-    case VirtualFrameKind::kFingertipPositions:
-      return "positions";
-    case VirtualFrameKind::kFingertipAttitudes:
-      return "attitudes";
-    case VirtualFrameKind::kFingertipAttitudesFromObject:
-      return "attitudes_from_object";
-  }
-  return "?";
-}
-
 namespace {
 
 Eigen::Matrix3d AttitudeFromPositions(const std::vector<Eigen::Isometry3d>& X_WT) {

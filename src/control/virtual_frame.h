@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "model/kinematics.h"
 
 namespace vfg::control {
@@ -27,8 +28,11 @@ enum class VirtualFrameKind {
 };
 
 /// "positions" (A) | "attitudes" (B) | "attitudes_from_object" (B anchored at the measurement).
-VirtualFrameKind ParseVirtualFrameKind(const std::string& name, bool* ok);
-const char* ToString(VirtualFrameKind kind);
+inline constexpr EnumTable<VirtualFrameKind, 3> kVirtualFrameKindNames = {
+    {{VirtualFrameKind::kFingertipPositions, "positions"},
+     {VirtualFrameKind::kFingertipAttitudes, "attitudes"},
+     {VirtualFrameKind::kFingertipAttitudesFromObject, "attitudes_from_object"}}};
+constexpr const auto& NamesOf(VirtualFrameKind) { return kVirtualFrameKindNames; }
 
 /// Option A attitude from the first three fingertip centres (thumb, finger 2, finger 3).
 Eigen::Matrix3d VirtualAttitudeFromPositions(const model::KinematicsData& kin);

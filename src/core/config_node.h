@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/error.h"
 
 namespace vfg {
@@ -102,6 +103,15 @@ class ConfigNode {
   YAML::Node GetRaw(std::string_view key) const;
   /// A YAML value written back in flow style ("[1, 2]", "paper", "{a: 1}").
   static std::string ToFlowYaml(const YAML::Node& node);
+
+  /// An enum given by its name (core/enum_names.h), optional with a default.
+  template <typename E>
+  E GetEnum(std::string_view key, E fallback) const {
+    if (!Has(key)) return fallback;
+    const std::string name = Get<std::string>(key);
+    if (const std::optional<E> e = ParseEnum<E>(name)) return *e;
+    Fail(key, "must be one of " + EnumNameList<E>() + ", got '" + name + "'");
+  }
 
   /// A duration or time [s] in [min_s, kMaxConfigSeconds] (optional with a default).
   double GetSeconds(std::string_view key, double min_s = 0.0) const;

@@ -13,7 +13,7 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-CameraRig::CameraRig(const CameraSetup& setup, const cam::VisionConfig& vision,
+CameraRig::CameraRig(const CameraSetup& setup, std::unique_ptr<Estimator> estimator,
                      const SceneBuilder& scenes, const model::HandArmModel& hand, int mount_body,
                      bool keep_depth_mask)
     : setup_(setup),
@@ -22,7 +22,7 @@ CameraRig::CameraRig(const CameraSetup& setup, const cam::VisionConfig& vision,
       mount_body_(mount_body),
       keep_depth_mask_(keep_depth_mask),
       renderer_(setup.camera),
-      vision_(vision, setup.camera, setup.tags),
+      estimator_(std::move(estimator)),
       kin_(hand) {
   StartCapture();
 }
@@ -77,10 +77,11 @@ void CameraRig::Finish() {
   frame_.t_capture_us = t_capture_us_;
   frame_.X_WC = subframe_X_WC_[mid];
   frame_.X_WO_true = subframe_X_WO_[mid];
-  frame_.result = vision_.Process(frame_.image.rgb, t_capture_us_, frame_.X_WC, &vision_state_);
-  frame_.detections = vision_.detections();
-  timings_.detect += vision_.last_detect_seconds();
-  timings_.pose += vision_.last_pose_seconds();
+  Estimate estimate = estimator_->Process(frame_);
+  frame_.result = std::move(estimate.result);
+  frame_.detections = std::move(estimate.detections);
+  timings_.detect += estimate.detect_s;
+  timings_.pose += estimate.pose_s;
   ++timings_.frames;
 
   CameraMeasurement m;
@@ -95,7 +96,7 @@ void CameraRig::Finish() {
     m.reprojection_rms_px = pose->reprojection_rms_px;
   } else {
     const cam::Unavailable& u = std::get<cam::Unavailable>(frame_.result);
-    m.reason = cam::ToString(u.reason);
+    m.reason = u.reason;
     m.detail = u.detail;
   }
   queue_.push_back(std::move(m));

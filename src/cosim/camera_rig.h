@@ -1,7 +1,7 @@
 #pragma once
 // The camera in the loop: captures scheduled from the frame index (capture offset + i / fps,
 // integer microseconds), sub-frames over the exposure for motion blur, rendering, image noise,
-// AprilTag pose estimation, and release of each measurement after the exposure plus the
+// pose estimation (the scenario's estimator), and release of each measurement after the exposure plus the
 // camera's latency. Latency is modelled, not incurred: a measurement waits in a queue.
 //
 // Timeline of capture i: exposure [t_i, t_i + exposure]; sub-frame k renders the physics state at
@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "camera/render/renderer.h"
-#include "camera/vision/vision_pipeline.h"
 #include "cosim/camera_setup.h"
+#include "cosim/estimator.h"
 #include "cosim/scene_builder.h"
 #include "model/hand_arm_model.h"
 #include "model/kinematics.h"
@@ -32,22 +32,11 @@ struct CameraMeasurement {
   TimeUs t_release_us = 0;
   bool valid = false;
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< when valid
-  /// Why not valid (reason name, e.g. "no_tag"), and details.
-  std::string reason;
+  /// Why not valid, and details (when not valid).
+  cam::UnavailableReason reason = cam::UnavailableReason::kNoTag;
   std::string detail;
   std::vector<int> tag_ids;
   double reprojection_rms_px = 0.0;
-};
-
-/// One completed capture (for videos and datasets).
-struct CapturedFrame {
-  std::int64_t index = -1;
-  TimeUs t_capture_us = 0;
-  cam::RenderedFrame image;  ///< rgb as the detector saw it (noise, blur, distortion applied)
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();       ///< at mid-exposure
-  Eigen::Isometry3d X_WO_true = Eigen::Isometry3d::Identity();  ///< at mid-exposure
-  cam::PoseResult result;
-  std::vector<cam::TagDetection> detections;
 };
 
 /// Wall-clock time spent per stage [s].
@@ -59,8 +48,10 @@ struct CameraTimings {
 class CameraRig {
  public:
   /// `keep_depth_mask`: render depth and instance mask too (videos need only colour).
-  CameraRig(const CameraSetup& setup, const cam::VisionConfig& vision, const SceneBuilder& scenes,
-            const model::HandArmModel& hand, int mount_body, bool keep_depth_mask);
+  /// `estimator` turns each frame into a measurement.
+  CameraRig(const CameraSetup& setup, std::unique_ptr<Estimator> estimator,
+            const SceneBuilder& scenes, const model::HandArmModel& hand, int mount_body,
+            bool keep_depth_mask);
   ~CameraRig();
 
   /// Offers the physics state at time t (q: joint angles, X_WO: true object pose; the occluders
@@ -87,8 +78,7 @@ class CameraRig {
   int mount_body_;
   bool keep_depth_mask_;
   cam::Renderer renderer_;
-  cam::VisionPipeline vision_;
-  cam::PoseEstimatorState vision_state_;
+  std::unique_ptr<Estimator> estimator_;
   model::KinematicsData kin_;
 
   std::int64_t capture_index_ = 0;

@@ -61,7 +61,7 @@ void CameraVideo::Add(const CapturedFrame& frame, const std::string& mode) {
   const std::string status =
       m ? fmt::format("AVAILABLE  tags {}", fmt::join(m->tag_ids, ","))
         : fmt::format("UNAVAILABLE  {}",
-                      cam::ToString(std::get<cam::Unavailable>(frame.result).reason));
+                      EnumName(std::get<cam::Unavailable>(frame.result).reason));
   cv::putText(img, status, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.55,
               cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   cv::putText(img, fmt::format("control target: {}", mode), cv::Point(8, 38),

@@ -1,6 +1,6 @@
 #pragma once
-// One run of a scenario: Bullet physics, the camera (render -> AprilTag pose, with latency) and
-// the paper's controller in a multi-rate loop (physics every dt, camera at its frame times,
+// One run of a scenario: Bullet physics, the camera (render -> estimated pose, with latency) and
+// the scenario's controller in a multi-rate loop (physics every dt, camera at its frame times,
 // control at rate_hz with torques held in between), with ground truth, divergence/drop
 // detection, the availability bookkeeping, a trace and a summary.
 
@@ -14,32 +14,26 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
+#include "control/controller.h"
 #include "cosim/camera_rig.h"
+#include "cosim/grasp_checks.h"
+#include "cosim/measurement_gate.h"
 #include "cosim/outage_tracker.h"
 #include "cosim/scenario.h"
 #include "cosim/trace.h"
 #include "model/hand_arm_model.h"
 #include "model/object_model.h"
 
-namespace vfg::sim {
-class Simulation;
-}
-
 namespace vfg::cosim {
 
 /// How a run ended.
 enum class RunStatus { kOk, kDiverged, kDropped, kError };
-const char* ToString(RunStatus s);
-
-/// Forces at the end of a run, compared with the soft-tip law and the pure-normal balance.
-struct EquilibriumCheck {
-  std::vector<double> normal_force_N;          ///< f_i
-  std::vector<double> k_dr2_N;                 ///< k dr_i^2
-  std::vector<double> balance_force_N;         ///< forces with sum f_i n_i = 0 and the same total
-  std::vector<double> tangential_over_normal;  ///< |f_t,i| / f_i
-  double max_law_error = 0.0;                  ///< max_i |f_i - k dr_i^2| / f_i
-  double max_balance_error = 0.0;              ///< max_i |f_i - balance_i| / balance_i
-};
+inline constexpr EnumTable<RunStatus, 4> kRunStatusNames = {{{RunStatus::kOk, "ok"},
+                                                             {RunStatus::kDiverged, "diverged"},
+                                                             {RunStatus::kDropped, "dropped"},
+                                                             {RunStatus::kError, "error"}}};
+constexpr const auto& NamesOf(RunStatus) { return kRunStatusNames; }
 
 /// Wall-clock time per stage of the loop [s].
 struct StageTimes {
@@ -60,11 +54,11 @@ struct EpisodeSummary {
   double max_tangential_over_normal = 0.0;
   EquilibriumCheck equilibrium;
   // The pose-availability side (camera runs; the oracle is always available).
-  std::string controller;  ///< variant
+  std::string controller;  ///< the registered controller that ran
   OutageStats outage;
   int switch_count = 0;  ///< object <-> virtual-frame switches
   std::int64_t camera_frames = 0, valid_frames = 0;
-  std::map<std::string, int> unavailable_reasons;  ///< vision's reasons, per frame
+  std::map<cam::UnavailableReason, int> unavailable_reasons;  ///< vision's reasons, per frame
   StageTimes stage_times;
 };
 
@@ -80,31 +74,64 @@ struct EpisodeOutputs {
   bool depth_and_mask = false;
 };
 
-/// Codes of the trace's `unavailable_reason` column.
-namespace reason_code {
-inline constexpr int kAvailable = 0;
-inline constexpr int kNoMeasurementYet = 1;
-inline constexpr int kStale = 2;
-inline constexpr int kRecovering = 3;
-inline constexpr int kVisionBase = 10;  ///< 10 + cam::UnavailableReason
-}  // namespace reason_code
-/// Legend of the reason codes (for summary.json).
-std::map<int, std::string> ReasonCodeLegend();
-
+/// One run of a scenario that can be stepped. Run() is Reset() and Step() until done(), with
+/// the outputs; between steps everything a user would want to look at can be read.
+///
+/// One Step() is the stages that fall due at the current time t, in this order:
+///   1 Capture    the camera takes its sub-frame at t; a completed exposure is rendered and
+///                estimated (CameraRig, the scenario's estimator)
+///   2 Estimate   at a control update: the measurement released by t, and whether it counts
+///                as available (MeasurementGate)
+///   3 Control    the controller's torques; at an object <-> virtual-frame switch the other
+///                mode's torque too (the torque jump), outage bookkeeping and the trace row
+///   4 Physics    one Bullet step of physics.dt_s (not after the last control update)
+///   5 Health     non-finite or blown-up state, pressed-through or lost contacts: the end
 class Episode {
  public:
-  /// Loads the models the scenario names (throws vfg::Error for missing or invalid assets).
+  /// Loads the models the scenario names (throws vfg::Error for missing or invalid assets) and
+  /// validates the scenario (so that one built in code is checked too).
   explicit Episode(const Scenario& scenario);
   ~Episode();
 
-  /// Runs to the scenario's duration or to the first failure. With the oracle controller the
-  /// camera runs only when `outputs` asks for a video or frames.
+  /// Puts the world in the initial state and starts a run writing `outputs`. With a controller
+  /// that reads the true pose, the camera runs only when `outputs` asks for a video or frames.
+  void Reset(const EpisodeOutputs& outputs = {});
+  /// One physics step with the stages that fall due (see above). Returns false once the run has
+  /// ended (duration reached, diverged or dropped); stepping an ended run does nothing.
+  bool Step();
+  /// Steps until the simulated time reaches t_s or the run ends; returns Step()'s verdict.
+  bool StepUntil(double t_s);
+  /// Reset(outputs), Step() to the end, and the summary.
   EpisodeSummary Run(const EpisodeOutputs& outputs = {});
+
+  // ---- Between steps (after Reset) ----
+  bool done() const;
+  TimeUs time_us() const;
+  double time_s() const { return UsToSeconds(time_us()); }
+  /// The summary so far (final once done()).
+  EpisodeSummary summary() const;
+  /// Joint state, the true object state and the fingertip contacts (dr, forces) now.
+  const Eigen::VectorXd& q() const;
+  const Eigen::VectorXd& qd() const;
+  const sim::ObjectState& object_state() const;
+  const std::vector<sim::ContactState>& contacts() const;
+  /// The hand's kinematics at the last control update.
+  const model::KinematicsData& kinematics() const;
+  /// The last completed camera frame (colour; depth and mask when asked for), or nullptr.
+  const CapturedFrame* last_frame() const;
+  /// The newest released measurement (valid or not), if any.
+  const std::optional<CameraMeasurement>& last_measurement() const;
+  /// Whether the pose was available at the last control update, and why not.
+  PoseAvailability availability() const;
+  /// The controller's state (mode, latched virtual targets) and its last output (torques,
+  /// target, R_vir).
+  const control::ControllerState& controller_state() const;
+  const control::ControlOutput& control_output() const;
 
   const Scenario& scenario() const { return scenario_; }
   const model::HandArmModel& hand() const { return hand_; }
   const model::RigidObjectModel& object() const { return object_; }
-  /// The simulation (its state is the end of the last Run).
+  /// The simulation (its state is the end of the last step).
   const sim::Simulation& simulation() const { return *sim_; }
   /// Body the camera rides on, or -1 for a camera fixed in the world (or no camera).
   int camera_mount_body() const { return camera_mount_body_; }
@@ -113,11 +140,25 @@ class Episode {
   static std::vector<std::string> TraceColumns();
 
  private:
+  struct Loop;
+  const Loop& loop() const;
+  void CaptureStage(TimeUs t);
+  std::optional<control::PoseMeasurement> EstimateStage(TimeUs t);
+  bool ControlStage(TimeUs t);
+  void ProbeSwitch(const control::ControllerState& before, const control::ControlOutput& out);
+  void PhysicsStage();
+  bool HealthStage();
+  bool ContactHealth(std::size_t tip);
+  void TraceStage();
+  void ProgressStage();
+  bool End();
+
   Scenario scenario_;
   model::HandArmModel hand_;
   model::RigidObjectModel object_;
   std::unique_ptr<sim::Simulation> sim_;
   int camera_mount_body_ = -1;
+  std::unique_ptr<Loop> loop_;
 };
 
 }  // namespace vfg::cosim

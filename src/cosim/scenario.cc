@@ -1,10 +1,13 @@
 #include "cosim/scenario.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 
+#include "control/controller_registry.h"
 #include "core/time.h"
+#include "cosim/estimator.h"
 
 namespace vfg::cosim {
 
@@ -60,6 +63,11 @@ InitialState ParseInitial(const vfg::ConfigNode& s, int num_dofs) {
 }
 
 }  // namespace
+
+bool ControllerReadsTruth(const Scenario& sc) {
+  const control::ControllerEntry* entry = control::FindController(sc.controller.variant);
+  return entry && entry->pose_source == control::PoseSource::kTruth;
+}
 
 Scenario ParseScenario(const vfg::ConfigNode& root) {
   Scenario sc;
@@ -126,6 +134,10 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
   root.Require(sc.occluders.empty() || sc.camera, "occluders", "occluders need a camera");
   if (auto e = root.MaybeChild("estimation")) {
     EstimationOptions& est = sc.estimation;
+    est.estimator = e->Get<std::string>("estimator", est.estimator);
+    e->Require(FindEstimator(est.estimator) != nullptr, "estimator",
+               fmt::format("must be a registered estimator ({}), got '{}'",
+                           fmt::join(EstimatorNames(), " | "), est.estimator));
     if (e->Has("vision")) {
       est.vision_file = e->GetExistingFile("vision");
       est.vision = cam::LoadVisionConfig(est.vision_file);
@@ -141,14 +153,10 @@ Scenario ParseScenario(const vfg::ConfigNode& root) {
     e->Finish();
   }
   // Without a camera only the oracle can know the pose; with one, the paper's scheme is default.
-  using control::ControllerVariant;
-  if (!sc.controller.variant_given)
-    sc.controller.switching.variant =
-        sc.camera ? ControllerVariant::kPaper : ControllerVariant::kOracle;
-  root.Require(sc.camera || sc.controller.switching.variant == ControllerVariant::kOracle,
-               "controller",
+  if (!sc.controller.variant_given) sc.controller.variant = sc.camera ? "paper" : "oracle";
+  root.Require(sc.camera || ControllerReadsTruth(sc), "controller",
                fmt::format("variant '{}' needs the pose from a camera: add a camera: section",
-                           control::ToString(sc.controller.switching.variant)));
+                           sc.controller.variant));
   root.Finish();
   return sc;
 }

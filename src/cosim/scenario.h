@@ -53,6 +53,8 @@ struct OutputOptions {
 
 /// How camera measurements become "available" to the controller.
 struct EstimationOptions {
+  /// The registered estimator (cosim/estimator.h) that turns frames into measurements.
+  std::string estimator = "apriltag";
   std::filesystem::path vision_file;  ///< detector and gates (empty: built-in defaults)
   cam::VisionConfig vision;
   /// A valid measurement older than this (since its capture) no longer counts as available [s].
@@ -91,6 +93,10 @@ Scenario LoadScenario(const std::filesystem::path& file,
 /// The same with overrides that carry their origin (named in error messages).
 Scenario LoadScenario(const std::filesystem::path& file,
                       const std::vector<vfg::ConfigOverride>& overrides);
+
+/// True when the scenario's controller reads the simulation's true pose (the oracle): it needs no
+/// camera and its pose is always available.
+bool ControllerReadsTruth(const Scenario& scenario);
 
 /// Parses an already loaded scenario node (tests, sweeps).
 Scenario ParseScenario(const vfg::ConfigNode& root);

@@ -1,6 +1,10 @@
 #include "cosim/summary_json.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
+
+#include "core/error.h"
 
 namespace vfg::cosim {
 
@@ -28,11 +32,18 @@ nlohmann::json Numbers(const std::vector<double>& v) {
   return a;
 }
 
+nlohmann::json Legend(const std::map<int, std::string>& legend) {
+  nlohmann::json j;
+  for (const auto& [code, name] : legend) j[std::to_string(code)] = name;
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json SummaryToJson(const EpisodeSummary& s) {
   nlohmann::json j;
-  j["status"] = ToString(s.status);
+  j["schema_version"] = kSummarySchemaVersion;
+  j["status"] = EnumName(s.status);
   j["status_detail"] = s.status_detail;
   j["grasp_kept"] = s.grasp_kept;
   j["final_position_error_m"] = NumberOrNull(s.final_position_error_m);
@@ -61,12 +72,11 @@ nlohmann::json SummaryToJson(const EpisodeSummary& s) {
       NumberOrNull(s.outage.max_position_error_during_outage_m);
   j["camera_frames"] = s.camera_frames;
   j["valid_frames"] = s.valid_frames;
-  j["unavailable_reasons"] = s.unavailable_reasons;
-  nlohmann::json legend;
-  for (const auto& [code, name] : ReasonCodeLegend()) legend[std::to_string(code)] = name;
-  j["trace_unavailable_reason_codes"] = legend;
-  j["trace_mode_codes"] = {
-      {"0", "object"}, {"1", "virtual_frame"}, {"2", "stale_object"}, {"3", "grasp_only"}};
+  nlohmann::json reasons = nlohmann::json::object();
+  for (const auto& [reason, count] : s.unavailable_reasons) reasons[EnumName(reason)] = count;
+  j["unavailable_reasons"] = reasons;
+  j["trace_unavailable_reason_codes"] = Legend(AvailabilityCodeLegend());
+  j["trace_mode_codes"] = Legend(EnumCodeLegend<control::ControlMode>());
   const StageTimes& st = s.stage_times;
   j["stage_wall_time_s"] = {{"physics", st.physics}, {"control", st.control}, {"scene", st.scene},
                             {"render", st.render},   {"detect", st.detect},   {"pose", st.pose},
@@ -79,6 +89,74 @@ nlohmann::json SummaryToJson(const EpisodeSummary& s) {
                       {"max_law_error", NumberOrNull(e.max_law_error)},
                       {"max_balance_error", NumberOrNull(e.max_balance_error)}};
   return j;
+}
+
+nlohmann::json ErrorSummaryJson(const std::string& detail) {
+  return {{"schema_version", kSummarySchemaVersion},
+          {"status", EnumName(RunStatus::kError)},
+          {"status_detail", detail},
+          {"grasp_kept", false}};
+}
+
+namespace {
+
+// The value of a required key, of JSON type `type` ("number or null" accepts null).
+const nlohmann::json& Required(const nlohmann::json& j, const char* key, const std::string& file,
+                               bool (nlohmann::json::*is_type)() const, const char* type) {
+  if (!j.contains(key))
+    throw vfg::Error(fmt::format("{}: key '{}' is missing (written by another vfgrasp version?)",
+                                 file, key));
+  if (!(j[key].*is_type)())
+    throw vfg::Error(fmt::format("{}: key '{}' must be {}, got {}", file, key, type, j[key].dump()));
+  return j[key];
+}
+
+double RequiredNumber(const nlohmann::json& j, const char* key, const std::string& file) {
+  return Required(j, key, file, &nlohmann::json::is_number, "a number").get<double>();
+}
+
+std::optional<double> NumberOrNullAt(const nlohmann::json& j, const char* key,
+                                     const std::string& file) {
+  if (j.contains(key) && j[key].is_null()) return std::nullopt;
+  return RequiredNumber(j, key, file);
+}
+
+}  // namespace
+
+SummaryRecord ReadSummary(const nlohmann::json& j, const std::string& file) {
+  if (!j.is_object()) throw vfg::Error(fmt::format("{}: not a JSON object", file));
+  const int version = static_cast<int>(RequiredNumber(j, "schema_version", file));
+  if (version != kSummarySchemaVersion)
+    throw vfg::Error(fmt::format("{}: schema_version {} (this vfgrasp reads {})", file, version,
+                                 kSummarySchemaVersion));
+  SummaryRecord r;
+  const std::string status =
+      Required(j, "status", file, &nlohmann::json::is_string, "a string").get<std::string>();
+  const std::optional<RunStatus> parsed = ParseEnum<RunStatus>(status);
+  if (!parsed)
+    throw vfg::Error(fmt::format("{}: key 'status' must be one of {}, got '{}'", file,
+                                 EnumNameList<RunStatus>(), status));
+  r.status = *parsed;
+  r.status_detail = Required(j, "status_detail", file, &nlohmann::json::is_string, "a string");
+  if (r.status == RunStatus::kError) return r;
+  r.grasp_kept = Required(j, "grasp_kept", file, &nlohmann::json::is_boolean, "true or false");
+  r.final_position_error_m = NumberOrNullAt(j, "final_position_error_m", file);
+  r.final_attitude_error_deg = NumberOrNullAt(j, "final_attitude_error_deg", file);
+  r.time_to_converge_s = NumberOrNullAt(j, "time_to_converge_s", file);
+  r.position_error_at_recovery_m = NumberOrNullAt(j, "position_error_at_recovery_m", file);
+  r.max_position_error_during_outage_m =
+      NumberOrNullAt(j, "max_position_error_during_outage_m", file);
+  r.switch_count = static_cast<int>(RequiredNumber(j, "switch_count", file));
+  r.sim_time_s = RequiredNumber(j, "sim_time_s", file);
+  r.wall_time_s = RequiredNumber(j, "wall_time_s", file);
+  for (const nlohmann::json& iv :
+       Required(j, "unavailable_intervals", file, &nlohmann::json::is_array, "a list")) {
+    if (!iv.is_array() || iv.size() != 2 || !iv[0].is_number() || !iv[1].is_number())
+      throw vfg::Error(fmt::format(
+          "{}: key 'unavailable_intervals' must hold [t0, t1] pairs, got {}", file, iv.dump()));
+    r.unavailable_intervals.emplace_back(iv[0].get<double>(), iv[1].get<double>());
+  }
+  return r;
 }
 
 nlohmann::json ScenarioToJson(const Scenario& s) {
@@ -98,10 +176,10 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   const sim::PhysicsConfig& p = s.physics;
   j["physics"] = {{"dt_s", p.dt_s},
                   {"gravity", Vec(p.gravity)},
-                  {"solver", sim::ToString(p.solver)},
+                  {"solver", EnumName(p.solver)},
                   {"solver_iterations", p.solver_iterations}};
   const sim::ContactParams& c = p.contact;
-  j["contact"] = {{"stiffness_k", c.stiffness_k}, {"damping_law", sim::ToString(c.damping_law)},
+  j["contact"] = {{"stiffness_k", c.stiffness_k}, {"damping_law", EnumName(c.damping_law)},
                   {"damping_c", c.damping_c},     {"friction_mu", c.friction_mu},
                   {"spin_mu_m", c.spin_mu_m},     {"rolling_mu_m", c.rolling_mu_m}};
   const control::ControllerConfig& k = s.controller;
@@ -116,10 +194,11 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
                      {"R_d_given", Mat(k.R_d_given)},
                      {"R_d", Mat(k.R_d)},
                      {"R_d_projection_residual", k.R_d_projection_residual},
-                     {"variant", control::ToString(k.switching.variant)},
-                     {"virtual_frame", control::ToString(k.switching.virtual_frame)},
-                     {"virtual_goal", control::ToString(k.switching.virtual_goal)}};
-  j["estimation"] = {{"vision", s.estimation.vision_file.string()},
+                     {"variant", k.variant},
+                     {"virtual_frame", EnumName(k.virtual_frame)},
+                     {"virtual_goal", EnumName(k.virtual_goal)}};
+  j["estimation"] = {{"estimator", s.estimation.estimator},
+                     {"vision", s.estimation.vision_file.string()},
                      {"max_measurement_age_s", s.estimation.max_measurement_age_s},
                      {"recovery_frames", s.estimation.recovery_frames},
                      {"propagate_with_fingertips", s.estimation.propagate_with_fingertips}};

@@ -112,7 +112,7 @@ EpisodeResult RunEpisode(Shared* s, FrameLabeler* labeler, ImageWriter* images, 
   EpisodeResult r;
   r.episode = e;
   r.scene_id = plan.scene_id;
-  r.status = cosim::ToString(summary.status);
+  r.status = EnumName(summary.status);
   r.status_detail = summary.status_detail;
   r.frames = writer.frames();
   r.camera_frames = summary.camera_frames;

@@ -89,7 +89,7 @@ nlohmann::json PoseJson(const FrameLabels& labels) {
     nlohmann::json rejected = nlohmann::json::array();
     for (const cam::TagRejection& r : m.rejected)
       rejected.push_back({{"tag_id", r.id},
-                          {"reason", cam::ToString(r.reason)},
+                          {"reason", EnumName(r.reason)},
                           {"value", r.value},
                           {"measure", r.measure}});
     j["tag_ids"] = m.tag_ids;

@@ -313,7 +313,7 @@ void FrameLabeler::LabelTags(const cosim::CapturedFrame& frame, const Eigen::Iso
       dl.used_in_pose = std::find(measurement->tag_ids.begin(), measurement->tag_ids.end(), d.id) !=
                         measurement->tag_ids.end();
     if (const cam::TagRejection* r = FindRejection(rejected, d.id); r && !dl.used_in_pose) {
-      dl.rejected_reason = cam::ToString(r->reason);
+      dl.rejected_reason = EnumName(r->reason);
       dl.rejected_value = r->value;
       dl.rejected_measure = r->measure;
     }
@@ -367,7 +367,7 @@ void FrameLabeler::LabelPose(const cosim::CapturedFrame& frame) {
                              : (accurate ? outcome::kCorrect : outcome::kCorrupted);
   } else {
     const cam::Unavailable& u = std::get<cam::Unavailable>(frame.result);
-    p.reason = cam::ToString(u.reason);
+    p.reason = EnumName(u.reason);
     p.detail = u.detail;
     p.translation_error_mm = p.rotation_error_deg = kNaN;
     p.outcome = expected ? outcome::kMissed : outcome::kNone;

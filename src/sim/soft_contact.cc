@@ -31,25 +31,4 @@ double ContactPatchRadius(double radius, double dr) {
   return dr > 0.0 ? std::sqrt(std::max(0.0, 2.0 * radius * dr - dr * dr)) : 0.0;
 }
 
-ContactDampingLaw ParseContactDampingLaw(const std::string& name, bool* ok) {
-  *ok = true;
-  if (name == "area") return ContactDampingLaw::kArea;
-  if (name == "printed") return ContactDampingLaw::kPrinted;
-  if (name == "none") return ContactDampingLaw::kNone;
-  *ok = false;
-  return ContactDampingLaw::kArea;
-}
-
-const char* ToString(ContactDampingLaw law) {
-  switch (law) {
-    case ContactDampingLaw::kArea:
-      return "area";
-    case ContactDampingLaw::kPrinted:
-      return "printed";
-    case ContactDampingLaw::kNone:
-      return "none";
-  }
-  return "?";
-}
-
 }  // namespace vfg::sim

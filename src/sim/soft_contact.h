@@ -10,6 +10,9 @@
 
 #include <string>
 
+#include "core/enum_names.h"
+#include "core/field_list.h"
+
 namespace vfg::sim {
 
 /// How the damping coefficient depends on the deformation.
@@ -28,6 +31,17 @@ struct ContactParams {
   double spin_mu_m = 0.05;
   /// Rolling resistance per newton [m]: |tau_t| <= rolling_mu f. 0 = free rolling (the paper).
   double rolling_mu_m = 0.0;
+
+  /// The field list (core/field_list.h): the scenario's `contact:` keys.
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("stiffness_k", s.stiffness_k, Above(0, "N/m^2"));
+    v("damping_law", s.damping_law);
+    v("damping_c", s.damping_c, AtLeast(0));
+    v("friction_mu", s.friction_mu, Above(0).Note("rolling needs friction"));
+    v("spin_mu_m", s.spin_mu_m, AtLeast(0, "m"));
+    v("rolling_mu_m", s.rolling_mu_m, AtLeast(0, "m"));
+  }
 };
 
 /// Damping coefficient xi(dr) [N s/m] for a tip of radius r [m] and deformation dr [m].
@@ -43,7 +57,10 @@ double ContactElasticEnergy(const ContactParams& p, double dr);
 double ContactPatchRadius(double radius, double dr);
 
 /// "area" | "printed" | "none".
-ContactDampingLaw ParseContactDampingLaw(const std::string& name, bool* ok);
-const char* ToString(ContactDampingLaw law);
+inline constexpr EnumTable<ContactDampingLaw, 3> kContactDampingLawNames = {
+    {{ContactDampingLaw::kArea, "area"},
+     {ContactDampingLaw::kPrinted, "printed"},
+     {ContactDampingLaw::kNone, "none"}}};
+constexpr const auto& NamesOf(ContactDampingLaw) { return kContactDampingLawNames; }
 
 }  // namespace vfg::sim

@@ -26,11 +26,6 @@ nlohmann::json ReadJson(const fs::path& file) {
   }
 }
 
-std::optional<double> Number(const nlohmann::json& j, const char* key) {
-  if (!j.contains(key) || !j[key].is_number()) return std::nullopt;
-  return j[key].get<double>();
-}
-
 std::string Cell(const std::optional<double>& v) { return v ? fmt::format("{:.9g}", *v) : ""; }
 
 // A CSV field, quoted when it holds a comma, quote or newline.
@@ -48,28 +43,16 @@ std::vector<EpisodeResult> CollectResults(const fs::path& out,
   std::vector<EpisodeResult> results;
   for (const EpisodeSpec& e : episodes) {
     if (!IsFinished(out, e)) continue;
-    const nlohmann::json s = ReadJson(EpisodeDir(out, e.index) / "summary.json");
+    const fs::path file = EpisodeDir(out, e.index) / "summary.json";
     EpisodeResult r;
     r.spec = e;
-    r.status = s.value("status", std::string("error"));
-    r.grasp_kept = s.value("grasp_kept", false);
-    r.final_position_error_m = Number(s, "final_position_error_m");
-    r.final_attitude_error_deg = Number(s, "final_attitude_error_deg");
-    r.time_to_converge_s = Number(s, "time_to_converge_s");
-    r.position_error_at_recovery_m = Number(s, "position_error_at_recovery_m");
-    r.max_position_error_during_outage_m = Number(s, "max_position_error_during_outage_m");
-    r.switch_count = s.value("switch_count", 0);
-    r.sim_time_s = s.value("sim_time_s", 0.0);
-    r.wall_time_s = s.value("wall_time_s", 0.0);
-    if (s.contains("unavailable_intervals")) {
-      for (const auto& iv : s["unavailable_intervals"]) {
-        const double t0 = iv[0].get<double>(), t1 = iv[1].get<double>();
-        r.unavailable_total_s += t1 - t0;
-        if (t1 >= r.sim_time_s - 1e-9) {
-          r.reacquired = false;
-        } else {
-          r.reacquire_time_s = std::max(r.reacquire_time_s.value_or(0.0), t1 - t0);
-        }
+    r.summary = cosim::ReadSummary(ReadJson(file), file.string());
+    for (const auto& [t0, t1] : r.summary.unavailable_intervals) {
+      r.unavailable_total_s += t1 - t0;
+      if (t1 >= r.summary.sim_time_s - 1e-9) {
+        r.reacquired = false;
+      } else {
+        r.reacquire_time_s = std::max(r.reacquire_time_s.value_or(0.0), t1 - t0);
       }
     }
     results.push_back(std::move(r));
@@ -93,12 +76,14 @@ void WriteResultsCsv(const fs::path& file, const std::vector<std::string>& param
         if (name == p) value = v;
       out << ',' << Csv(value);
     }
-    out << ',' << r.status << ',' << (r.grasp_kept ? 1 : 0) << ',' << Cell(r.final_position_error_m)
-        << ',' << Cell(r.final_attitude_error_deg) << ',' << Cell(r.time_to_converge_s) << ','
-        << Cell(r.position_error_at_recovery_m) << ',' << Cell(r.max_position_error_during_outage_m)
-        << ',' << fmt::format("{:.9g}", r.unavailable_total_s) << ',' << (r.reacquired ? 1 : 0)
-        << ',' << Cell(r.reacquire_time_s) << ',' << r.switch_count << ','
-        << fmt::format("{:.9g}", r.sim_time_s) << ',' << fmt::format("{:.4f}", r.wall_time_s)
+    const cosim::SummaryRecord& s = r.summary;
+    out << ',' << EnumName(s.status) << ',' << (s.grasp_kept ? 1 : 0) << ','
+        << Cell(s.final_position_error_m) << ',' << Cell(s.final_attitude_error_deg) << ','
+        << Cell(s.time_to_converge_s) << ',' << Cell(s.position_error_at_recovery_m) << ','
+        << Cell(s.max_position_error_during_outage_m) << ','
+        << fmt::format("{:.9g}", r.unavailable_total_s) << ',' << (r.reacquired ? 1 : 0) << ','
+        << Cell(r.reacquire_time_s) << ',' << s.switch_count << ','
+        << fmt::format("{:.9g}", s.sim_time_s) << ',' << fmt::format("{:.4f}", s.wall_time_s)
         << '\n';
   }
   const fs::path tmp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());

@@ -7,21 +7,17 @@
 #include <string>
 #include <vector>
 
+#include "cosim/summary_json.h"
 #include "sweep/sweep_config.h"
 
 namespace vfg::sweep {
 
 struct EpisodeResult {
   EpisodeSpec spec;
-  std::string status;
-  bool grasp_kept = false;
-  std::optional<double> final_position_error_m, final_attitude_error_deg, time_to_converge_s,
-      position_error_at_recovery_m, max_position_error_during_outage_m;
-  int switch_count = 0;
+  cosim::SummaryRecord summary;  ///< its summary.json
   double unavailable_total_s = 0.0;
   bool reacquired = true;                  ///< every outage ended before the run did
   std::optional<double> reacquire_time_s;  ///< longest outage that ended [s]
-  double sim_time_s = 0.0, wall_time_s = 0.0;
 };
 
 /// Reads the finished episodes among `episodes` from `out` (unfinished ones are left out).

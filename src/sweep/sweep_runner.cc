@@ -10,6 +10,8 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+
+#include "cosim/summary_json.h"
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -104,9 +106,7 @@ void RecordError(const fs::path& out, const EpisodeSpec& e, const std::string& d
   const fs::path staging = dir.parent_path() / fmt::format(".{}.error", dir.filename().string());
   fs::remove_all(staging);
   fs::create_directories(staging);
-  const nlohmann::json summary = {
-      {"status", "error"}, {"status_detail", detail}, {"grasp_kept", false}};
-  std::ofstream(staging / "summary.json") << summary.dump(2) << '\n';
+  std::ofstream(staging / "summary.json") << cosim::ErrorSummaryJson(detail).dump(2) << '\n';
   std::ofstream(staging / "params.json") << ParamsJson(e).dump(2) << '\n';
   fs::remove_all(dir);
   fs::rename(staging, dir);
@@ -132,10 +132,10 @@ void RemoveLeftovers(const RunnerOptions& o) {
 bool FinishedWithError(const fs::path& out, const EpisodeSpec& e) {
   if (!IsFinished(out, e)) return false;
   try {
-    const nlohmann::json s =
-        nlohmann::json::parse(ReadText(EpisodeDir(out, e.index) / "summary.json"));
-    return s.is_object() && s.contains("status") && s["status"] == "error";
-  } catch (const nlohmann::json::exception&) {
+    const fs::path file = EpisodeDir(out, e.index) / "summary.json";
+    return cosim::ReadSummary(nlohmann::json::parse(ReadText(file)), file.string()).status ==
+           cosim::RunStatus::kError;
+  } catch (const std::exception&) {
     return true;  // an unreadable summary is no result
   }
 }

@@ -48,7 +48,7 @@ cv::Mat RenderSingleTag(const SyntheticCamera& sc, int id, double size,
 
 std::string Why(const PoseResult& r) {
   const Unavailable* u = std::get_if<Unavailable>(&r);
-  return u == nullptr ? "measurement" : std::string(ToString(u->reason)) + ": " + u->detail;
+  return u == nullptr ? "measurement" : std::string(EnumName(u->reason)) + ": " + u->detail;
 }
 
 TEST(PoseEstimator, SingleTagPosesRecovered) {

@@ -38,7 +38,7 @@ Scene PrismScene(const TagLayout& layout, const Eigen::Isometry3d& X_CO) {
 
 std::string Why(const PoseResult& r) {
   const Unavailable* u = std::get_if<Unavailable>(&r);
-  return u == nullptr ? "measurement" : std::string(ToString(u->reason)) + ": " + u->detail;
+  return u == nullptr ? "measurement" : std::string(EnumName(u->reason)) + ": " + u->detail;
 }
 
 TEST(VisionOnRenders, PrismPosesRecovered) {

@@ -1,6 +1,7 @@
-// Mode switching of the paper's scheme (eqs. 16-20) and of the baselines.
+// Mode switching of the paper's scheme (eqs. 16-20) and of the baselines, built through the
+// registry; a controller of the test's own registered beside them.
 
-#include "control/switching_controller.h"
+#include "control/builtin_controllers.h"
 
 #include <gtest/gtest.h>
 
@@ -19,11 +20,17 @@ class Switching : public ::testing::Test {
     measured.x = Eigen::Vector3d(0.15, 0.49, 0.69);
     measured.R = ExpSO3(Eigen::Vector3d(0.05, -0.1, 0.2));
   }
-  SwitchingController Make(ControllerVariant v, VirtualGoalRule rule = VirtualGoalRule::kPaper) {
-    SwitchingConfig c;
-    c.variant = v;
+  std::unique_ptr<Controller> Make(const char* name,
+                                   VirtualGoalRule rule = VirtualGoalRule::kPaper) const {
+    ControllerConfig c = table2;
     c.virtual_goal = rule;
-    return SwitchingController(table2.Gains(hand), c, table2.x_d, table2.R_d);
+    return MakeController(name, c.Context(hand));
+  }
+  // One update: the torques into *u, the output into *out.
+  void Update(const Controller& c, const std::optional<PoseMeasurement>& m,
+              ControllerState* state, ControlTorques* u, ControlOutput* out) const {
+    *out = c.Compute({kin, qd, m}, state);
+    *u = out->torques;
   }
   model::HandArmModel hand = testing::PaperHand();
   model::KinematicsData kin{hand};
@@ -33,26 +40,26 @@ class Switching : public ::testing::Test {
 };
 
 TEST_F(Switching, GraspOnlyUntilTheFirstMeasurement) {
-  const SwitchingController c = Make(ControllerVariant::kPaper);
-  SwitchingState state;
+  const auto c = Make("paper");
+  ControllerState state;
   ControlTorques u;
-  SwitchingOutput out;
-  c.Update(kin, qd, std::nullopt, &state, &u, &out);
+  ControlOutput out;
+  Update(*c, std::nullopt, &state, &u, &out);
   EXPECT_EQ(out.mode, ControlMode::kGraspOnly);
   EXPECT_LT(u.u_p.norm() + u.u_o.norm(), 1e-15);
-  c.Update(kin, qd, measured, &state, &u, &out);
+  Update(*c, measured, &state, &u, &out);
   EXPECT_EQ(out.mode, ControlMode::kObject);
   EXPECT_TRUE(out.switched);
   EXPECT_EQ(state.switches, 0);  // grasp-only -> object is not an object/virtual switch
 }
 
 TEST_F(Switching, LossLatchesEquations18And20AndKeepsUpContinuous) {
-  const SwitchingController c = Make(ControllerVariant::kPaper);
-  SwitchingState state;
+  const auto c = Make("paper");
+  ControllerState state;
   ControlTorques before, after;
-  SwitchingOutput out;
-  c.Update(kin, qd, measured, &state, &before, &out);
-  c.Update(kin, qd, std::nullopt, &state, &after, &out);
+  ControlOutput out;
+  Update(*c, measured, &state, &before, &out);
+  Update(*c, std::nullopt, &state, &after, &out);
   ASSERT_EQ(out.mode, ControlMode::kVirtualFrame);
   EXPECT_EQ(state.switches, 1);
   const Eigen::Vector3d x_c = FingertipCentroid(kin);
@@ -69,25 +76,25 @@ TEST_F(Switching, LossLatchesEquations18And20AndKeepsUpContinuous) {
 }
 
 TEST_F(Switching, WorldErrorRuleMakesTheWholeTorqueContinuous) {
-  const SwitchingController c = Make(ControllerVariant::kPaper, VirtualGoalRule::kWorldError);
-  SwitchingState state;
+  const auto c = Make("paper", VirtualGoalRule::kWorldError);
+  ControllerState state;
   ControlTorques before, after;
-  SwitchingOutput out;
-  c.Update(kin, qd, measured, &state, &before, &out);
-  c.Update(kin, qd, std::nullopt, &state, &after, &out);
+  ControlOutput out;
+  Update(*c, measured, &state, &before, &out);
+  Update(*c, std::nullopt, &state, &after, &out);
   EXPECT_LT((after.u - before.u).norm(), 1e-12 * before.u.norm());
 }
 
 TEST_F(Switching, RecoveryReturnsToTheLiveMeasurement) {
-  const SwitchingController c = Make(ControllerVariant::kPaper);
-  SwitchingState state;
+  const auto c = Make("paper");
+  ControllerState state;
   ControlTorques u;
-  SwitchingOutput out;
-  c.Update(kin, qd, measured, &state, &u, &out);
-  c.Update(kin, qd, std::nullopt, &state, &u, &out);
+  ControlOutput out;
+  Update(*c, measured, &state, &u, &out);
+  Update(*c, std::nullopt, &state, &u, &out);
   PoseMeasurement live = measured;
   live.x += Eigen::Vector3d(0.01, 0, 0);
-  c.Update(kin, qd, live, &state, &u, &out);
+  Update(*c, live, &state, &u, &out);
   EXPECT_EQ(out.mode, ControlMode::kObject);
   EXPECT_EQ(state.switches, 2);
   EXPECT_EQ(out.target.position, live.x);
@@ -95,17 +102,17 @@ TEST_F(Switching, RecoveryReturnsToTheLiveMeasurement) {
 }
 
 TEST_F(Switching, BaselinesHoldTheLastPoseOrOnlyTheGrasp) {
-  SwitchingState hold_state, grasp_state;
+  ControllerState hold_state, grasp_state;
   ControlTorques u;
-  SwitchingOutput out;
-  const SwitchingController hold = Make(ControllerVariant::kHoldLast);
-  hold.Update(kin, qd, measured, &hold_state, &u, &out);
-  hold.Update(kin, qd, std::nullopt, &hold_state, &u, &out);
+  ControlOutput out;
+  const auto hold = Make("hold_last");
+  Update(*hold, measured, &hold_state, &u, &out);
+  Update(*hold, std::nullopt, &hold_state, &u, &out);
   EXPECT_EQ(out.mode, ControlMode::kStaleObject);
   EXPECT_EQ(out.target.position, measured.x);
-  const SwitchingController grasp = Make(ControllerVariant::kGraspOnly);
-  grasp.Update(kin, qd, measured, &grasp_state, &u, &out);
-  grasp.Update(kin, qd, std::nullopt, &grasp_state, &u, &out);
+  const auto grasp = Make("grasp_only");
+  Update(*grasp, measured, &grasp_state, &u, &out);
+  Update(*grasp, std::nullopt, &grasp_state, &u, &out);
   EXPECT_EQ(out.mode, ControlMode::kGraspOnly);
   EXPECT_LT(u.u_p.norm() + u.u_o.norm(), 1e-15);
 }

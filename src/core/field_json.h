@@ -1,0 +1,60 @@
+#pragma once
+// The JSON echo of a struct's field list (core/field_list.h): each field under its YAML key,
+// enums by name, files as paths, vectors as lists, matrices as lists of rows.
+
+#include <nlohmann/json.hpp>
+
+#include "core/field_list.h"
+
+namespace vfg {
+
+template <class S>
+nlohmann::json FieldsToJson(const S& s);
+
+namespace fields_detail {
+
+template <class T>
+nlohmann::json ToJson(const T& v) {
+  if constexpr (std::is_enum_v<T>) {
+    return EnumName(v);
+  } else if constexpr (std::is_same_v<T, std::filesystem::path>) {
+    return v.string();
+  } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+    return {v.x(), v.y(), v.z()};
+  } else if constexpr (std::is_same_v<T, Eigen::Matrix3d>) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 3; ++r) rows.push_back({v(r, 0), v(r, 1), v(r, 2)});
+    return rows;
+  } else if constexpr (std::is_floating_point_v<T>) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  } else {
+    return v;
+  }
+}
+
+class JsonWriter {
+ public:
+  template <class T>
+  void operator()(const char* key, const T& value, const FieldRule& = {}) {
+    json_[key] = ToJson(value);
+  }
+  template <class S>
+  void Section(const char* key, const S& section) {
+    json_[key] = FieldsToJson(section);
+  }
+  nlohmann::json& json() { return json_; }
+
+ private:
+  nlohmann::json json_ = nlohmann::json::object();
+};
+
+}  // namespace fields_detail
+
+template <class S>
+nlohmann::json FieldsToJson(const S& s) {
+  fields_detail::JsonWriter writer;
+  S::Fields(s, writer);
+  return writer.json();
+}
+
+}  // namespace vfg

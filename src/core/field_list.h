@@ -1,0 +1,213 @@
+#pragma once
+// One list of fields per config struct. A struct writes its fields once,
+//
+//   struct Termination {
+//     double position_tolerance_m = 0.005;
+//     template <class Self, class Visitor>
+//     static void Fields(Self& self, Visitor& v) {
+//       v("position_tolerance_m", self.position_tolerance_m, Above(0, "m"));
+//     }
+//     void Check(FieldChecker& c) const;  // optional: rules across fields
+//   };
+//
+// and every use walks that list: ReadFields (YAML -> struct, with FILE:LINE: key errors and
+// unknown keys refused), ValidateFields (a struct built in code, errors naming the key path),
+// FieldsToJson (core/field_json.h: the manifest's echo). `--set a.b=v` edits the YAML before it
+// is read, so it reaches exactly the fields listed.
+//
+// Field types: double, int, std::int64_t, std::uint64_t, bool, std::string, Eigen::Vector3d,
+// Eigen::Matrix3d, std::vector<std::string>, std::filesystem::path (an existing file), enums
+// with a name table (core/enum_names.h), and nested structs with Fields of their own (Section).
+
+#include <fmt/format.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <type_traits>
+
+#include "core/config_node.h"
+#include "core/enum_names.h"
+#include "core/error.h"
+
+namespace vfg {
+
+/// What one field's value must be: numeric bounds (inclusive or not, with a unit for messages),
+/// read as seconds, required.
+struct FieldRule {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+  const char* unit = "";
+  const char* note = "";  ///< appended to the reason in parentheses
+  bool seconds = false;   ///< a time or duration (ConfigNode::GetSeconds)
+  bool required = false;
+
+  bool Admits(double v) const;
+  /// "must be > 0 m", "must be in [1, 1000]", "must be in (0, 100000] Hz", ...
+  std::string Reason() const;
+  FieldRule Required() const {
+    FieldRule r = *this;
+    r.required = true;
+    return r;
+  }
+  FieldRule Seconds() const {
+    FieldRule r = *this;
+    r.seconds = true;
+    return r;
+  }
+  FieldRule Note(const char* text) const {
+    FieldRule r = *this;
+    r.note = text;
+    return r;
+  }
+};
+
+inline FieldRule NoRule() { return {}; }
+inline FieldRule Above(double lo, const char* unit = "") { return {lo, FieldRule{}.hi, true, false, unit}; }
+inline FieldRule AtLeast(double lo, const char* unit = "") { return {lo, FieldRule{}.hi, false, false, unit}; }
+/// [lo, hi]
+inline FieldRule Between(double lo, double hi, const char* unit = "") { return {lo, hi, false, false, unit}; }
+/// (lo, hi]
+inline FieldRule AboveUpTo(double lo, double hi, const char* unit = "") { return {lo, hi, true, false, unit}; }
+
+/// Receives the outcome of rules that span fields (a struct's Check).
+class FieldChecker {
+ public:
+  virtual ~FieldChecker() = default;
+  /// Reports `reason` for `key` unless `condition` holds.
+  virtual void Require(bool condition, std::string_view key, const std::string& reason) = 0;
+};
+
+namespace fields_detail {
+
+template <class T>
+constexpr bool kIsNumber = std::is_arithmetic_v<T> && !std::is_same_v<T, bool>;
+
+template <class S>
+concept HasCheck = requires(const S& s, FieldChecker& c) { s.Check(c); };
+
+// Reads each listed field present in a node (and insists on the required ones).
+class Reader {
+ public:
+  explicit Reader(const ConfigNode& node) : node_(node) {}
+
+  template <class T>
+  void operator()(const char* key, T& value, const FieldRule& rule = {}) {
+    if (!rule.required && !node_.Has(key)) return;
+    if constexpr (std::is_enum_v<T>) {
+      value = node_.GetEnum(key, value);
+    } else if constexpr (std::is_same_v<T, std::filesystem::path>) {
+      value = node_.GetExistingFile(key);
+    } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+      value = static_cast<std::uint64_t>(node_.Get<std::int64_t>(key));
+    } else if constexpr (std::is_same_v<T, double>) {
+      value = rule.seconds ? node_.GetSeconds(key, 0.0) : node_.Get<double>(key);
+    } else {
+      value = node_.Get<T>(key);
+    }
+    if constexpr (kIsNumber<T>)
+      if (!rule.Admits(static_cast<double>(value))) node_.Fail(key, rule.Reason());
+  }
+
+  template <class S>
+  void Section(const char* key, S& section);
+
+ private:
+  const ConfigNode& node_;
+};
+
+class NodeChecker final : public FieldChecker {
+ public:
+  explicit NodeChecker(const ConfigNode& node) : node_(node) {}
+  void Require(bool condition, std::string_view key, const std::string& reason) override {
+    node_.Require(condition, key, reason);
+  }
+
+ private:
+  const ConfigNode& node_;
+};
+
+// Checks each listed field of a struct built in code; errors name the key path.
+class Validator {
+ public:
+  explicit Validator(std::string path) : path_(std::move(path)) {}
+
+  template <class T>
+  void operator()(const char* key, const T& value, const FieldRule& rule = {}) {
+    if constexpr (kIsNumber<T>) {
+      const double v = static_cast<double>(value);
+      if (!rule.Admits(v)) Fail(key, fmt::format("= {}: {}", FormatNumber(v), rule.Reason()));
+      if (rule.seconds && std::abs(v) > kMaxConfigSeconds)
+        Fail(key, fmt::format("= {}: must be at most {} s", FormatNumber(v), kMaxConfigSeconds));
+    } else if constexpr (std::is_enum_v<T>) {
+      if (EnumCode(value) < 0) Fail(key, "is not one of " + EnumNameList<T>());
+    } else if constexpr (std::is_same_v<T, std::filesystem::path>) {
+      if (rule.required || !value.empty())
+        if (const std::string problem = RegularFileProblem(value); !problem.empty())
+          Fail(key, "= " + value.string() + ": " + problem);
+    }
+  }
+
+  template <class S>
+  void Section(const char* key, const S& section);
+
+  [[noreturn]] void Fail(std::string_view key, const std::string& what) const {
+    throw vfg::Error(fmt::format("{}{}{} {}", path_, path_.empty() ? "" : ".", key, what));
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+class PathChecker final : public FieldChecker {
+ public:
+  explicit PathChecker(const Validator& v) : validator_(v) {}
+  void Require(bool condition, std::string_view key, const std::string& reason) override {
+    if (!condition) validator_.Fail(key, reason);
+  }
+
+ private:
+  const Validator& validator_;
+};
+
+}  // namespace fields_detail
+
+/// Reads the fields of `s` from `node` (absent optional keys keep their values), runs the
+/// struct's Check at the node's lines and refuses any key not listed (ConfigNode::Finish).
+template <class S>
+void ReadFields(const ConfigNode& node, S& s) {
+  fields_detail::Reader reader(node);
+  S::Fields(s, reader);
+  if constexpr (fields_detail::HasCheck<S>) {
+    fields_detail::NodeChecker checker(node);
+    s.Check(checker);
+  }
+  node.Finish();
+}
+
+/// Checks every field of `s` and its Check; throws vfg::Error "path.key = value: reason".
+template <class S>
+void ValidateFields(const S& s, const std::string& path) {
+  fields_detail::Validator validator(path);
+  S::Fields(s, validator);
+  if constexpr (fields_detail::HasCheck<S>) {
+    fields_detail::PathChecker checker(validator);
+    s.Check(checker);
+  }
+}
+
+template <class S>
+void fields_detail::Reader::Section(const char* key, S& section) {
+  if (const std::optional<ConfigNode> child = node_.MaybeChild(key)) ReadFields(*child, section);
+}
+
+template <class S>
+void fields_detail::Validator::Section(const char* key, const S& section) {
+  ValidateFields(section, path_.empty() ? std::string(key) : path_ + "." + key);
+}
+
+}  // namespace vfg

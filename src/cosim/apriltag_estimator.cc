@@ -1,0 +1,34 @@
+// The AprilTag estimator: detector, edge verification and PnP pose (camera/vision).
+
+#include "cosim/estimator.h"
+
+namespace vfg::cosim {
+namespace {
+
+class AprilTagEstimator final : public Estimator {
+ public:
+  explicit AprilTagEstimator(const EstimatorContext& c)
+      : pipeline_(c.vision, c.setup.camera, c.setup.tags) {}
+
+  Estimate Process(const CapturedFrame& frame) override {
+    Estimate e;
+    e.result = pipeline_.Process(frame.image.rgb, frame.t_capture_us, frame.X_WC, &state_);
+    e.detections = pipeline_.detections();
+    e.detect_s = pipeline_.last_detect_seconds();
+    e.pose_s = pipeline_.last_pose_seconds();
+    return e;
+  }
+
+ private:
+  cam::VisionPipeline pipeline_;
+  cam::PoseEstimatorState state_;
+};
+
+}  // namespace
+
+EstimatorEntry AprilTagEstimatorEntry() {
+  return {"apriltag", "AprilTag detection, edge verification and PnP on the rendered image",
+          [](const EstimatorContext& c) { return std::make_unique<AprilTagEstimator>(c); }};
+}
+
+}  // namespace vfg::cosim
