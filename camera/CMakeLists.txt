@@ -5,6 +5,8 @@ add_library(vfgrasp_camera
   tag_layout.cc
   tag_family.cc
   tag_visibility.cc
+  image_noise.cc
+  opencv_camera.cc
 )
 target_include_directories(vfgrasp_camera PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vfgrasp_camera

@@ -3,6 +3,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "camera/opencv_camera.h"
+
 namespace vfg::cam {
 namespace {
 
@@ -14,11 +16,7 @@ std::vector<TagVisibility> ComputeTagVisibility(const CameraConfig& camera, cons
                                                 const Eigen::Isometry3d& X_CO, const cv::Mat& mask,
                                                 std::uint16_t object_id) {
   const Intrinsics& k = camera.intrinsics;
-  cv::Mat K, dist;
-  const Eigen::Matrix3d Ke = k.K();
-  K = (cv::Mat_<double>(3, 3) << Ke(0, 0), 0, Ke(0, 2), 0, Ke(1, 1), Ke(1, 2), 0, 0, 1);
-  const auto d = camera.distortion.Coefficients();
-  dist = (cv::Mat_<double>(1, 5) << d[0], d[1], d[2], d[3], d[4]);
+  const cv::Mat K = CameraMatrix(k), dist = DistortionVector(camera.distortion);
   // Tags are drawn on a canvas with a margin so that off-image parts count toward the area.
   const int margin_x = k.width, margin_y = k.height;
   cv::Mat canvas(k.height + 2 * margin_y, k.width + 2 * margin_x, CV_8UC1);

@@ -3,7 +3,6 @@
 # OSMesa/GL headers stay inside this directory's .cc files and gl_resources.h / shaders.h.
 add_library(vfgrasp_camera_render
   gl_resources.cc
-  image_noise.cc
   lens_distortion.cc
   mesh.cc
   projection.cc

@@ -9,6 +9,7 @@
 #include <limits>
 #include <opencv2/calib3d.hpp>
 
+#include "camera/opencv_camera.h"
 #include "core/error.h"
 #include "core/rotation.h"
 
@@ -122,10 +123,6 @@ double Rms(const Eigen::Isometry3d& X_CO, std::span<const UsableTag> tags, const
   double sum = 0.0;
   for (const UsableTag& t : tags) sum += SquaredError(X_CO, t, k);
   return std::sqrt(sum / (4.0 * static_cast<double>(tags.size())));
-}
-
-cv::Mat CameraMatrix(const Intrinsics& k) {
-  return (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
 }
 
 // The two IPPE_SQUARE solutions for one tag, as object poses.
@@ -382,10 +379,8 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
     distorted.insert(distorted.end(), d->corners.begin(), d->corners.end());
   const cv::Mat K = CameraMatrix(k);
   if (!distorted.empty() && !distortion_.IsZero()) {
-    const Eigen::Matrix<double, 5, 1> dc = distortion_.Coefficients();
-    const cv::Mat D = (cv::Mat_<double>(1, 5) << dc[0], dc[1], dc[2], dc[3], dc[4]);
     cv::undistortPoints(
-        distorted, ideal, K, D, cv::noArray(), K,
+        distorted, ideal, K, DistortionVector(distortion_), cv::noArray(), K,
         cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 1e-6));
   } else {
     ideal = distorted;

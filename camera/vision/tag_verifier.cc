@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "camera/opencv_camera.h"
 #include "camera/tag_family.h"
 
 namespace vfg::cam {
@@ -62,8 +63,7 @@ void TagEdgeVerifier::Verify(const cv::Mat& grey, TagDetection* detection) const
   // Corners in the undistorted image, where the edges are straight.
   std::array<cv::Point2d, 4> q = detection->corners;
   if (!d_.IsZero()) {
-    const cv::Mat K = (cv::Mat_<double>(3, 3) << k_.fx, 0, k_.cx, 0, k_.fy, k_.cy, 0, 0, 1);
-    const cv::Mat D = (cv::Mat_<double>(1, 5) << d_.k1, d_.k2, d_.p1, d_.p2, d_.k3);
+    const cv::Mat K = CameraMatrix(k_), D = DistortionVector(d_);
     std::vector<cv::Point2d> in(q.begin(), q.end()), ideal;
     cv::undistortPoints(
         in, ideal, K, D, cv::noArray(), K,

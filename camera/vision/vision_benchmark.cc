@@ -10,6 +10,8 @@
 #include <random>
 #include <string_view>
 
+#include "camera/image_noise.h"
+#include "camera/opencv_camera.h"
 #include "camera/vision/tag_verifier.h"
 #include "core/error.h"
 #include "core/rotation.h"
@@ -26,14 +28,6 @@ struct TagTruth {
   double size_px = 0.0;                // sqrt of the projected black-square area
   bool in_view = false;                // facing the camera within the view angle, inside the image
 };
-
-cv::Mat CameraMatrix(const Intrinsics& k) {
-  return (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
-}
-
-cv::Mat DistortionVector(const Distortion& d) {
-  return (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
-}
 
 double Area(const Polygon& p) {
   double a = 0.0;
@@ -228,14 +222,8 @@ nlohmann::json StatsJson(const ErrorStats& s) {
 }  // namespace
 
 cv::Mat AddPixelNoise(const cv::Mat& image, double sigma, std::uint64_t seed) {
-  if (sigma <= 0.0) return image.clone();
-  cv::Mat f, noise(image.size(), CV_32FC(image.channels()));
-  cv::RNG rng(seed);
-  rng.fill(noise, cv::RNG::NORMAL, 0.0, sigma);
-  image.convertTo(f, CV_32F);
-  f += noise;
-  cv::Mat out;
-  f.convertTo(out, image.type());
+  cv::Mat out = image.clone();
+  AddGaussianNoise(sigma, seed, 0, &out);
   return out;
 }
 

@@ -163,7 +163,8 @@ VisionBenchmarkResult RunVisionBenchmark(
 /// The result as JSON (the fields `vfgrasp bench vision` writes to vision.json).
 nlohmann::json ToJson(const VisionBenchmarkResult& result);
 
-/// Adds zero-mean Gaussian noise of `sigma` grey levels (seeded, saturating) to an 8-bit image.
+/// A copy of an 8-bit image with zero-mean Gaussian noise of `sigma` grey levels (the camera's
+/// own noise, cam::AddGaussianNoise, frame 0 of `seed`).
 cv::Mat AddPixelNoise(const cv::Mat& image, double sigma, std::uint64_t seed);
 
 /// Linear motion blur of `length_px` along `angle_rad` (image x toward y), BORDER_REPLICATE.

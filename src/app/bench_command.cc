@@ -15,6 +15,7 @@
 #include "camera/render/render_benchmark.h"
 #include "camera/vision/vision_benchmark.h"
 #include "core/error.h"
+#include "cosim/camera_view.h"
 #include "cosim/episode.h"
 #include "cosim/scene_builder.h"
 #include "model/kinematics.h"
@@ -89,18 +90,12 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
   if (!scenario.camera)
     throw vfg::ConfigError(scenario.file.string(), 0, "camera", "the scenario has no camera");
-  scenario.duration_s = 1e-3;
+  // The scene at t = 0 (the initial state).
   cosim::Episode episode(scenario);
-  episode.Run();
-  model::KinematicsData kin(episode.hand());
-  model::ComputeKinematics(episode.hand(), episode.simulation().q(), &kin);
-  const cosim::SceneBuilder builder(episode.hand(), episode.object(), scenario.camera->tags,
-                                    scenario.look);
-  cam::Scene scene;
-  builder.Build(kin, episode.simulation().object().X_WO, cosim::OccludersAt(scenario.occluders, 0),
-                &scene);
-  const Eigen::Isometry3d X_WC =
-      cosim::CameraPoseAt(*scenario.camera, episode.camera_mount_body(), kin, 0.0);
+  episode.Reset();
+  const cosim::CameraView view = cosim::ViewOfEpisode(episode);
+  const cam::Scene& scene = view.scene;
+  const Eigen::Isometry3d& X_WC = view.X_WC;
   nlohmann::json results = nlohmann::json::array();
   fmt::print("bench render: {} scene ({} shapes, {} tags), {} frames per mode\n", scenario.name,
              scene.shapes.size(), scene.tags.size(), options.frames);

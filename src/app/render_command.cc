@@ -9,10 +9,11 @@
 #include "app/output_dir.h"
 #include "app/progress.h"
 #include "app/version.h"
-#include "camera/render/image_noise.h"
+#include "camera/image_noise.h"
 #include "camera/render/renderer.h"
 #include "camera/tag_visibility.h"
 #include "core/error.h"
+#include "cosim/camera_view.h"
 #include "cosim/episode.h"
 #include "cosim/scene_builder.h"
 #include "model/kinematics.h"
@@ -59,17 +60,11 @@ int RenderCommand(const RenderOptions& options) {
                EnumName(summary.status), t, summary.status_detail, summary.sim_time_s);
 
   const sim::Simulation& sim = episode.simulation();
-  model::KinematicsData kin(episode.hand());
-  model::ComputeKinematics(episode.hand(), sim.q(), &kin);
-  const cosim::SceneBuilder builder(episode.hand(), episode.object(), scenario.camera->tags,
-                                    scenario.look);
-  cam::Scene scene;
   const double t_state = summary.sim_time_s;
-  builder.Build(kin, sim.object().X_WO, cosim::OccludersAt(scenario.occluders, t_state), &scene);
-  const Eigen::Isometry3d X_WC =
-      cosim::CameraPoseAt(*scenario.camera, episode.camera_mount_body(), kin, t_state);
+  const cosim::CameraView view = cosim::ViewOfEpisode(episode);
+  const Eigen::Isometry3d& X_WC = view.X_WC;
   cam::RenderedFrame frame;
-  renderer.Render(scene, X_WC, cam::RenderOutputs::kRgbDepthMask, &frame);
+  renderer.Render(view.scene, X_WC, cam::RenderOutputs::kRgbDepthMask, &frame);
   const auto frame_index = static_cast<std::int64_t>(t_state * scenario.camera->camera.timing.fps);
   cam::AddCameraNoise(scenario.camera->camera.realism, frame_index, &frame.rgb);
 

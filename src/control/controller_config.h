@@ -6,9 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "control/grasp_controller.h"
 #include "control/controller.h"
+#include "control/grasp_controller.h"
 #include "core/config_node.h"
+#include "core/field_list.h"
 #include "model/hand_arm_model.h"
 
 namespace vfg::control {
@@ -36,6 +37,26 @@ struct ControllerConfig {
   /// The virtual frame option and the R_d,vir rule (for the paper's controller).
   VirtualFrameKind virtual_frame = VirtualFrameKind::kFingertipAttitudes;
   VirtualGoalRule virtual_goal = VirtualGoalRule::kPaper;
+
+  /// The field list (core/field_list.h); `damping` (per joint group) and `R_d` are read beside
+  /// it (they are not one YAML value each).
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("rate_hz", s.rate_hz, AboveUpTo(0, 1e5, "Hz"));
+    v("f_d", s.f_d, Above(0, "N"));
+    v("K_p", s.K_p, AtLeast(0));
+    v("K_o", s.K_o, AtLeast(0));
+    v("arm_damping_scale", s.arm_damping_scale, AtLeast(0));
+    v("finger_damping_scale", s.finger_damping_scale, AtLeast(0));
+    v("x_d", s.x_d);
+    v("variant", s.variant);
+    v("virtual_frame", s.virtual_frame);
+    v("virtual_goal", s.virtual_goal);
+  }
+  /// The damping per joint, R_d near a rotation, a registered variant.
+  void Check(FieldChecker& c) const;
+  /// Checks a config built in code (throws vfg::Error "controller.KEY ...: reason").
+  void Validate() const;
 
   /// Gains in the form the control law takes (scales applied, radii from the model).
   GraspGains Gains(const model::HandArmModel& model) const;

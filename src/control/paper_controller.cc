@@ -37,7 +37,8 @@ class PaperController final : public FallbackController {
 }  // namespace
 
 ControllerEntry PaperControllerEntry() {
-  return {"paper", "eqs. 11-15 while the pose is available, the virtual frame (eqs. 16-20) while not",
+  return {"paper",
+          "eqs. 11-15 while the pose is available, the virtual frame (eqs. 16-20) while not",
           PoseSource::kEstimator,
           [](const ControllerContext& c) { return std::make_unique<PaperController>(c); }};
 }

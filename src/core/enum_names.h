@@ -48,7 +48,8 @@ std::optional<E> ParseEnum(std::string_view name) {
 template <class E>
 std::string EnumNameList() {
   std::string list;
-  for (const EnumEntry<E>& e : NamesOf(E{})) list += (list.empty() ? "" : " | ") + std::string(e.name);
+  for (const EnumEntry<E>& e : NamesOf(E{}))
+    list += (list.empty() ? "" : " | ") + std::string(e.name);
   return list;
 }
 

@@ -39,7 +39,7 @@ class JsonWriter {
     json_[key] = ToJson(value);
   }
   template <class S>
-  void Section(const char* key, const S& section) {
+  void Section(const char* key, const S& section, bool = false) {
     json_[key] = FieldsToJson(section);
   }
   nlohmann::json& json() { return json_; }

@@ -3,6 +3,22 @@
 #include <cmath>
 
 namespace vfg {
+namespace {
+
+// A bound as people write it: 0, 0.01, 1e5, 1e-6 (the shorter of plain and exponent form).
+std::string Bound(double v) {
+  const std::string plain = fmt::format("{:g}", v);
+  std::string sci = fmt::format("{:e}", v);  // d.dddddde[+-]XX
+  const std::size_t e = sci.find('e');
+  std::string mantissa = sci.substr(0, e);
+  mantissa.erase(mantissa.find_last_not_of('0') + 1);
+  if (mantissa.back() == '.') mantissa.pop_back();
+  const int exponent = std::stoi(sci.substr(e + 1));
+  sci = fmt::format("{}e{}", mantissa, exponent);
+  return sci.size() < plain.size() && std::stod(sci) == v ? sci : plain;
+}
+
+}  // namespace
 
 bool FieldRule::Admits(double v) const {
   if (std::isnan(v)) return false;
@@ -14,12 +30,12 @@ bool FieldRule::Admits(double v) const {
 std::string FieldRule::Reason() const {
   std::string reason;
   if (std::isinf(hi))
-    reason = fmt::format("must be {} {}", lo_open ? ">" : ">=", FormatNumber(lo));
+    reason = fmt::format("must be {} {}", lo_open ? ">" : ">=", Bound(lo));
   else if (std::isinf(lo))
-    reason = fmt::format("must be {} {}", hi_open ? "<" : "<=", FormatNumber(hi));
+    reason = fmt::format("must be {} {}", hi_open ? "<" : "<=", Bound(hi));
   else
-    reason = fmt::format("must be in {}{}, {}{}", lo_open ? "(" : "[", FormatNumber(lo),
-                         FormatNumber(hi), hi_open ? ")" : "]");
+    reason = fmt::format("must be in {}{}, {}{}", lo_open ? "(" : "[", Bound(lo), Bound(hi),
+                         hi_open ? ")" : "]");
   if (*unit) reason += fmt::format(" {}", unit);
   if (*note) reason += fmt::format(" ({})", note);
   return reason;

@@ -66,12 +66,20 @@ struct FieldRule {
 };
 
 inline FieldRule NoRule() { return {}; }
-inline FieldRule Above(double lo, const char* unit = "") { return {lo, FieldRule{}.hi, true, false, unit}; }
-inline FieldRule AtLeast(double lo, const char* unit = "") { return {lo, FieldRule{}.hi, false, false, unit}; }
+inline FieldRule Above(double lo, const char* unit = "") {
+  return {lo, FieldRule{}.hi, true, false, unit};
+}
+inline FieldRule AtLeast(double lo, const char* unit = "") {
+  return {lo, FieldRule{}.hi, false, false, unit};
+}
 /// [lo, hi]
-inline FieldRule Between(double lo, double hi, const char* unit = "") { return {lo, hi, false, false, unit}; }
+inline FieldRule Between(double lo, double hi, const char* unit = "") {
+  return {lo, hi, false, false, unit};
+}
 /// (lo, hi]
-inline FieldRule AboveUpTo(double lo, double hi, const char* unit = "") { return {lo, hi, true, false, unit}; }
+inline FieldRule AboveUpTo(double lo, double hi, const char* unit = "") {
+  return {lo, hi, true, false, unit};
+}
 
 /// Receives the outcome of rules that span fields (a struct's Check).
 class FieldChecker {
@@ -87,7 +95,9 @@ template <class T>
 constexpr bool kIsNumber = std::is_arithmetic_v<T> && !std::is_same_v<T, bool>;
 
 template <class S>
-concept HasCheck = requires(const S& s, FieldChecker& c) { s.Check(c); };
+concept HasCheck = requires(const S& s, FieldChecker& c) {
+  s.Check(c);
+};
 
 // Reads each listed field present in a node (and insists on the required ones).
 class Reader {
@@ -112,18 +122,25 @@ class Reader {
       if (!rule.Admits(static_cast<double>(value))) node_.Fail(key, rule.Reason());
   }
 
+  /// A nested struct read from the mapping `key` (absent: left as it is, unless required).
   template <class S>
-  void Section(const char* key, S& section);
+  void Section(const char* key, S& section, bool required = false);
 
  private:
   const ConfigNode& node_;
 };
 
+// Reports at the line of `key`; "a.b" names key b of the child mapping a.
 class NodeChecker final : public FieldChecker {
  public:
   explicit NodeChecker(const ConfigNode& node) : node_(node) {}
   void Require(bool condition, std::string_view key, const std::string& reason) override {
-    node_.Require(condition, key, reason);
+    if (condition) return;
+    const std::size_t dot = key.find('.');
+    if (dot != std::string_view::npos)
+      if (const std::optional<ConfigNode> child = node_.MaybeChild(key.substr(0, dot)))
+        NodeChecker(*child).Require(false, key.substr(dot + 1), reason);
+    node_.Fail(key, reason);
   }
 
  private:
@@ -152,7 +169,7 @@ class Validator {
   }
 
   template <class S>
-  void Section(const char* key, const S& section);
+  void Section(const char* key, const S& section, bool required = false);
 
   [[noreturn]] void Fail(std::string_view key, const std::string& what) const {
     throw vfg::Error(fmt::format("{}{}{} {}", path_, path_.empty() ? "" : ".", key, what));
@@ -176,16 +193,27 @@ class PathChecker final : public FieldChecker {
 
 }  // namespace fields_detail
 
-/// Reads the fields of `s` from `node` (absent optional keys keep their values), runs the
-/// struct's Check at the node's lines and refuses any key not listed (ConfigNode::Finish).
+/// Reads the listed fields of `s` from `node`; absent optional keys keep their values.
 template <class S>
-void ReadFields(const ConfigNode& node, S& s) {
+void ReadListedFields(const ConfigNode& node, S& s) {
   fields_detail::Reader reader(node);
   S::Fields(s, reader);
+}
+
+/// Runs the struct's Check (if it has one), reporting at the lines of `node`.
+template <class S>
+void CheckFieldsAt(const ConfigNode& node, const S& s) {
   if constexpr (fields_detail::HasCheck<S>) {
     fields_detail::NodeChecker checker(node);
     s.Check(checker);
   }
+}
+
+/// ReadListedFields, CheckFieldsAt, and any key not listed refused (ConfigNode::Finish).
+template <class S>
+void ReadFields(const ConfigNode& node, S& s) {
+  ReadListedFields(node, s);
+  CheckFieldsAt(node, s);
   node.Finish();
 }
 
@@ -201,12 +229,15 @@ void ValidateFields(const S& s, const std::string& path) {
 }
 
 template <class S>
-void fields_detail::Reader::Section(const char* key, S& section) {
-  if (const std::optional<ConfigNode> child = node_.MaybeChild(key)) ReadFields(*child, section);
+void fields_detail::Reader::Section(const char* key, S& section, bool required) {
+  if (required)
+    ReadFields(node_.Child(key), section);
+  else if (const std::optional<ConfigNode> child = node_.MaybeChild(key))
+    ReadFields(*child, section);
 }
 
 template <class S>
-void fields_detail::Validator::Section(const char* key, const S& section) {
+void fields_detail::Validator::Section(const char* key, const S& section, bool) {
   ValidateFields(section, path_.empty() ? std::string(key) : path_ + "." + key);
 }
 

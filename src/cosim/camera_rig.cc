@@ -2,7 +2,8 @@
 
 #include <chrono>
 
-#include "camera/render/image_noise.h"
+#include "camera/image_noise.h"
+#include "cosim/camera_view.h"
 
 namespace vfg::cosim {
 namespace {
@@ -47,10 +48,9 @@ bool CameraRig::Observe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isom
   // first physics time at or after it.
   while (collected_ < subframe_times_.size() && t_us >= subframe_times_[collected_]) {
     const auto t0 = std::chrono::steady_clock::now();
-    model::ComputeKinematics(hand_, q, &kin_);
-    scenes_.Build(kin_, X_WO, OccludersAt(occluders, UsToSeconds(t_us)),
-                  &subframe_scenes_[collected_]);
-    subframe_X_WC_[collected_] = CameraPoseAt(setup_, mount_body_, kin_, UsToSeconds(t_us));
+    subframe_X_WC_[collected_] =
+        BuildCameraView(scenes_, setup_, mount_body_, occluders, q, X_WO, UsToSeconds(t_us), &kin_,
+                        &subframe_scenes_[collected_]);
     subframe_X_WO_[collected_] = X_WO;
     timings_.scene += SecondsSince(t0);
     if (++collected_ == subframe_times_.size()) {

@@ -1,8 +1,8 @@
 #pragma once
 // The camera in the loop: captures scheduled from the frame index (capture offset + i / fps,
 // integer microseconds), sub-frames over the exposure for motion blur, rendering, image noise,
-// pose estimation (the scenario's estimator), and release of each measurement after the exposure plus the
-// camera's latency. Latency is modelled, not incurred: a measurement waits in a queue.
+// pose estimation (the scenario's estimator), and release of each measurement after the exposure
+// plus the camera's latency. Latency is modelled, not incurred: a measurement waits in a queue.
 //
 // Timeline of capture i: exposure [t_i, t_i + exposure]; sub-frame k renders the physics state at
 // the first physics time >= t_i + (k + 1/2) exposure / n; the measurement is stamped t_i and

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "camera/opencv_camera.h"
 #include "core/error.h"
 
 namespace vfg::cosim {
@@ -43,13 +44,10 @@ void CameraVideo::Add(const CapturedFrame& frame, const std::string& mode) {
       const Eigen::Vector3d q = X_CO * p;
       pts.emplace_back(q.x(), q.y(), q.z());
     }
-    const Eigen::Matrix3d K = camera_.intrinsics.K();
-    const cv::Mat Kcv =
-        (cv::Mat_<double>(3, 3) << K(0, 0), 0, K(0, 2), 0, K(1, 1), K(1, 2), 0, 0, 1);
-    const auto d = camera_.distortion.Coefficients();
-    const cv::Mat dist = (cv::Mat_<double>(1, 5) << d[0], d[1], d[2], d[3], d[4]);
     std::vector<cv::Point2d> uv;
-    cv::projectPoints(pts, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), Kcv, dist, uv);
+    cv::projectPoints(pts, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0),
+                      cam::CameraMatrix(camera_.intrinsics),
+                      cam::DistortionVector(camera_.distortion), uv);
     const cv::Scalar axes[3] = {{40, 40, 230}, {40, 200, 40}, {230, 90, 40}};
     for (int a = 0; a < 3; ++a)
       cv::arrowedLine(img, uv[0], uv[a + 1], axes[a], 2, cv::LINE_AA, 0, 0.15);
@@ -60,8 +58,7 @@ void CameraVideo::Add(const CapturedFrame& frame, const std::string& mode) {
                 m ? cv::Scalar(40, 120, 40) : cv::Scalar(40, 40, 170), cv::FILLED);
   const std::string status =
       m ? fmt::format("AVAILABLE  tags {}", fmt::join(m->tag_ids, ","))
-        : fmt::format("UNAVAILABLE  {}",
-                      EnumName(std::get<cam::Unavailable>(frame.result).reason));
+        : fmt::format("UNAVAILABLE  {}", EnumName(std::get<cam::Unavailable>(frame.result).reason));
   cv::putText(img, status, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.55,
               cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   cv::putText(img, fmt::format("control target: {}", mode), cv::Point(8, 38),

@@ -67,14 +67,11 @@ struct Episode::Loop {
 std::vector<std::string> Episode::TraceColumns() { return TraceColumnNames(); }
 
 Episode::Episode(const Scenario& scenario)
-    : scenario_(scenario),
+    : scenario_((scenario.Validate(), scenario)),
       hand_(model::LoadHandArmUrdf(scenario.model.hand_arm_urdf, scenario.model.joint_order,
                                    scenario.model.fingertip_links)),
       object_(model::LoadObjectUrdf(scenario.model.object_urdf)),
       sim_(std::make_unique<sim::Simulation>(hand_, object_, scenario.physics)) {
-  if (!control::FindController(scenario.controller.variant))
-    throw vfg::Error(fmt::format("{}: controller.variant '{}' is not a registered controller",
-                                 scenario.file.string(), scenario.controller.variant));
   if (scenario.camera && !scenario.camera->camera.mount.link.empty()) {
     const std::string& link = scenario.camera->camera.mount.link;
     camera_mount_body_ = hand_.BodyIndex(link);
@@ -216,7 +213,8 @@ void Episode::ProbeSwitch(const control::ControllerState& before,
   control::ControllerState alt_state = before;
   const std::optional<control::PoseMeasurement> old_input =
       loss ? before.last : std::optional<control::PoseMeasurement>();
-  const control::ControlOutput alt = l.controller->Compute({l.kin, sim_->qd(), old_input}, &alt_state);
+  const control::ControlOutput alt =
+      l.controller->Compute({l.kin, sim_->qd(), old_input}, &alt_state);
   l.outages.RecordSwitch(loss, (out.torques.u - alt.torques.u).norm() / alt.torques.u.norm());
 }
 
@@ -257,8 +255,8 @@ bool Episode::ContactHealth(std::size_t tip) {
   s.max_dr_m = std::max(s.max_dr_m, c.dr);
   if (c.dr >= hand_.fingertips[tip].radius) {
     s.status = RunStatus::kDiverged;
-    s.status_detail = fmt::format("fingertip {} pressed through the object (dr = {:.4f} m >= r)",
-                                  tip + 1, c.dr);
+    s.status_detail =
+        fmt::format("fingertip {} pressed through the object (dr = {:.4f} m >= r)", tip + 1, c.dr);
     return false;
   }
   if (c.in_contact) {
@@ -269,12 +267,13 @@ bool Episode::ContactHealth(std::size_t tip) {
     return true;
   }
   if (l.lost_since[tip] < 0) l.lost_since[tip] = sim_->time_us();
-  if (sim_->time_us() - l.lost_since[tip] <= SecondsToUs(scenario_.termination.contact_loss_timeout_s))
+  if (sim_->time_us() - l.lost_since[tip] <=
+      SecondsToUs(scenario_.termination.contact_loss_timeout_s))
     return true;
   s.status = RunStatus::kDropped;
-  s.status_detail = fmt::format("fingertip {} out of contact for more than {} s (since t = {:.4f} s)",
-                                tip + 1, scenario_.termination.contact_loss_timeout_s,
-                                UsToSeconds(l.lost_since[tip]));
+  s.status_detail =
+      fmt::format("fingertip {} out of contact for more than {} s (since t = {:.4f} s)", tip + 1,
+                  scenario_.termination.contact_loss_timeout_s, UsToSeconds(l.lost_since[tip]));
   return false;
 }
 
@@ -289,8 +288,8 @@ void Episode::TraceStage() {
   r.R_d = scenario_.controller.R_d;
   r.contacts = sim_->contacts();
   r.torques = out.torques;
-  r.energy = ComputeEnergy(hand_, object_, l.kin, *sim_, l.context.gains, out.target,
-                           out.torques.x_c);
+  r.energy =
+      ComputeEnergy(hand_, object_, l.kin, *sim_, l.context.gains, out.target, out.torques.x_c);
   r.available = l.available;
   r.mode = out.mode;
   r.availability_code = l.gate->availability().TraceCode();

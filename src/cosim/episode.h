@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "core/enum_names.h"
 #include "control/controller.h"
+#include "core/enum_names.h"
 #include "cosim/camera_rig.h"
 #include "cosim/grasp_checks.h"
 #include "cosim/measurement_gate.h"

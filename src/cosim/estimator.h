@@ -33,9 +33,9 @@ struct CapturedFrame {
 
 /// What an estimator returns for one frame.
 struct Estimate {
-  cam::PoseResult result;  ///< the pose, or Unavailable with its reason
+  cam::PoseResult result;                     ///< the pose, or Unavailable with its reason
   std::vector<cam::TagDetection> detections;  ///< tags found (for overlays; may stay empty)
-  double detect_s = 0.0, pose_s = 0.0;         ///< wall time of its stages [s]
+  double detect_s = 0.0, pose_s = 0.0;        ///< wall time of its stages [s]
 };
 
 class Estimator {
@@ -49,7 +49,7 @@ class Estimator {
 
 /// What an estimator is built from.
 struct EstimatorContext {
-  const CameraSetup& setup;        ///< camera model, tag layout
+  const CameraSetup& setup;         ///< camera model, tag layout
   const cam::VisionConfig& vision;  ///< detector and gates (the scenario's estimation.vision)
 };
 

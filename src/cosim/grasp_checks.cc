@@ -54,8 +54,9 @@ EquilibriumCheck CheckEquilibrium(const sim::Simulation& sim) {
     const sim::ContactState& c = contacts[i];
     eq.normal_force_N.push_back(c.normal_force);
     eq.k_dr2_N.push_back(c.dr > 0 ? k * c.dr * c.dr : 0.0);
-    eq.tangential_over_normal.push_back(
-        c.normal_force > 0 ? c.tangential_force_W.norm() / c.normal_force : std::numeric_limits<double>::quiet_NaN());
+    eq.tangential_over_normal.push_back(c.normal_force > 0
+                                            ? c.tangential_force_W.norm() / c.normal_force
+                                            : std::numeric_limits<double>::quiet_NaN());
     N.col(static_cast<Eigen::Index>(i)) = c.normal_W;
     total += c.normal_force;
     if (c.normal_force > 0)

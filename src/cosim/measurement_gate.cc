@@ -23,8 +23,7 @@ std::map<int, std::string> AvailabilityCodeLegend() {
 MeasurementGate::MeasurementGate(const Scenario& scenario, CameraRig* rig, bool reads_truth)
     : sc_(scenario), rig_(rig), reads_truth_(reads_truth) {}
 
-std::optional<control::PoseMeasurement> MeasurementGate::At(TimeUs t,
-                                                            const sim::ObjectState& truth,
+std::optional<control::PoseMeasurement> MeasurementGate::At(TimeUs t, const sim::ObjectState& truth,
                                                             const model::KinematicsData& kin) {
   if (sc_.estimation.propagate_with_fingertips) Remember(t, kin);
   if (reads_truth_) {

@@ -11,6 +11,7 @@
 #include "camera/vision/vision_pipeline.h"
 #include "control/controller_config.h"
 #include "core/config_node.h"
+#include "core/field_list.h"
 #include "cosim/camera_setup.h"
 #include "sim/physics_config.h"
 
@@ -22,14 +23,32 @@ const std::vector<std::string>& PaperJointOrder();
 struct ModelFiles {
   std::filesystem::path hand_arm_urdf;
   std::filesystem::path object_urdf;
-  std::vector<std::string> joint_order;
-  std::vector<std::string> fingertip_links;
+  std::vector<std::string> joint_order = PaperJointOrder();
+  std::vector<std::string> fingertip_links = {"thumb_tip", "finger2_tip", "finger3_tip"};
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("hand_arm", s.hand_arm_urdf, NoRule().Required());
+    v("object", s.object_urdf, NoRule().Required());
+    v("joint_order", s.joint_order);
+    v("fingertips", s.fingertip_links);
+  }
+  void Check(FieldChecker& c) const;
 };
 
+/// The state at t = 0. The file gives q per joint group (`q_arm`, `q_thumb`, `q_finger2`,
+/// `q_finger3`: model/joint_groups.h), read beside the field list.
 struct InitialState {
   Eigen::VectorXd q;  ///< joint angles in joint order [rad]; velocities start at zero (Table 3)
   Eigen::Vector3d object_position = Eigen::Vector3d::Zero();      ///< x(0) [m]
   Eigen::Matrix3d object_rotation = Eigen::Matrix3d::Identity();  ///< R(0)
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("object_position", s.object_position, NoRule().Required());
+    v("object_rotation", s.object_rotation);
+  }
+  void Check(FieldChecker& c) const;
 };
 
 /// When a run stops early.
@@ -43,12 +62,28 @@ struct Termination {
   /// (the prism moves at cm/s and the joints at a few rad/s in every shipped scenario).
   double max_object_speed_m_s = 50.0;
   double max_joint_speed_rad_s = 500.0;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("contact_loss_timeout_s", s.contact_loss_timeout_s, AtLeast(0, "s").Seconds());
+    v("position_tolerance_m", s.position_tolerance_m, Above(0, "m"));
+    v("attitude_tolerance_deg", s.attitude_tolerance_deg, Above(0, "deg"));
+    v("max_object_speed_m_s", s.max_object_speed_m_s, Above(0, "m/s"));
+    v("max_joint_speed_rad_s", s.max_joint_speed_rad_s, Above(0, "rad/s"));
+  }
 };
 
 struct OutputOptions {
   double trace_rate_hz = 100.0;  ///< rows per simulated second in trace.csv
   bool plot = true;  ///< write plot.png (and fig4.png with a camera; /usr/bin/python3 + matplotlib)
   bool video = true;  ///< write camera.mp4 when there is a camera
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("trace_rate_hz", s.trace_rate_hz, Above(0, "Hz"));  // and <= controller.rate_hz
+    v("plot", s.plot);
+    v("video", s.video);
+  }
 };
 
 /// How camera measurements become "available" to the controller.
@@ -65,6 +100,16 @@ struct EstimationOptions {
   /// since (x + dx_c, dR_vir R). Not in the paper: it removes the camera's sample-and-hold delay
   /// that makes the printed gains ring at 30 fps (README, "Vision in the loop").
   bool propagate_with_fingertips = false;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("estimator", s.estimator);
+    v("vision", s.vision_file);  // then read into `vision`
+    v("max_measurement_age_s", s.max_measurement_age_s, Above(0, "s").Seconds());
+    v("recovery_frames", s.recovery_frames, Between(1, 1000));
+    v("propagate_with_fingertips", s.propagate_with_fingertips);
+  }
+  void Check(FieldChecker& c) const;
 };
 
 struct Scenario {
@@ -84,6 +129,28 @@ struct Scenario {
   SceneLook look;
   std::vector<OccluderSpec> occluders;
   EstimationOptions estimation;
+
+  /// The top-level keys with a field list (the sections below are read and echoed by hand:
+  /// initial_state, controller, camera, scene, occluders).
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("name", s.name, NoRule().Required());
+    v("description", s.description);
+    v("duration_s", s.duration_s, AboveUpTo(0, 1e5, "s").Seconds().Required());
+    v("seed", s.seed);
+    v.Section("model", s.model, true);
+    v.Section("physics", s.physics);
+    v.Section("contact", s.physics.contact);
+    v.Section("termination", s.termination);
+    v.Section("output", s.output);
+    v.Section("estimation", s.estimation);
+  }
+  /// Rules across sections (control period vs dt, trace rate vs control rate, a camera for a
+  /// controller that needs one, ...).
+  void Check(FieldChecker& c) const;
+  /// Checks a scenario built or changed in code as the parser checks a file; throws vfg::Error
+  /// naming the key path and the reason.
+  void Validate() const;
 };
 
 /// Loads and validates a scenario file, after applying "key.path=value" overrides (as given to

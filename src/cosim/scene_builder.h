@@ -67,6 +67,7 @@ struct SceneLook {
 
 class SceneBuilder {
  public:
+  const model::HandArmModel& hand() const { return hand_; }
   SceneBuilder(const model::HandArmModel& hand, const model::RigidObjectModel& object,
                const cam::TagLayout& tags, const SceneLook& look);
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/field_json.h"
 
 namespace vfg::cosim {
 
@@ -104,10 +105,11 @@ namespace {
 const nlohmann::json& Required(const nlohmann::json& j, const char* key, const std::string& file,
                                bool (nlohmann::json::*is_type)() const, const char* type) {
   if (!j.contains(key))
-    throw vfg::Error(fmt::format("{}: key '{}' is missing (written by another vfgrasp version?)",
-                                 file, key));
+    throw vfg::Error(
+        fmt::format("{}: key '{}' is missing (written by another vfgrasp version?)", file, key));
   if (!(j[key].*is_type)())
-    throw vfg::Error(fmt::format("{}: key '{}' must be {}, got {}", file, key, type, j[key].dump()));
+    throw vfg::Error(
+        fmt::format("{}: key '{}' must be {}, got {}", file, key, type, j[key].dump()));
   return j[key];
 }
 
@@ -160,56 +162,16 @@ SummaryRecord ReadSummary(const nlohmann::json& j, const std::string& file) {
 }
 
 nlohmann::json ScenarioToJson(const Scenario& s) {
-  nlohmann::json j;
+  nlohmann::json j = FieldsToJson(s);
   j["file"] = s.file.string();
-  j["name"] = s.name;
-  j["description"] = s.description;
-  j["duration_s"] = s.duration_s;
-  j["seed"] = s.seed;
-  j["model"] = {{"hand_arm", s.model.hand_arm_urdf.string()},
-                {"object", s.model.object_urdf.string()},
-                {"joint_order", s.model.joint_order},
-                {"fingertips", s.model.fingertip_links}};
-  j["initial_state"] = {{"q", Vec(s.initial.q)},
-                        {"object_position", Vec(s.initial.object_position)},
-                        {"object_rotation", Mat(s.initial.object_rotation)}};
-  const sim::PhysicsConfig& p = s.physics;
-  j["physics"] = {{"dt_s", p.dt_s},
-                  {"gravity", Vec(p.gravity)},
-                  {"solver", EnumName(p.solver)},
-                  {"solver_iterations", p.solver_iterations}};
-  const sim::ContactParams& c = p.contact;
-  j["contact"] = {{"stiffness_k", c.stiffness_k}, {"damping_law", EnumName(c.damping_law)},
-                  {"damping_c", c.damping_c},     {"friction_mu", c.friction_mu},
-                  {"spin_mu_m", c.spin_mu_m},     {"rolling_mu_m", c.rolling_mu_m}};
+  j["initial_state"] = FieldsToJson(s.initial);
+  j["initial_state"]["q"] = Vec(s.initial.q);
   const control::ControllerConfig& k = s.controller;
-  j["controller"] = {{"rate_hz", k.rate_hz},
-                     {"f_d", k.f_d},
-                     {"K_p", k.K_p},
-                     {"K_o", k.K_o},
-                     {"damping", Vec(k.damping)},
-                     {"arm_damping_scale", k.arm_damping_scale},
-                     {"finger_damping_scale", k.finger_damping_scale},
-                     {"x_d", Vec(k.x_d)},
-                     {"R_d_given", Mat(k.R_d_given)},
-                     {"R_d", Mat(k.R_d)},
-                     {"R_d_projection_residual", k.R_d_projection_residual},
-                     {"variant", k.variant},
-                     {"virtual_frame", EnumName(k.virtual_frame)},
-                     {"virtual_goal", EnumName(k.virtual_goal)}};
-  j["estimation"] = {{"estimator", s.estimation.estimator},
-                     {"vision", s.estimation.vision_file.string()},
-                     {"max_measurement_age_s", s.estimation.max_measurement_age_s},
-                     {"recovery_frames", s.estimation.recovery_frames},
-                     {"propagate_with_fingertips", s.estimation.propagate_with_fingertips}};
-  j["termination"] = {{"contact_loss_timeout_s", s.termination.contact_loss_timeout_s},
-                      {"position_tolerance_m", s.termination.position_tolerance_m},
-                      {"attitude_tolerance_deg", s.termination.attitude_tolerance_deg},
-                      {"max_object_speed_m_s", s.termination.max_object_speed_m_s},
-                      {"max_joint_speed_rad_s", s.termination.max_joint_speed_rad_s}};
-  j["output"] = {{"trace_rate_hz", s.output.trace_rate_hz},
-                 {"plot", s.output.plot},
-                 {"video", s.output.video}};
+  j["controller"] = FieldsToJson(k);
+  j["controller"]["damping"] = Vec(k.damping);
+  j["controller"]["R_d_given"] = Mat(k.R_d_given);
+  j["controller"]["R_d"] = Mat(k.R_d);
+  j["controller"]["R_d_projection_residual"] = k.R_d_projection_residual;
   if (s.camera) {
     const cam::CameraConfig& c = s.camera->camera;
     const cam::Intrinsics& k = c.intrinsics;

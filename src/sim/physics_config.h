@@ -3,8 +3,8 @@
 
 #include <Eigen/Core>
 
-#include "core/enum_names.h"
 #include "core/config_node.h"
+#include "core/enum_names.h"
 #include "sim/soft_contact.h"
 
 namespace vfg::sim {
@@ -22,7 +22,7 @@ struct PhysicsConfig {
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< [m/s^2]; the paper ignores gravity
   SolverKind solver = SolverKind::kMlcp;
   int solver_iterations = 50;  ///< sequential-impulse iterations (also MLCP's fallback)
-  ContactParams contact;  ///< the scenario's `contact:` section (beside `physics:`)
+  ContactParams contact;       ///< the scenario's `contact:` section (beside `physics:`)
 
   /// The field list (core/field_list.h): the scenario's `physics:` keys.
   template <class Self, class V>

@@ -10,14 +10,13 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
-
-#include "cosim/summary_json.h"
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
 #include "core/error.h"
+#include "cosim/summary_json.h"
 
 namespace vfg::sweep {
 

@@ -27,8 +27,8 @@ class Switching : public ::testing::Test {
     return MakeController(name, c.Context(hand));
   }
   // One update: the torques into *u, the output into *out.
-  void Update(const Controller& c, const std::optional<PoseMeasurement>& m,
-              ControllerState* state, ControlTorques* u, ControlOutput* out) const {
+  void Update(const Controller& c, const std::optional<PoseMeasurement>& m, ControllerState* state,
+              ControlTorques* u, ControlOutput* out) const {
     *out = c.Compute({kin, qd, m}, state);
     *u = out->torques;
   }

@@ -2,7 +2,6 @@
 # orientation, tags found by the apriltag detector, lens distortion, noise, motion blur, errors.
 vfgrasp_add_test(camera_render_test
   SOURCES
-    image_noise_test.cc
     lens_distortion_test.cc
     mesh_test.cc
     projection_test.cc

@@ -1,4 +1,4 @@
-#include "camera/render/image_noise.h"
+#include "camera/image_noise.h"
 
 #include <gtest/gtest.h>
 
