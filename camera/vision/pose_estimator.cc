@@ -8,6 +8,8 @@
 #include <functional>
 #include <limits>
 #include <opencv2/calib3d.hpp>
+#include <optional>
+#include <tuple>
 
 #include "camera/opencv_camera.h"
 #include "core/error.h"
@@ -321,6 +323,298 @@ PoseEstimatorConfig ParsePoseEstimatorConfig(const vfg::ConfigNode& node) {
   return c;
 }
 
+namespace {
+
+// The previous accepted estimate, when recent enough to compare with (in the world frame when
+// both the camera pose and the previous X_WO are known, else in the camera frame).
+struct Previous {
+  const PoseEstimatorState::Accepted* accepted = nullptr;
+  double dt = -1.0;  // since it [s]
+  bool world = false;
+  std::optional<Eigen::Isometry3d> X_WC;
+  // X_CO as it is compared with the previous estimate.
+  Eigen::Isometry3d Compared(const Eigen::Isometry3d& X_CO) const {
+    return world ? Eigen::Isometry3d(*X_WC * X_CO) : X_CO;
+  }
+  Eigen::Isometry3d Pose() const { return world ? *accepted->X_WO : accepted->X_CO; }
+};
+
+Previous FindPrevious(const PoseEstimatorState& state, TimeUs t_capture_us,
+                      const std::optional<Eigen::Isometry3d>& X_WC, double window_s) {
+  Previous p;
+  p.X_WC = X_WC;
+  p.dt = state.last ? UsToSeconds(t_capture_us - state.last->t_capture_us) : -1.0;
+  if (state.last && p.dt >= 0.0 && p.dt <= window_s) p.accepted = &*state.last;
+  p.world = X_WC.has_value() && p.accepted != nullptr && p.accepted->X_WO.has_value();
+  return p;
+}
+
+// The candidate taken and how the planar ambiguity was settled.
+struct Choice {
+  Candidate chosen;
+  bool ambiguous = false;
+  AmbiguityResolution resolution = AmbiguityResolution::kNone;
+};
+
+// One Estimate call: the stages in order, the rejections collected on the way.
+class PoseFit {
+ public:
+  PoseFit(const PoseEstimatorConfig& g, const Intrinsics& k, const Distortion& d,
+          const TagLayout& layout, TimeUs t_capture_us)
+      : g_(g), k_(k), d_(d), layout_(layout), t_(t_capture_us), K_(CameraMatrix(k)) {}
+
+  PoseResult Unavailable(UnavailableReason reason, std::string detail) const {
+    return cam::Unavailable{t_, reason, std::move(detail), rejected_};
+  }
+
+  // 1. Image gates on each detection of a layout tag (ids of other tags are ignored).
+  std::vector<const TagDetection*> GateDetections(std::span<const TagDetection> detections,
+                                                  int* layout_tags_seen) {
+    std::vector<const TagDetection*> passed;
+    for (const TagDetection& d : detections) {
+      if (layout_.FindTag(d.id) == nullptr) continue;
+      ++*layout_tags_seen;
+      const auto reject = [&](UnavailableReason r, double v, const char* what) {
+        rejected_.push_back({d.id, r, v, what});
+      };
+      const long copies = std::count_if(detections.begin(), detections.end(),
+                                        [&](const TagDetection& o) { return o.id == d.id; });
+      double border = std::numeric_limits<double>::infinity();
+      for (const cv::Point2d& p : d.corners)
+        border = std::min({border, p.x, p.y, k_.width - 1 - p.x, k_.height - 1 - p.y});
+      if (copies > 1) {
+        reject(UnavailableReason::kDuplicateTag, static_cast<double>(copies), "detections");
+      } else if (d.hamming > g_.max_hamming) {
+        reject(UnavailableReason::kHamming, d.hamming, "corrected bits");
+      } else if (d.decision_margin < g_.min_decision_margin) {
+        reject(UnavailableReason::kDecisionMargin, d.decision_margin, "decision margin");
+      } else if (border < g_.min_border_distance_px) {
+        reject(UnavailableReason::kImageBorder, border, "px from the border");
+      } else {
+        passed.push_back(&d);
+      }
+    }
+    return passed;
+  }
+
+  // 2. The corners of the tags that passed, undistorted (P = K: ideal pixels); gates on size and
+  // on the edge check.
+  std::vector<UsableTag> UsableTags(const std::vector<const TagDetection*>& passed) {
+    std::vector<cv::Point2d> distorted, ideal;
+    distorted.reserve(4 * passed.size());
+    for (const TagDetection* d : passed)
+      distorted.insert(distorted.end(), d->corners.begin(), d->corners.end());
+    if (!distorted.empty() && !d_.IsZero()) {
+      cv::undistortPoints(
+          distorted, ideal, K_, DistortionVector(d_), cv::noArray(), K_,
+          cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 1e-6));
+    } else {
+      ideal = distorted;
+    }
+    std::vector<UsableTag> tags;
+    tags.reserve(passed.size());
+    for (std::size_t i = 0; i < passed.size(); ++i) {
+      const UsableTag t = Usable(*passed[i], &ideal[4 * i]);
+      if (Passes(t, *passed[i])) tags.push_back(t);
+    }
+    return tags;
+  }
+
+  // Why no tag is usable: none of the layout seen, or the gate the most promising one failed
+  // (the latest in gate order).
+  PoseResult NoUsableTag(int layout_tags_seen, std::size_t detections) const {
+    if (layout_tags_seen == 0)
+      return Unavailable(UnavailableReason::kNoTag,
+                         fmt::format("no tag of the layout among {} detections", detections));
+    UnavailableReason worst = rejected_.front().reason;
+    for (const TagRejection& r : rejected_) worst = std::max(worst, r.reason);
+    return Unavailable(worst, RejectSummary());
+  }
+
+  // 3. Pose over all usable tags. While the fit is poor (one tag, or all corners together, above
+  // its gate), drop the tag that disagrees most with the others and refit.
+  std::optional<PoseResult> FitTags(std::vector<UsableTag>* tags,
+                                    std::vector<Candidate>* candidates) {
+    *candidates = ObjectCandidates(*tags, K_, k_);
+    if (candidates->empty()) return NoFit(*tags);
+    while (tags->size() > 1) {
+      std::size_t worst = 0;
+      double worst_rms = -1.0;
+      for (std::size_t i = 0; i < tags->size(); ++i) {
+        const double rms = std::sqrt(SquaredError((*candidates)[0].X_CO, (*tags)[i], k_) / 4.0);
+        if (rms > worst_rms) worst_rms = rms, worst = i;
+      }
+      if (worst_rms <= g_.max_tag_reprojection_rms_px &&
+          (*candidates)[0].rms <= g_.max_reprojection_rms_px)
+        break;
+      rejected_.push_back({(*tags)[worst].placement->id, UnavailableReason::kReprojectionError,
+                           worst_rms, "px RMS against the other tags"});
+      tags->erase(tags->begin() + static_cast<std::ptrdiff_t>(worst));
+      *candidates = ObjectCandidates(*tags, K_, k_);
+      if (candidates->empty()) return NoFit(*tags);
+    }
+    const double rms = (*candidates)[0].rms;
+    if (tags->size() == 1 && rms > g_.max_tag_reprojection_rms_px) {
+      rejected_.push_back(
+          {(*tags)[0].placement->id, UnavailableReason::kReprojectionError, rms, "px RMS"});
+      return Unavailable(UnavailableReason::kReprojectionError,
+                         fmt::format("tag {}: corners fit no square pose (RMS {} px > {} px)",
+                                     (*tags)[0].placement->id, vfg::FormatNumber(rms),
+                                     vfg::FormatNumber(g_.max_tag_reprojection_rms_px)));
+    }
+    return std::nullopt;
+  }
+
+  // 4. The planar ambiguity: settled by the previous estimate when there is a recent one.
+  std::optional<PoseResult> Choose(const std::vector<Candidate>& candidates,
+                                   const std::vector<UsableTag>& tags, const Previous& prev,
+                                   Choice* choice) const {
+    choice->chosen = candidates[0];
+    if (!(candidates.size() > 1 &&
+          candidates[1].rms < g_.ambiguity_ratio * std::max(candidates[0].rms, g_.corner_noise_px)))
+      return std::nullopt;
+    choice->ambiguous = true;
+    if (prev.accepted != nullptr) {
+      const Eigen::Matrix3d R_prev = prev.Pose().linear();
+      const double d0 = RotationDistance(prev.Compared(candidates[0].X_CO).linear(), R_prev);
+      const double d1 = RotationDistance(prev.Compared(candidates[1].X_CO).linear(), R_prev);
+      if (d1 < d0) choice->chosen = candidates[1];
+      choice->resolution = AmbiguityResolution::kPreviousEstimate;
+      return std::nullopt;
+    }
+    const double apart =
+        Degrees(RotationDistance(candidates[0].X_CO.linear(), candidates[1].X_CO.linear()));
+    if (apart > g_.max_unresolved_ambiguity_deg)
+      return Unavailable(
+          UnavailableReason::kAmbiguous,
+          fmt::format("tags [{}]: two poses {} deg apart fit equally well (RMS {} vs {} px) "
+                      "and there is no previous estimate",
+                      TagList(tags), vfg::FormatNumber(apart), vfg::FormatNumber(candidates[0].rms),
+                      vfg::FormatNumber(candidates[1].rms)));
+    choice->resolution = AmbiguityResolution::kUnresolved;
+    return std::nullopt;
+  }
+
+  // 5. Overall fit and predicted precision; fills the 1-sigma errors [m], [rad].
+  std::optional<PoseResult> CheckPrecision(const Choice& choice, const std::vector<UsableTag>& tags,
+                                           double* sigma_t, double* sigma_r) const {
+    const Candidate& chosen = choice.chosen;
+    if (chosen.rms > g_.max_reprojection_rms_px)
+      return Unavailable(UnavailableReason::kReprojectionError,
+                         fmt::format("tags [{}]: RMS reprojection error {} px > {} px",
+                                     TagList(tags), vfg::FormatNumber(chosen.rms),
+                                     vfg::FormatNumber(g_.max_reprojection_rms_px)));
+    double corner_noise = std::max(g_.corner_noise_px, chosen.rms);
+    for (const UsableTag& t : tags) corner_noise = std::max(corner_noise, t.edge_noise_px);
+    std::tie(*sigma_t, *sigma_r) = PoseSigma(chosen.X_CO, tags, k_, corner_noise);
+    if (*sigma_t > g_.max_translation_sigma_m || Degrees(*sigma_r) > g_.max_rotation_sigma_deg)
+      return Unavailable(
+          UnavailableReason::kImprecise,
+          fmt::format("tags [{}]: predicted 1-sigma error {} mm, {} deg (allowed {} mm, {} deg)",
+                      TagList(tags), vfg::FormatNumber(1000.0 * *sigma_t),
+                      vfg::FormatNumber(Degrees(*sigma_r)),
+                      vfg::FormatNumber(1000.0 * g_.max_translation_sigma_m),
+                      vfg::FormatNumber(g_.max_rotation_sigma_deg)));
+    return std::nullopt;
+  }
+
+  // 5b. Consistency with the previous estimate (within the motion allowed since).
+  std::optional<PoseResult> CheckConsistency(const Choice& choice,
+                                             const std::vector<UsableTag>& tags,
+                                             const Previous& prev) const {
+    if (prev.accepted == nullptr) return std::nullopt;
+    const Eigen::Isometry3d now = prev.Compared(choice.chosen.X_CO), before = prev.Pose();
+    const double moved = (now.translation() - before.translation()).norm();
+    const double turned = Degrees(RotationDistance(now.linear(), before.linear()));
+    const PoseEstimatorConfig::Consistency& c = g_.consistency;
+    const double max_moved = c.max_translation_m + c.max_speed_m_s * prev.dt;
+    const double max_turned = c.max_rotation_deg + c.max_angular_speed_deg_s * prev.dt;
+    if (!(moved > max_moved || turned > max_turned)) return std::nullopt;
+    return Unavailable(
+        UnavailableReason::kInconsistentJump,
+        fmt::format("tags [{}]: moved {} m and turned {} deg in {} s (allowed {} m, {} deg)",
+                    TagList(tags), vfg::FormatNumber(moved), vfg::FormatNumber(turned),
+                    vfg::FormatNumber(prev.dt), vfg::FormatNumber(max_moved),
+                    vfg::FormatNumber(max_turned)));
+  }
+
+  // 6. The accepted measurement.
+  ObjectPoseMeasurement Accept(const Choice& choice, std::vector<UsableTag> tags,
+                               const std::optional<Eigen::Isometry3d>& X_WC, double sigma_t,
+                               double sigma_r) {
+    ObjectPoseMeasurement m;
+    m.t_capture_us = t_;
+    m.X_CO = choice.chosen.X_CO;
+    if (X_WC) m.X_WO = *X_WC * choice.chosen.X_CO;
+    std::sort(tags.begin(), tags.end(), [](const UsableTag& a, const UsableTag& b) {
+      return a.placement->id < b.placement->id;
+    });
+    for (const UsableTag& t : tags) {
+      m.tag_ids.push_back(t.placement->id);
+      m.decision_margins.push_back(t.decision_margin);
+    }
+    m.reprojection_rms_px = choice.chosen.rms;
+    m.translation_sigma_m = sigma_t;
+    m.rotation_sigma_deg = Degrees(sigma_r);
+    m.ambiguous = choice.ambiguous;
+    m.resolution = choice.resolution;
+    m.rejected = std::move(rejected_);
+    return m;
+  }
+
+ private:
+  // The tag of detection `d` with its undistorted corners `ideal` (four).
+  UsableTag Usable(const TagDetection& d, const cv::Point2d* ideal) const {
+    UsableTag t;
+    t.placement = layout_.FindTag(d.id);
+    t.decision_margin = d.decision_margin;
+    if (d.edge.verified) t.edge_noise_px = d.edge.residual_sigma_px;
+    for (int c = 0; c < 4; ++c) t.ideal[c] = ideal[c];
+    const std::array<Eigen::Vector3d, 4> p_O = TagCornersInObject(*t.placement);
+    for (int c = 0; c < 4; ++c) t.p_O[c] = {p_O[c].x(), p_O[c].y(), p_O[c].z()};
+    return t;
+  }
+
+  // The size and edge gates (a failure is recorded as a rejection).
+  bool Passes(const UsableTag& t, const TagDetection& d) {
+    double side = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 4; ++c) side = std::min(side, cv::norm(t.ideal[c] - t.ideal[(c + 1) % 4]));
+    if (side < g_.min_tag_side_px) {
+      rejected_.push_back({t.placement->id, UnavailableReason::kTooFewPixels, side, "px edge"});
+      return false;
+    }
+    if (!g_.verify_edges) return true;
+    const EdgeFailure failed = FailedEdgeCheck(d.edge, g_);
+    if (failed.measure == nullptr) return true;
+    rejected_.push_back(
+        {t.placement->id, UnavailableReason::kEdgeCheck, failed.value, failed.measure});
+    return false;
+  }
+
+  PoseResult NoFit(const std::vector<UsableTag>& tags) const {
+    return Unavailable(UnavailableReason::kReprojectionError,
+                       fmt::format("tags [{}]: no pose fits their corners", TagList(tags)));
+  }
+
+  std::string RejectSummary() const {
+    std::string s;
+    for (const TagRejection& r : rejected_)
+      s += fmt::format("{}tag {}: {} ({} {})", s.empty() ? "" : "; ", r.id, EnumName(r.reason),
+                       r.measure, vfg::FormatNumber(r.value));
+    return s;
+  }
+
+  const PoseEstimatorConfig& g_;
+  const Intrinsics& k_;
+  const Distortion& d_;
+  const TagLayout& layout_;
+  TimeUs t_;
+  cv::Mat K_;
+  std::vector<TagRejection> rejected_;
+};
+
+}  // namespace
+
 PoseEstimator::PoseEstimator(const PoseEstimatorConfig& config, const CameraConfig& camera,
                              const TagLayout& layout)
     : config_(config),
@@ -338,224 +632,21 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
                                    const std::optional<Eigen::Isometry3d>& X_WC,
                                    PoseEstimatorState* state) const {
   ++state->images;
-  const Intrinsics& k = intrinsics_;
-  const PoseEstimatorConfig& g = config_;
-  std::vector<TagRejection> rejected;
-  const auto unavailable = [&](UnavailableReason reason, std::string detail) -> PoseResult {
-    return Unavailable{t_capture_us, reason, std::move(detail), rejected};
-  };
-
-  // 1. Image gates on each detection of a layout tag (ids of other tags are ignored).
-  std::vector<const TagDetection*> passed;
+  PoseFit fit(config_, intrinsics_, distortion_, layout_, t_capture_us);
   int layout_tags_seen = 0;
-  for (const TagDetection& d : detections) {
-    if (layout_.FindTag(d.id) == nullptr) continue;
-    ++layout_tags_seen;
-    const auto reject = [&](UnavailableReason r, double v, const char* what) {
-      rejected.push_back({d.id, r, v, what});
-    };
-    const long copies = std::count_if(detections.begin(), detections.end(),
-                                      [&](const TagDetection& o) { return o.id == d.id; });
-    double border = std::numeric_limits<double>::infinity();
-    for (const cv::Point2d& p : d.corners)
-      border = std::min({border, p.x, p.y, k.width - 1 - p.x, k.height - 1 - p.y});
-    if (copies > 1) {
-      reject(UnavailableReason::kDuplicateTag, static_cast<double>(copies), "detections");
-    } else if (d.hamming > g.max_hamming) {
-      reject(UnavailableReason::kHamming, d.hamming, "corrected bits");
-    } else if (d.decision_margin < g.min_decision_margin) {
-      reject(UnavailableReason::kDecisionMargin, d.decision_margin, "decision margin");
-    } else if (border < g.min_border_distance_px) {
-      reject(UnavailableReason::kImageBorder, border, "px from the border");
-    } else {
-      passed.push_back(&d);
-    }
-  }
-
-  // 2. Undistort the corners of the tags that passed (P = K: ideal pixels), then gate on size.
-  std::vector<cv::Point2d> distorted, ideal;
-  distorted.reserve(4 * passed.size());
-  for (const TagDetection* d : passed)
-    distorted.insert(distorted.end(), d->corners.begin(), d->corners.end());
-  const cv::Mat K = CameraMatrix(k);
-  if (!distorted.empty() && !distortion_.IsZero()) {
-    cv::undistortPoints(
-        distorted, ideal, K, DistortionVector(distortion_), cv::noArray(), K,
-        cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 1e-6));
-  } else {
-    ideal = distorted;
-  }
-  std::vector<UsableTag> tags;
-  tags.reserve(passed.size());
-  for (std::size_t i = 0; i < passed.size(); ++i) {
-    UsableTag t;
-    t.placement = layout_.FindTag(passed[i]->id);
-    t.decision_margin = passed[i]->decision_margin;
-    if (passed[i]->edge.verified) t.edge_noise_px = passed[i]->edge.residual_sigma_px;
-    double side = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < 4; ++c) {
-      t.ideal[c] = ideal[4 * i + c];
-      side = std::min(side, cv::norm(ideal[4 * i + c] - ideal[4 * i + (c + 1) % 4]));
-    }
-    const std::array<Eigen::Vector3d, 4> p_O = TagCornersInObject(*t.placement);
-    for (int c = 0; c < 4; ++c) t.p_O[c] = {p_O[c].x(), p_O[c].y(), p_O[c].z()};
-    if (side < g.min_tag_side_px) {
-      rejected.push_back({t.placement->id, UnavailableReason::kTooFewPixels, side, "px edge"});
-      continue;
-    }
-    if (g.verify_edges) {
-      const EdgeFailure failed = FailedEdgeCheck(passed[i]->edge, g);
-      if (failed.measure != nullptr) {
-        rejected.push_back(
-            {t.placement->id, UnavailableReason::kEdgeCheck, failed.value, failed.measure});
-        continue;
-      }
-    }
-    tags.push_back(t);
-  }
-
-  const auto reject_summary = [&]() {
-    std::string s;
-    for (const TagRejection& r : rejected)
-      s += fmt::format("{}tag {}: {} ({} {})", s.empty() ? "" : "; ", r.id, EnumName(r.reason),
-                       r.measure, vfg::FormatNumber(r.value));
-    return s;
-  };
-  if (tags.empty()) {
-    if (layout_tags_seen == 0)
-      return unavailable(
-          UnavailableReason::kNoTag,
-          fmt::format("no tag of the layout among {} detections", detections.size()));
-    // Report the gate that the most promising tag failed (the latest in gate order).
-    UnavailableReason worst = rejected.front().reason;
-    for (const TagRejection& r : rejected) worst = std::max(worst, r.reason);
-    return unavailable(worst, reject_summary());
-  }
-
-  // 3. Pose over all usable tags. While the fit is poor (one tag, or all corners together, above
-  // its gate), drop the tag that disagrees most with the others and refit.
-  std::vector<Candidate> candidates = ObjectCandidates(tags, K, k);
-  const auto no_fit = [&]() {
-    return unavailable(UnavailableReason::kReprojectionError,
-                       fmt::format("tags [{}]: no pose fits their corners", TagList(tags)));
-  };
-  if (candidates.empty()) return no_fit();
-  while (tags.size() > 1) {
-    std::size_t worst = 0;
-    double worst_rms = -1.0;
-    for (std::size_t i = 0; i < tags.size(); ++i) {
-      const double rms = std::sqrt(SquaredError(candidates[0].X_CO, tags[i], k) / 4.0);
-      if (rms > worst_rms) worst_rms = rms, worst = i;
-    }
-    if (worst_rms <= g.max_tag_reprojection_rms_px &&
-        candidates[0].rms <= g.max_reprojection_rms_px)
-      break;
-    rejected.push_back({tags[worst].placement->id, UnavailableReason::kReprojectionError, worst_rms,
-                        "px RMS against the other tags"});
-    tags.erase(tags.begin() + static_cast<std::ptrdiff_t>(worst));
-    candidates = ObjectCandidates(tags, K, k);
-    if (candidates.empty()) return no_fit();
-  }
-  if (tags.size() == 1) {
-    const double rms = candidates[0].rms;
-    if (rms > g.max_tag_reprojection_rms_px) {
-      rejected.push_back(
-          {tags[0].placement->id, UnavailableReason::kReprojectionError, rms, "px RMS"});
-      return unavailable(UnavailableReason::kReprojectionError,
-                         fmt::format("tag {}: corners fit no square pose (RMS {} px > {} px)",
-                                     tags[0].placement->id, vfg::FormatNumber(rms),
-                                     vfg::FormatNumber(g.max_tag_reprojection_rms_px)));
-    }
-  }
-
-  // 4. The planar ambiguity: settled by the previous estimate when there is a recent one.
-  const PoseEstimatorState::Accepted* prev = nullptr;
-  const double dt = state->last ? UsToSeconds(t_capture_us - state->last->t_capture_us) : -1.0;
-  if (state->last && dt >= 0.0 && dt <= g.consistency.window_s) prev = &*state->last;
-  const bool world = X_WC.has_value() && prev != nullptr && prev->X_WO.has_value();
-  const auto compared = [&](const Eigen::Isometry3d& X_CO) -> Eigen::Isometry3d {
-    return world ? Eigen::Isometry3d(*X_WC * X_CO) : X_CO;
-  };
-  const auto previous = [&]() -> Eigen::Isometry3d { return world ? *prev->X_WO : prev->X_CO; };
-
-  Candidate chosen = candidates[0];
-  bool ambiguous = false;
-  AmbiguityResolution resolution = AmbiguityResolution::kNone;
-  if (candidates.size() > 1 &&
-      candidates[1].rms < g.ambiguity_ratio * std::max(candidates[0].rms, g.corner_noise_px)) {
-    ambiguous = true;
-    if (prev != nullptr) {
-      const Eigen::Matrix3d R_prev = previous().linear();
-      const double d0 = RotationDistance(compared(candidates[0].X_CO).linear(), R_prev);
-      const double d1 = RotationDistance(compared(candidates[1].X_CO).linear(), R_prev);
-      if (d1 < d0) chosen = candidates[1];
-      resolution = AmbiguityResolution::kPreviousEstimate;
-    } else {
-      const double apart =
-          Degrees(RotationDistance(candidates[0].X_CO.linear(), candidates[1].X_CO.linear()));
-      if (apart > g.max_unresolved_ambiguity_deg)
-        return unavailable(
-            UnavailableReason::kAmbiguous,
-            fmt::format("tags [{}]: two poses {} deg apart fit equally well (RMS {} vs {} px) "
-                        "and there is no previous estimate",
-                        TagList(tags), vfg::FormatNumber(apart),
-                        vfg::FormatNumber(candidates[0].rms),
-                        vfg::FormatNumber(candidates[1].rms)));
-      resolution = AmbiguityResolution::kUnresolved;
-    }
-  }
-
-  // 5. Overall fit, predicted precision and consistency with the previous estimate.
-  if (chosen.rms > g.max_reprojection_rms_px)
-    return unavailable(
-        UnavailableReason::kReprojectionError,
-        fmt::format("tags [{}]: RMS reprojection error {} px > {} px", TagList(tags),
-                    vfg::FormatNumber(chosen.rms), vfg::FormatNumber(g.max_reprojection_rms_px)));
-  double corner_noise = std::max(g.corner_noise_px, chosen.rms);
-  for (const UsableTag& t : tags) corner_noise = std::max(corner_noise, t.edge_noise_px);
-  const auto [sigma_t, sigma_r] = PoseSigma(chosen.X_CO, tags, k, corner_noise);
-  if (sigma_t > g.max_translation_sigma_m || Degrees(sigma_r) > g.max_rotation_sigma_deg)
-    return unavailable(
-        UnavailableReason::kImprecise,
-        fmt::format("tags [{}]: predicted 1-sigma error {} mm, {} deg (allowed {} mm, {} deg)",
-                    TagList(tags), vfg::FormatNumber(1000.0 * sigma_t),
-                    vfg::FormatNumber(Degrees(sigma_r)),
-                    vfg::FormatNumber(1000.0 * g.max_translation_sigma_m),
-                    vfg::FormatNumber(g.max_rotation_sigma_deg)));
-  if (prev != nullptr) {
-    const Eigen::Isometry3d now = compared(chosen.X_CO), before = previous();
-    const double moved = (now.translation() - before.translation()).norm();
-    const double turned = Degrees(RotationDistance(now.linear(), before.linear()));
-    const double max_moved = g.consistency.max_translation_m + g.consistency.max_speed_m_s * dt;
-    const double max_turned =
-        g.consistency.max_rotation_deg + g.consistency.max_angular_speed_deg_s * dt;
-    if (moved > max_moved || turned > max_turned)
-      return unavailable(
-          UnavailableReason::kInconsistentJump,
-          fmt::format("tags [{}]: moved {} m and turned {} deg in {} s (allowed {} m, {} deg)",
-                      TagList(tags), vfg::FormatNumber(moved), vfg::FormatNumber(turned),
-                      vfg::FormatNumber(dt), vfg::FormatNumber(max_moved),
-                      vfg::FormatNumber(max_turned)));
-  }
-
-  // 6. Accept.
-  ObjectPoseMeasurement m;
-  m.t_capture_us = t_capture_us;
-  m.X_CO = chosen.X_CO;
-  if (X_WC) m.X_WO = *X_WC * chosen.X_CO;
-  std::sort(tags.begin(), tags.end(), [](const UsableTag& a, const UsableTag& b) {
-    return a.placement->id < b.placement->id;
-  });
-  for (const UsableTag& t : tags) {
-    m.tag_ids.push_back(t.placement->id);
-    m.decision_margins.push_back(t.decision_margin);
-  }
-  m.reprojection_rms_px = chosen.rms;
-  m.translation_sigma_m = sigma_t;
-  m.rotation_sigma_deg = Degrees(sigma_r);
-  m.ambiguous = ambiguous;
-  m.resolution = resolution;
-  m.rejected = std::move(rejected);
+  std::vector<UsableTag> tags = fit.UsableTags(fit.GateDetections(detections, &layout_tags_seen));
+  if (tags.empty()) return fit.NoUsableTag(layout_tags_seen, detections.size());
+  std::vector<Candidate> candidates;
+  if (std::optional<PoseResult> failed = fit.FitTags(&tags, &candidates)) return *failed;
+  const Previous prev = FindPrevious(*state, t_capture_us, X_WC, config_.consistency.window_s);
+  Choice choice;
+  double sigma_t = 0.0, sigma_r = 0.0;
+  if (std::optional<PoseResult> failed = fit.Choose(candidates, tags, prev, &choice))
+    return *failed;
+  if (std::optional<PoseResult> failed = fit.CheckPrecision(choice, tags, &sigma_t, &sigma_r))
+    return *failed;
+  if (std::optional<PoseResult> failed = fit.CheckConsistency(choice, tags, prev)) return *failed;
+  ObjectPoseMeasurement m = fit.Accept(choice, std::move(tags), X_WC, sigma_t, sigma_r);
   state->last = PoseEstimatorState::Accepted{t_capture_us, m.X_CO, m.X_WO};
   ++state->accepted;
   return m;

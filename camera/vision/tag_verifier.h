@@ -22,9 +22,6 @@ class TagEdgeVerifier {
   void Verify(const cv::Mat& grey, TagDetection* detection) const;
 
  private:
-  // Pixel (distorted) of a point of the undistorted image.
-  cv::Point2d Distort(const cv::Point2d& ideal) const;
-
   Intrinsics k_;
   Distortion d_;
 };

@@ -40,7 +40,6 @@ int RenderCommand(const RenderOptions& options) {
     throw vfg::Error(fmt::format("--at {} is outside [0, {}] s, the duration of {}", options.at_s,
                                  scenario.duration_s, scenario.file.string()));
   const double t = options.at_s;
-  scenario.duration_s = t;
   cosim::Episode episode(scenario);
   const std::filesystem::path out = options.out ? *options.out
                                                 : std::filesystem::path("results") / scenario.name /
@@ -48,19 +47,21 @@ int RenderCommand(const RenderOptions& options) {
   StagedOutputDir staging(out, {"render", "render.json"}, options.force);
   cam::Renderer renderer(scenario.camera->camera);
 
-  // Simulate to T (a zero-length run just sets the initial state).
+  // Step to T (at 0 the initial state).
   ProgressLine progress(fmt::format("render {} at {:g} s", scenario.name, t), t,
                         !options.quiet && t >= 2.0);
   cosim::EpisodeOutputs outputs;
   outputs.progress = [&](double s) { progress.Update(s, fmt::format("t = {:.1f} s", s)); };
-  const cosim::EpisodeSummary summary = episode.Run(outputs);
+  episode.Reset(outputs);
+  episode.StepUntil(t);
+  const cosim::EpisodeSummary summary = episode.summary();
   progress.Finish();
   if (summary.status != cosim::RunStatus::kOk)
     fmt::print(stderr, "note: the run {} before {:g} s ({}); rendering its last state at {:g} s\n",
                EnumName(summary.status), t, summary.status_detail, summary.sim_time_s);
 
   const sim::Simulation& sim = episode.simulation();
-  const double t_state = summary.sim_time_s;
+  const double t_state = episode.time_s();
   const cosim::CameraView view = cosim::ViewOfEpisode(episode);
   const Eigen::Isometry3d& X_WC = view.X_WC;
   cam::RenderedFrame frame;
