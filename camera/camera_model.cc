@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/rotation.h"
 
@@ -70,49 +71,55 @@ Eigen::Isometry3d ParsePose(const vfg::ConfigNode& pose) {
 
 }  // namespace
 
+void Intrinsics::Check(FieldChecker& c) const {
+  c.Require(cx >= 0.0 && cx <= width - 1, "cx", "principal point must lie inside the image");
+  c.Require(cy >= 0.0 && cy <= height - 1, "cy", "principal point must lie inside the image");
+}
+
+void CameraTiming::Check(FieldChecker& c) const {
+  c.Require(UsToSeconds(exposure_us) < 1.0 / fps, "exposure_s",
+            "must be >= 0 and shorter than one frame period");
+}
+
+void CameraConfig::Check(FieldChecker& c) const {
+  c.Require(near_m > 0.0, "clip.near", "must be > 0 m");
+  c.Require(far_m > near_m, "clip.far", "must be greater than 'near'");
+  c.Require(realism.blur_subframes == 1 || timing.exposure_us > 0, "realism.blur_subframes",
+            "blur_subframes > 1 needs timing.exposure_s > 0");
+}
+
+void CameraConfig::Validate() const { ValidateFields(*this, "camera"); }
+
+namespace {
+
+Intrinsics ParseIntrinsics(const vfg::ConfigNode& in) {
+  Intrinsics k;
+  k.cx = k.cy = std::numeric_limits<double>::quiet_NaN();  // absent: the image centre
+  ReadListedFields(in, k);
+  if (std::isnan(k.cx)) k.cx = (k.width - 1) * 0.5;
+  if (std::isnan(k.cy)) k.cy = (k.height - 1) * 0.5;
+  CheckFieldsAt(in, k);
+  in.Finish();
+  return k;
+}
+
+}  // namespace
+
 CameraConfig ParseCameraConfig(const vfg::ConfigNode& node) {
+  // The field list's sections one by one: intrinsics' defaults depend on the image size.
   CameraConfig c;
   c.name = node.Get<std::string>("name", c.name);
-
-  const vfg::ConfigNode in = node.Child("intrinsics");
-  Intrinsics& k = c.intrinsics;
-  k.width = in.Get<int>("width");
-  k.height = in.Get<int>("height");
-  in.Require(k.width >= 16 && k.width <= 8192, "width", "must be in [16, 8192] pixels");
-  in.Require(k.height >= 16 && k.height <= 8192, "height", "must be in [16, 8192] pixels");
-  k.fx = in.Get<double>("fx");
-  k.fy = in.Get<double>("fy");
-  in.Require(k.fx > 0.0, "fx", fmt::format("must be > 0, got {}", FormatNumber(k.fx)));
-  in.Require(k.fy > 0.0, "fy", fmt::format("must be > 0, got {}", FormatNumber(k.fy)));
-  k.cx = in.Get<double>("cx", (k.width - 1) * 0.5);
-  k.cy = in.Get<double>("cy", (k.height - 1) * 0.5);
-  in.Require(k.cx >= 0.0 && k.cx <= k.width - 1, "cx", "principal point must lie inside the image");
-  in.Require(k.cy >= 0.0 && k.cy <= k.height - 1, "cy",
-             "principal point must lie inside the image");
-  in.Finish();
-
-  if (auto d = node.MaybeChild("distortion")) {
-    c.distortion.k1 = d->Get<double>("k1", 0.0);
-    c.distortion.k2 = d->Get<double>("k2", 0.0);
-    c.distortion.p1 = d->Get<double>("p1", 0.0);
-    c.distortion.p2 = d->Get<double>("p2", 0.0);
-    c.distortion.k3 = d->Get<double>("k3", 0.0);
-    d->Finish();
-  }
-
+  c.intrinsics = ParseIntrinsics(node.Child("intrinsics"));
+  if (auto d = node.MaybeChild("distortion")) ReadFields(*d, c.distortion);
+  if (auto t = node.MaybeChild("timing")) ReadFields(*t, c.timing);
+  if (auto r = node.MaybeChild("realism")) ReadListedFields(*r, c.realism);
   if (auto clip = node.MaybeChild("clip")) {
     c.near_m = clip->Get<double>("near", c.near_m);
     c.far_m = clip->Get<double>("far", c.far_m);
-    clip->Require(c.near_m > 0.0, "near", "must be > 0 m");
-    clip->Require(c.far_m > c.near_m, "far", "must be greater than 'near'");
     clip->Finish();
   }
-
   c.mount = ParseCameraMount(node.Child("mount"), CameraMount{});
-
-  if (auto t = node.MaybeChild("timing")) c.timing = ParseCameraTiming(*t, c.timing);
-  if (auto r = node.MaybeChild("realism"))
-    c.realism = ParseImageRealism(*r, c.realism, c.timing.exposure_us);
+  CheckFieldsAt(node, c);
   node.Finish();
   return c;
 }
@@ -127,32 +134,14 @@ CameraMount ParseCameraMount(const vfg::ConfigNode& node, const CameraMount& bas
 
 CameraTiming ParseCameraTiming(const vfg::ConfigNode& t, const CameraTiming& base) {
   CameraTiming timing = base;
-  timing.fps = t.Get<double>("fps", timing.fps);
-  t.Require(timing.fps > 0.0 && timing.fps <= 1000.0, "fps", "must be in (0, 1000]");
-  const double offset =
-      t.GetSeconds("capture_offset_s", UsToSeconds(timing.capture_offset_us), 0.0);
-  const double latency = t.GetSeconds("latency_s", UsToSeconds(timing.latency_us), 0.0);
-  const double exposure = t.GetSeconds("exposure_s", UsToSeconds(timing.exposure_us), 0.0);
-  t.Require(exposure >= 0.0 && exposure < 1.0 / timing.fps, "exposure_s",
-            "must be >= 0 and shorter than one frame period");
-  timing.capture_offset_us = SecondsToUs(offset);
-  timing.latency_us = SecondsToUs(latency);
-  timing.exposure_us = SecondsToUs(exposure);
-  t.Finish();
+  ReadFields(t, timing);
   return timing;
 }
 
 ImageRealism ParseImageRealism(const vfg::ConfigNode& r, const ImageRealism& base,
                                TimeUs exposure_us) {
   ImageRealism realism = base;
-  realism.noise_sigma = r.Get<double>("noise_sigma", realism.noise_sigma);
-  r.Require(realism.noise_sigma >= 0.0 && realism.noise_sigma <= 128.0, "noise_sigma",
-            "must be in [0, 128] grey levels");
-  realism.blur_subframes = r.Get<int>("blur_subframes", realism.blur_subframes);
-  r.Require(realism.blur_subframes >= 1 && realism.blur_subframes <= 64, "blur_subframes",
-            "must be in [1, 64]");
-  realism.seed = static_cast<std::uint64_t>(
-      r.Get<std::int64_t>("seed", static_cast<std::int64_t>(realism.seed)));
+  ReadListedFields(r, realism);
   r.Require(realism.blur_subframes == 1 || exposure_us > 0, "blur_subframes",
             "blur_subframes > 1 needs timing.exposure_s > 0");
   r.Finish();

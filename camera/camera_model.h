@@ -13,6 +13,7 @@
 #include <string>
 
 #include "core/config_node.h"
+#include "core/field_list.h"
 #include "core/time.h"
 
 namespace vfg::cam {
@@ -28,6 +29,18 @@ struct Intrinsics {
 
   /// 3x3 camera matrix K.
   Eigen::Matrix3d K() const;
+
+  /// The field list (core/field_list.h); cx, cy default to the image centre.
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("width", s.width, Between(16, 8192, "pixels").Required());
+    v("height", s.height, Between(16, 8192, "pixels").Required());
+    v("fx", s.fx, Above(0).Required());
+    v("fy", s.fy, Above(0).Required());
+    v("cx", s.cx);
+    v("cy", s.cy);
+  }
+  void Check(FieldChecker& c) const;
 };
 
 /// OpenCV radial-tangential distortion (k1, k2, p1, p2, k3). Non-zero coefficients are applied to
@@ -38,6 +51,15 @@ struct Distortion {
   bool IsZero() const { return k1 == 0.0 && k2 == 0.0 && p1 == 0.0 && p2 == 0.0 && k3 == 0.0; }
   /// The five coefficients in OpenCV's order.
   Eigen::Matrix<double, 5, 1> Coefficients() const;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("k1", s.k1);
+    v("k2", s.k2);
+    v("p1", s.p1);
+    v("p2", s.p2);
+    v("k3", s.k3);
+  }
 };
 
 /// Where the camera is: fixed in the world, or riding on a named link with an offset.
@@ -58,6 +80,16 @@ struct CameraTiming {
 
   /// Time of capture index i.
   TimeUs CaptureTime(std::int64_t i) const;
+
+  /// The field list; times are given in seconds (`*_s`) and kept in microseconds.
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("fps", s.fps, AboveUpTo(0, 1000));
+    v.Microseconds("capture_offset_s", s.capture_offset_us, AtLeast(0, "s"));
+    v.Microseconds("latency_s", s.latency_us, AtLeast(0, "s"));
+    v.Microseconds("exposure_s", s.exposure_us, AtLeast(0, "s"));
+  }
+  void Check(FieldChecker& c) const;
 };
 
 /// Optional image degradations, each seeded from `seed` so runs are reproducible.
@@ -67,6 +99,13 @@ struct ImageRealism {
   /// Number of sub-frames averaged over the exposure (1 = no motion blur).
   int blur_subframes = 1;
   std::uint64_t seed = 1;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("noise_sigma", s.noise_sigma, Between(0, 128, "grey levels"));
+    v("blur_subframes", s.blur_subframes, Between(1, 64));
+    v("seed", s.seed);
+  }
 };
 
 /// A complete camera description.
@@ -79,6 +118,21 @@ struct CameraConfig {
   CameraMount mount;
   CameraTiming timing;
   ImageRealism realism;
+
+  /// The keys with a field list (`clip: {near, far}` and `mount` are read beside it; parsing
+  /// reads the sections one by one, the intrinsics' defaults depending on the image size).
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("name", s.name);
+    v.Section("intrinsics", s.intrinsics, true);
+    v.Section("distortion", s.distortion);
+    v.Section("timing", s.timing);
+    v.Section("realism", s.realism);
+  }
+  /// The clip planes, and blur sub-frames only with an exposure.
+  void Check(FieldChecker& c) const;
+  /// Throws vfg::Error naming the first field out of range (a camera built in code).
+  void Validate() const;
 };
 
 /// Reads and validates a camera from a YAML mapping (fields documented in camera/README.md).

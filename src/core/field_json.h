@@ -38,6 +38,9 @@ class JsonWriter {
   void operator()(const char* key, const T& value, const FieldRule& = {}) {
     json_[key] = ToJson(value);
   }
+  void Microseconds(const char* key, std::int64_t value_us, const FieldRule& = {}) {
+    json_[key] = UsToSeconds(value_us);
+  }
   template <class S>
   void Section(const char* key, const S& section, bool = false) {
     json_[key] = FieldsToJson(section);

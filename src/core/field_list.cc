@@ -5,7 +5,8 @@
 namespace vfg {
 namespace {
 
-// A bound as people write it: 0, 0.01, 1e5, 1e-6 (the shorter of plain and exponent form).
+// A bound as people write it: 0, 0.01, 1000, 1e5, 1e-6 (the exponent form when it is shorter and
+// the exponent is at least 4 in magnitude).
 std::string Bound(double v) {
   const std::string plain = fmt::format("{:g}", v);
   std::string sci = fmt::format("{:e}", v);  // d.dddddde[+-]XX
@@ -15,7 +16,8 @@ std::string Bound(double v) {
   if (mantissa.back() == '.') mantissa.pop_back();
   const int exponent = std::stoi(sci.substr(e + 1));
   sci = fmt::format("{}e{}", mantissa, exponent);
-  return sci.size() < plain.size() && std::stod(sci) == v ? sci : plain;
+  const bool large_or_small = exponent >= 4 || exponent <= -4;
+  return large_or_small && sci.size() < plain.size() && std::stod(sci) == v ? sci : plain;
 }
 
 }  // namespace

@@ -31,6 +31,7 @@
 #include "core/config_node.h"
 #include "core/enum_names.h"
 #include "core/error.h"
+#include "core/time.h"
 
 namespace vfg {
 
@@ -122,6 +123,14 @@ class Reader {
       if (!rule.Admits(static_cast<double>(value))) node_.Fail(key, rule.Reason());
   }
 
+  /// A time given in seconds and kept in integer microseconds.
+  void Microseconds(const char* key, std::int64_t& value_us, const FieldRule& rule = {}) {
+    if (!rule.required && !node_.Has(key)) return;
+    const double seconds = node_.GetSeconds(key, 0.0);
+    if (!rule.Admits(seconds)) node_.Fail(key, rule.Reason());
+    value_us = SecondsToUs(seconds);
+  }
+
   /// A nested struct read from the mapping `key` (absent: left as it is, unless required).
   template <class S>
   void Section(const char* key, S& section, bool required = false);
@@ -166,6 +175,11 @@ class Validator {
         if (const std::string problem = RegularFileProblem(value); !problem.empty())
           Fail(key, "= " + value.string() + ": " + problem);
     }
+  }
+
+  void Microseconds(const char* key, std::int64_t value_us, const FieldRule& rule = {}) {
+    FieldRule seconds = rule.Seconds();
+    (*this)(key, UsToSeconds(value_us), seconds);
   }
 
   template <class S>

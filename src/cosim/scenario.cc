@@ -114,6 +114,7 @@ void Scenario::Validate() const {
   ValidateFields(*this, "");
   ValidateFields(initial, "initial_state");
   controller.Validate();
+  if (camera) camera->camera.Validate();
 }
 
 Scenario ParseScenario(const vfg::ConfigNode& root) {

@@ -174,31 +174,13 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   j["controller"]["R_d_projection_residual"] = k.R_d_projection_residual;
   if (s.camera) {
     const cam::CameraConfig& c = s.camera->camera;
-    const cam::Intrinsics& k = c.intrinsics;
-    j["camera"] = {{"model", s.camera->model_file.string()},
-                   {"tags", s.camera->tags_file.string()},
-                   {"intrinsics",
-                    {{"width", k.width},
-                     {"height", k.height},
-                     {"fx", k.fx},
-                     {"fy", k.fy},
-                     {"cx", k.cx},
-                     {"cy", k.cy}}},
-                   {"distortion", Vec(c.distortion.Coefficients())},
-                   {"clip", {c.near_m, c.far_m}},
-                   {"mount",
-                    {{"link", c.mount.link},
-                     {"position", Vec(c.mount.pose.translation())},
-                     {"rotation", Mat(c.mount.pose.linear())}}},
-                   {"timing",
-                    {{"fps", c.timing.fps},
-                     {"capture_offset_s", c.timing.capture_offset_us * 1e-6},
-                     {"latency_s", c.timing.latency_us * 1e-6},
-                     {"exposure_s", c.timing.exposure_us * 1e-6}}},
-                   {"realism",
-                    {{"noise_sigma", c.realism.noise_sigma},
-                     {"blur_subframes", c.realism.blur_subframes},
-                     {"seed", c.realism.seed}}}};
+    j["camera"] = FieldsToJson(c);
+    j["camera"]["model"] = s.camera->model_file.string();
+    j["camera"]["tags"] = s.camera->tags_file.string();
+    j["camera"]["clip"] = {c.near_m, c.far_m};
+    j["camera"]["mount"] = {{"link", c.mount.link},
+                            {"position", Vec(c.mount.pose.translation())},
+                            {"rotation", Mat(c.mount.pose.linear())}};
     nlohmann::json path = nlohmann::json::array();
     for (const Keyframe& k : s.camera->look_at_path.keys())
       path.push_back({{"t", k.t_s}, {"look_at", Vec(k.value)}});
