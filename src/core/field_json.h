@@ -2,6 +2,7 @@
 // The JSON echo of a struct's field list (core/field_list.h): each field under its YAML key,
 // enums by name, files as paths, vectors as lists, matrices as lists of rows.
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "core/field_list.h"
@@ -19,14 +20,16 @@ nlohmann::json ToJson(const T& v) {
     return EnumName(v);
   } else if constexpr (std::is_same_v<T, std::filesystem::path>) {
     return v.string();
-  } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
-    return {v.x(), v.y(), v.z()};
+  } else if constexpr (std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, Eigen::Vector3f>) {
+    return {static_cast<double>(v.x()), static_cast<double>(v.y()), static_cast<double>(v.z())};
+  } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
+    return {v.x(), v.y()};
   } else if constexpr (std::is_same_v<T, Eigen::Matrix3d>) {
     nlohmann::json rows = nlohmann::json::array();
     for (int r = 0; r < 3; ++r) rows.push_back({v(r, 0), v(r, 1), v(r, 2)});
     return rows;
   } else if constexpr (std::is_floating_point_v<T>) {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+    return std::isfinite(v) ? nlohmann::json(static_cast<double>(v)) : nlohmann::json();
   } else {
     return v;
   }

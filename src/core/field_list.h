@@ -94,6 +94,17 @@ namespace fields_detail {
 
 template <class T>
 constexpr bool kIsNumber = std::is_arithmetic_v<T> && !std::is_same_v<T, bool>;
+// Fixed-size Eigen vectors: the rule applies to each entry.
+template <class T>
+constexpr bool kIsVector = std::is_same_v<T, Eigen::Vector3d> ||
+                           std::is_same_v<T, Eigen::Vector3f> || std::is_same_v<T, Eigen::Vector2d>;
+
+template <class T>
+bool EntriesAdmitted(const T& v, const FieldRule& rule) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!rule.Admits(static_cast<double>(v[i]))) return false;
+  return true;
+}
 
 template <class S>
 concept HasCheck = requires(const S& s, FieldChecker& c) {
@@ -116,11 +127,21 @@ class Reader {
       value = static_cast<std::uint64_t>(node_.Get<std::int64_t>(key));
     } else if constexpr (std::is_same_v<T, double>) {
       value = rule.seconds ? node_.GetSeconds(key, 0.0) : node_.Get<double>(key);
+    } else if constexpr (std::is_same_v<T, float>) {
+      value = static_cast<float>(node_.Get<double>(key));
+    } else if constexpr (std::is_same_v<T, Eigen::Vector3f>) {
+      value = node_.Get<Eigen::Vector3d>(key).cast<float>();
+    } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
+      const std::vector<double> v = node_.Get<std::vector<double>>(key);
+      if (v.size() != 2) node_.Fail(key, "needs two numbers");
+      value = Eigen::Vector2d(v[0], v[1]);
     } else {
       value = node_.Get<T>(key);
     }
     if constexpr (kIsNumber<T>)
       if (!rule.Admits(static_cast<double>(value))) node_.Fail(key, rule.Reason());
+    if constexpr (kIsVector<T>)
+      if (!EntriesAdmitted(value, rule)) node_.Fail(key, "entries " + rule.Reason());
   }
 
   /// A time given in seconds and kept in integer microseconds.
@@ -168,6 +189,8 @@ class Validator {
       if (!rule.Admits(v)) Fail(key, fmt::format("= {}: {}", FormatNumber(v), rule.Reason()));
       if (rule.seconds && std::abs(v) > kMaxConfigSeconds)
         Fail(key, fmt::format("= {}: must be at most {} s", FormatNumber(v), kMaxConfigSeconds));
+    } else if constexpr (kIsVector<T>) {
+      if (!EntriesAdmitted(value, rule)) Fail(key, "entries " + rule.Reason());
     } else if constexpr (std::is_enum_v<T>) {
       if (EnumCode(value) < 0) Fail(key, "is not one of " + EnumNameList<T>());
     } else if constexpr (std::is_same_v<T, std::filesystem::path>) {

@@ -30,44 +30,33 @@ CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
   return s;
 }
 
+void SceneLook::Check(FieldChecker& c) const {
+  c.Require(light_direction.norm() > 1e-9, "light_direction", "must not be zero");
+}
+
+void Backdrop::Check(FieldChecker& c) const {
+  c.Require(normal.norm() > 1e-9, "normal", "must not be zero");
+  c.Require(up.cross(normal).norm() > 1e-6 * up.norm() * normal.norm(), "up",
+            "must not be zero or parallel to 'normal'");
+  c.Require(tiles_u >= 1 && tiles_v >= 1 && tiles_u <= 256 && tiles_v <= 256, "tiles",
+            "needs two whole numbers in [1, 256]");
+  c.Require((color_max - color_min).minCoeff() >= 0.0f, "color_max",
+            "must be >= color_min in every channel");
+}
+
 SceneLook ParseSceneLook(const vfg::ConfigNode& node) {
   SceneLook look;
-  const auto colour = [&](const char* key, Eigen::Vector3f fallback) {
-    const Eigen::Vector3d c = node.Get<Eigen::Vector3d>(key, fallback.cast<double>());
-    node.Require(c.minCoeff() >= 0.0 && c.maxCoeff() <= 1.0, key,
-                 "colour entries must be in [0, 1]");
-    return Eigen::Vector3f(c.cast<float>());
-  };
-  look.background_rgb = colour("background", look.background_rgb);
-  look.light_direction = node.Get<Eigen::Vector3d>("light_direction", look.light_direction);
-  node.Require(look.light_direction.norm() > 1e-9, "light_direction", "must not be zero");
-  look.light_intensity =
-      static_cast<float>(node.Get<double>("light_intensity", look.light_intensity));
-  node.Require(look.light_intensity >= 0.0f && look.light_intensity <= 4.0f, "light_intensity",
-               "must be in [0, 4]");
-  if (node.Has("table_top_z_m")) {
-    look.table = true;
-    look.table_top_z_m = node.Get<double>("table_top_z_m");
-  }
-  look.table_rgb = colour("table_color", look.table_rgb);
+  look.table = node.Has("table_top_z_m");
+  ReadListedFields(node, look);
   if (auto b = node.MaybeChild("backdrop")) look.backdrop = ParseBackdrop(*b);
+  CheckFieldsAt(node, look);
   node.Finish();
   return look;
 }
 
 Backdrop ParseBackdrop(const vfg::ConfigNode& node) {
   Backdrop b;
-  b.center_m = node.Get<Eigen::Vector3d>("center");
-  b.normal = node.Get<Eigen::Vector3d>("normal");
-  node.Require(b.normal.norm() > 1e-9, "normal", "must not be zero");
-  b.normal.normalize();
-  b.up = node.Get<Eigen::Vector3d>("up", b.up);
-  node.Require(b.up.cross(b.normal).norm() > 1e-6 * b.up.norm(), "up",
-               "must not be zero or parallel to 'normal'");
-  const std::vector<double> size = node.Get<std::vector<double>>("size");
-  node.Require(size.size() == 2 && size[0] > 0.0 && size[1] > 0.0, "size",
-               "needs two extents > 0 m (along the tiles' rows and columns)");
-  b.size_m = Eigen::Vector2d(size[0], size[1]);
+  ReadListedFields(node, b);
   const std::vector<double> tiles = node.Get<std::vector<double>>(
       "tiles", {static_cast<double>(b.tiles_u), static_cast<double>(b.tiles_v)});
   node.Require(tiles.size() == 2 && tiles[0] == std::floor(tiles[0]) &&
@@ -76,20 +65,8 @@ Backdrop ParseBackdrop(const vfg::ConfigNode& node) {
                "tiles", "needs two whole numbers in [1, 256]");
   b.tiles_u = static_cast<int>(tiles[0]);
   b.tiles_v = static_cast<int>(tiles[1]);
-  const auto colour = [&](const char* key, const Eigen::Vector3f& fallback) {
-    const Eigen::Vector3d c = node.Get<Eigen::Vector3d>(key, fallback.cast<double>());
-    node.Require(c.minCoeff() >= 0.0 && c.maxCoeff() <= 1.0, key,
-                 "colour entries must be in [0, 1]");
-    return Eigen::Vector3f(c.cast<float>());
-  };
-  b.color_min = colour("color_min", b.color_min);
-  b.color_max = colour("color_max", b.color_max);
-  node.Require((b.color_max - b.color_min).minCoeff() >= 0.0f, "color_max",
-               "must be >= color_min in every channel");
-  b.colors = node.Get<int>("colors", b.colors);
-  node.Require(b.colors >= 1 && b.colors <= 64, "colors", "must be in [1, 64]");
-  b.seed =
-      static_cast<std::uint64_t>(node.Get<std::int64_t>("seed", static_cast<std::int64_t>(b.seed)));
+  CheckFieldsAt(node, b);
+  b.normal.normalize();
   node.Finish();
   return b;
 }

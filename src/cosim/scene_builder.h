@@ -12,6 +12,7 @@
 
 #include "camera/render/scene.h"
 #include "camera/tag_layout.h"
+#include "core/field_list.h"
 #include "model/hand_arm_model.h"
 #include "model/kinematics.h"
 #include "model/object_model.h"
@@ -52,6 +53,20 @@ struct Backdrop {
   Eigen::Vector3f color_max = Eigen::Vector3f::Constant(0.9f);
   int colors = 8;  ///< palette size (one mesh, so one draw call, per palette colour)
   std::uint64_t seed = 1;
+
+  /// The field list (core/field_list.h); `tiles: [u, v]` is read beside it.
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("center", s.center_m, NoRule().Required());
+    v("normal", s.normal, NoRule().Required());  // normalised after reading
+    v("up", s.up);
+    v("size", s.size_m, Above(0, "m").Required());
+    v("color_min", s.color_min, Between(0, 1));
+    v("color_max", s.color_max, Between(0, 1));
+    v("colors", s.colors, Between(1, 64));
+    v("seed", s.seed);
+  }
+  void Check(FieldChecker& c) const;
 };
 
 /// Looks of the scene that the physics does not define.
@@ -63,6 +78,17 @@ struct SceneLook {
   double table_top_z_m = 0.3;  ///< height of the table top
   Eigen::Vector3f table_rgb = Eigen::Vector3f(0.45f, 0.42f, 0.38f);
   std::optional<Backdrop> backdrop;
+
+  /// The field list; `table` is true when `table_top_z_m` is given, `backdrop` read beside it.
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("background", s.background_rgb, Between(0, 1));
+    v("light_direction", s.light_direction);
+    v("light_intensity", s.light_intensity, Between(0, 4));
+    v("table_top_z_m", s.table_top_z_m);
+    v("table_color", s.table_rgb, Between(0, 1));
+  }
+  void Check(FieldChecker& c) const;
 };
 
 class SceneBuilder {

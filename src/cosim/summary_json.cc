@@ -186,21 +186,11 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
       path.push_back({{"t", k.t_s}, {"look_at", Vec(k.value)}});
     j["camera"]["look_at_path"] = path;
   }
-  j["scene"] = {{"background", Vec(s.look.background_rgb.cast<double>())},
-                {"light_direction", Vec(s.look.light_direction)},
-                {"light_intensity", s.look.light_intensity},
-                {"table", s.look.table},
-                {"table_top_z_m", s.look.table_top_z_m}};
+  j["scene"] = FieldsToJson(s.look);
+  j["scene"]["table"] = s.look.table;
   if (const std::optional<Backdrop>& b = s.look.backdrop) {
-    j["scene"]["backdrop"] = {{"center", Vec(b->center_m)},
-                              {"normal", Vec(b->normal)},
-                              {"up", Vec(b->up)},
-                              {"size", {b->size_m.x(), b->size_m.y()}},
-                              {"tiles", {b->tiles_u, b->tiles_v}},
-                              {"color_min", Vec(b->color_min.cast<double>())},
-                              {"color_max", Vec(b->color_max.cast<double>())},
-                              {"colors", b->colors},
-                              {"seed", b->seed}};
+    j["scene"]["backdrop"] = FieldsToJson(*b);
+    j["scene"]["backdrop"]["tiles"] = {b->tiles_u, b->tiles_v};
   }
   nlohmann::json occluders = nlohmann::json::array();
   for (const OccluderSpec& o : s.occluders) {
