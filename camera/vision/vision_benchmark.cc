@@ -282,64 +282,97 @@ void VisionBenchmarkConfig::Validate() const {
     fail("false-accept thresholds must be > 0");
 }
 
-VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
-                                         const VisionConfig& vision, const CameraConfig& camera,
-                                         const TagLayout& layout,
-                                         const BenchmarkImageSource& source,
-                                         const std::function<void(const std::string&)>& progress) {
-  config.Validate();
-  const auto say = [&](const std::string& s) {
-    if (progress) progress(s);
-  };
-  // Detector and estimator as VisionPipeline combines them, kept apart to time each.
-  TagDetector detector(vision.detector);
-  const TagEdgeVerifier verifier(camera);
-  const PoseEstimator estimator(vision.pose, camera, layout);
-  cv::Mat grey;
-  std::vector<TagDetection> detections;
-  std::mt19937_64 rng(config.seed);
-  VisionBenchmarkResult result;
-  const double view = config.max_view_angle_deg;
-  const auto render = [&](const Eigen::Isometry3d& X_CO) {
-    cv::Mat img = source(X_CO);
-    if (img.cols != camera.intrinsics.width || img.rows != camera.intrinsics.height)
+namespace {
+
+// A robustness pose: its clean image and the truth of its tags.
+struct Base {
+  Eigen::Isometry3d X_CO;
+  cv::Mat image;
+  std::vector<TagTruth> truth;
+};
+
+// Detection and pose timings of one call [ms].
+struct Timing {
+  double detect_ms = 0.0, pose_ms = 0.0;
+};
+
+// One benchmark run: the detector and estimator as VisionPipeline combines them (kept apart to
+// time each), the image source, one seeded generator drawn in a fixed order, the result.
+class BenchmarkRun {
+ public:
+  BenchmarkRun(const VisionBenchmarkConfig& config, const VisionConfig& vision,
+               const CameraConfig& camera, const TagLayout& layout,
+               const BenchmarkImageSource& source,
+               const std::function<void(const std::string&)>& progress)
+      : config_(config),
+        vision_(vision),
+        camera_(camera),
+        layout_(layout),
+        source_(source),
+        progress_(progress),
+        detector_(vision.detector),
+        verifier_(camera),
+        estimator_(vision.pose, camera, layout),
+        rng_(config.seed) {
+    for (std::size_t i = 0; i + 1 < config.tag_size_bins_px.size(); ++i)
+      bins_.push_back({config.tag_size_bins_px[i], config.tag_size_bins_px[i + 1], 0, 0});
+  }
+
+  VisionBenchmarkResult Run() {
+    RunClean();
+    RunFar();
+    BuildPool();
+    RunOcclusion();
+    result_.noise = Degrade(config_.noise_sigmas, true);
+    Say("noise done");
+    result_.blur = Degrade(config_.blur_lengths_px, false);
+    Say("blur done");
+    return result_;
+  }
+
+ private:
+  void Say(const std::string& s) const {
+    if (progress_) progress_(s);
+  }
+
+  cv::Mat Render(const Eigen::Isometry3d& X_CO) const {
+    cv::Mat img = source_(X_CO);
+    if (img.cols != camera_.intrinsics.width || img.rows != camera_.intrinsics.height)
       throw vfg::Error(
           fmt::format("vision benchmark: the image source returned {}x{}, the camera "
                       "is {}x{}",
-                      img.cols, img.rows, camera.intrinsics.width, camera.intrinsics.height));
+                      img.cols, img.rows, camera_.intrinsics.width, camera_.intrinsics.height));
     return img;
-  };
-  // Runs detection and pose on a fresh state (every image on its own, no previous estimate).
-  struct Timing {
-    double detect_ms = 0.0, pose_ms = 0.0;
-  };
-  const auto process = [&](const cv::Mat& img, Timing* timing) -> PoseResult {
+  }
+
+  // Detection and pose on a fresh state (every image on its own, no previous estimate).
+  PoseResult Process(const cv::Mat& img, Timing* timing) {
     using Clock = std::chrono::steady_clock;
     PoseEstimatorState state;
     const auto t0 = Clock::now();
     const cv::Mat* g = &img;
     if (img.channels() == 3) {
-      cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
-      g = &grey;
+      cv::cvtColor(img, grey_, cv::COLOR_BGR2GRAY);
+      g = &grey_;
     }
-    const DetectStatus status = detector.Detect(*g, &detections);
+    const DetectStatus status = detector_.Detect(*g, &detections_);
     if (!status.ok)
       throw vfg::Error(fmt::format("vision benchmark: the detector failed: {}", status.message));
-    if (vision.pose.verify_edges)
-      for (TagDetection& d : detections) verifier.Verify(*g, &d);
+    if (vision_.pose.verify_edges)
+      for (TagDetection& d : detections_) verifier_.Verify(*g, &d);
     const auto t1 = Clock::now();
-    PoseResult r = estimator.Estimate(detections, 0, std::nullopt, &state);
+    PoseResult r = estimator_.Estimate(detections_, 0, std::nullopt, &state);
     const auto t2 = Clock::now();
     if (timing != nullptr) {
       timing->detect_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
       timing->pose_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
     }
     return r;
-  };
+  }
 
-  // Keeps the particulars of every false accept.
-  const auto record = [&](const std::string& sweep, double level, const ObjectPoseMeasurement& m,
-                          const Eigen::Isometry3d& X_CO, const cv::Mat& image) {
+  // Keeps the particulars of a false accept.
+  void Record(const std::string& sweep, double level, const ObjectPoseMeasurement& m,
+              const Eigen::Isometry3d& X_CO, const cv::Mat& image) {
     FalseAccept fa;
     fa.sweep = sweep;
     fa.level = level;
@@ -353,268 +386,308 @@ VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
     fa.X_CO_true = X_CO;
     fa.X_CO_measured = m.X_CO;
     fa.image = image.clone();
-    result.false_accepts.push_back(fa);
-  };
+    result_.false_accepts.push_back(fa);
+  }
 
-  std::vector<SizeBin> bins;
-  for (std::size_t i = 0; i + 1 < config.tag_size_bins_px.size(); ++i)
-    bins.push_back({config.tag_size_bins_px[i], config.tag_size_bins_px[i + 1], 0, 0});
-  const auto count_sizes = [&](const std::vector<TagTruth>& truth) {
+  // Tags in view per size bin, and how many of them the last Process detected.
+  void CountSizes(const std::vector<TagTruth>& truth) {
     for (const TagTruth& t : truth) {
       if (!t.in_view) continue;
-      for (SizeBin& b : bins)
+      for (SizeBin& b : bins_)
         if (t.size_px >= b.min_px && t.size_px < b.max_px) {
           ++b.tags;
-          b.detected += Detected(detections, t.id);
+          b.detected += Detected(detections_, t.id);
         }
     }
-  };
+  }
 
-  // 1. Clean images over the working range (accuracy, timing) and far away (detection only).
-  ErrorAccumulator clean, single, multi;
-  std::vector<double> times, detect_times, pose_times, first_times;
-  for (double z : config.distances_m) {
-    ErrorAccumulator here;
-    for (int i = 0; i < config.poses_per_distance; ++i) {
-      const Eigen::Isometry3d X_CO = RandomPose(rng, z, camera, layout, view);
-      const cv::Mat img = render(X_CO);
-      // Timed three times; the fastest run is the cost of the work, the first one also carries
-      // whatever the rendering left behind (cold caches, renderer threads winding down).
-      Timing timing, best;
-      const PoseResult r = process(img, &timing);
-      first_times.push_back(timing.detect_ms + timing.pose_ms);
-      best = timing;
-      for (int repeat = 0; repeat < config.timing_repeats - 1; ++repeat) {
-        const PoseResult again = process(img, &timing);
-        (void)again;
-        if (timing.detect_ms + timing.pose_ms < best.detect_ms + best.pose_ms) best = timing;
-      }
-      times.push_back(best.detect_ms + best.pose_ms);
-      detect_times.push_back(best.detect_ms);
-      pose_times.push_back(best.pose_ms);
-      here.AddImage();
-      clean.AddImage();
-      if (const ObjectPoseMeasurement* m = Measurement(r)) {
-        here.Add(*m, X_CO, config);
-        if (clean.Add(*m, X_CO, config)) record("clean", z, *m, X_CO, img);
-        (m->tag_ids.size() == 1 ? single : multi).Add(*m, X_CO, config);
-      } else {
-        ++result.clean_unavailable[EnumName(std::get<Unavailable>(r).reason)];
-      }
-      count_sizes(Truth(camera, layout, X_CO, view));
+  // Timed three times; the fastest run is the cost of the work, the first one also carries
+  // whatever the rendering left behind (cold caches, renderer threads winding down).
+  PoseResult TimedProcess(const cv::Mat& img) {
+    Timing timing, best;
+    const PoseResult r = Process(img, &timing);
+    first_times_.push_back(timing.detect_ms + timing.pose_ms);
+    best = timing;
+    for (int repeat = 0; repeat < config_.timing_repeats - 1; ++repeat) {
+      const PoseResult again = Process(img, &timing);
+      (void)again;
+      if (timing.detect_ms + timing.pose_ms < best.detect_ms + best.pose_ms) best = timing;
     }
-    result.distances_m.push_back(z);
-    result.per_distance.push_back(here.Stats());
-    say(fmt::format("clean {} m: {}/{} accepted", z, here.accepted, here.images));
+    times_.push_back(best.detect_ms + best.pose_ms);
+    detect_times_.push_back(best.detect_ms);
+    pose_times_.push_back(best.pose_ms);
+    return r;
   }
-  for (double z : config.far_distances_m) {
-    for (int i = 0; i < config.poses_per_distance; ++i) {
-      const Eigen::Isometry3d X_CO = RandomPose(rng, z, camera, layout, view);
-      const PoseResult r = process(render(X_CO), nullptr);
-      (void)r;
-      count_sizes(Truth(camera, layout, X_CO, view));
+
+  // 1. Clean images over the working range (accuracy, timing).
+  void RunClean() {
+    ErrorAccumulator clean, single, multi;
+    const double view = config_.max_view_angle_deg;
+    for (double z : config_.distances_m) {
+      ErrorAccumulator here;
+      for (int i = 0; i < config_.poses_per_distance; ++i) {
+        const Eigen::Isometry3d X_CO = RandomPose(rng_, z, camera_, layout_, view);
+        const cv::Mat img = Render(X_CO);
+        const PoseResult r = TimedProcess(img);
+        here.AddImage();
+        clean.AddImage();
+        if (const ObjectPoseMeasurement* m = Measurement(r)) {
+          here.Add(*m, X_CO, config_);
+          if (clean.Add(*m, X_CO, config_)) Record("clean", z, *m, X_CO, img);
+          (m->tag_ids.size() == 1 ? single : multi).Add(*m, X_CO, config_);
+        } else {
+          ++result_.clean_unavailable[EnumName(std::get<Unavailable>(r).reason)];
+        }
+        CountSizes(Truth(camera_, layout_, X_CO, view));
+      }
+      result_.distances_m.push_back(z);
+      result_.per_distance.push_back(here.Stats());
+      Say(fmt::format("clean {} m: {}/{} accepted", z, here.accepted, here.images));
     }
-    say(fmt::format("far {} m done", z));
+    result_.clean = clean.Stats();
+    result_.clean_single_tag = single.Stats();
+    result_.clean_multi_tag = multi.Stats();
   }
-  result.clean = clean.Stats();
-  result.clean_single_tag = single.Stats();
-  result.clean_multi_tag = multi.Stats();
-  result.detection_vs_size = bins;
-  result.median_detect_and_pose_ms = Percentile(times, 0.5);
-  result.p95_detect_and_pose_ms = Percentile(times, 0.95);
-  result.timed_calls = static_cast<int>(times.size());
-  result.median_detect_ms = Percentile(detect_times, 0.5);
-  result.median_pose_ms = Percentile(pose_times, 0.5);
-  result.median_first_call_ms = Percentile(first_times, 0.5);
+
+  // 1b. Far away (detection only), then the size bins and the timings.
+  void RunFar() {
+    const double view = config_.max_view_angle_deg;
+    for (double z : config_.far_distances_m) {
+      for (int i = 0; i < config_.poses_per_distance; ++i) {
+        const Eigen::Isometry3d X_CO = RandomPose(rng_, z, camera_, layout_, view);
+        const PoseResult r = Process(Render(X_CO), nullptr);
+        (void)r;
+        CountSizes(Truth(camera_, layout_, X_CO, view));
+      }
+      Say(fmt::format("far {} m done", z));
+    }
+    result_.detection_vs_size = bins_;
+    result_.median_detect_and_pose_ms = Percentile(times_, 0.5);
+    result_.p95_detect_and_pose_ms = Percentile(times_, 0.95);
+    result_.timed_calls = static_cast<int>(times_.size());
+    result_.median_detect_ms = Percentile(detect_times_, 0.5);
+    result_.median_pose_ms = Percentile(pose_times_, 0.5);
+    result_.median_first_call_ms = Percentile(first_times_, 0.5);
+  }
 
   // Poses for the robustness sweeps, each with one in-view tag to occlude (seen well enough to
   // be detected when clean: within 60 degrees of frontal and at least 20 px).
-  struct Base {
-    Eigen::Isometry3d X_CO;
-    cv::Mat image;
-    std::vector<TagTruth> truth;
-  };
-  std::vector<Base> pool;
-  const int pool_size = std::max(config.occlusion_trials, config.degradation_trials);
-  for (int i = 0; i < pool_size; ++i) {
-    const double z = config.robustness_distances_m[static_cast<std::size_t>(i) %
-                                                   config.robustness_distances_m.size()];
-    for (;;) {
-      const Eigen::Isometry3d X_CO = RandomPose(rng, z, camera, layout, 60.0);
-      std::vector<TagTruth> truth = Truth(camera, layout, X_CO, 60.0);
-      if (std::none_of(truth.begin(), truth.end(),
-                       [](const TagTruth& t) { return t.in_view && t.size_px >= 20.0; }))
-        continue;
-      pool.push_back({X_CO, render(X_CO), std::move(truth)});
-      break;
+  void BuildPool() {
+    const int pool_size = std::max(config_.occlusion_trials, config_.degradation_trials);
+    for (int i = 0; i < pool_size; ++i) {
+      const double z = config_.robustness_distances_m[static_cast<std::size_t>(i) %
+                                                      config_.robustness_distances_m.size()];
+      for (;;) {
+        const Eigen::Isometry3d X_CO = RandomPose(rng_, z, camera_, layout_, 60.0);
+        std::vector<TagTruth> truth = Truth(camera_, layout_, X_CO, 60.0);
+        if (std::none_of(truth.begin(), truth.end(),
+                         [](const TagTruth& t) { return t.in_view && t.size_px >= 20.0; }))
+          continue;
+        pool_.push_back({X_CO, Render(X_CO), std::move(truth)});
+        break;
+      }
     }
   }
-  const auto pick_target = [&](const Base& b) {
+
+  TagTruth PickTarget(const Base& b) {
     std::vector<const TagTruth*> ok;
     for (const TagTruth& t : b.truth)
       if (t.in_view && t.size_px >= 20.0) ok.push_back(&t);
-    return *ok[std::uniform_int_distribution<std::size_t>(0, ok.size() - 1)(rng)];
-  };
+    return *ok[std::uniform_int_distribution<std::size_t>(0, ok.size() - 1)(rng_)];
+  }
+
+  // A straight-edged card from a random side, covering fraction f of the black square and
+  // reaching a little past the tag.
+  cv::Mat CardImage(const Base& base, const Polygon& quad, double f, double shade) {
+    cv::Mat img = base.image.clone();
+    if (f <= 0.0) return img;
+    const double a = std::uniform_real_distribution<double>(0.0, 2.0 * M_PI)(rng_);
+    const cv::Point2d n(std::cos(a), std::sin(a));
+    double lo = 1e300, hi = -1e300;
+    for (const cv::Point2d& p : quad) lo = std::min(lo, n.dot(p)), hi = std::max(hi, n.dot(p));
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (CoveredFraction(quad, n, mid) > f ? lo : hi) = mid;
+    }
+    cv::Point2d centre(0, 0);
+    for (const cv::Point2d& p : quad) centre += 0.25 * p;
+    Polygon card;
+    for (const cv::Point2d& p : quad) card.push_back(centre + 1.6 * (p - centre));
+    PaintOccluder(&img, ClipHalfPlane(card, n, 0.5 * (lo + hi)), shade);
+    return img;
+  }
+
+  // A round occluder (a fingertip) centred at a random point of the black square, its radius
+  // set so that it covers fraction f of the square.
+  cv::Mat DiscImage(const Base& base, const Polygon& quad, double f, double shade) {
+    cv::Mat img = base.image.clone();
+    if (f <= 0.0) return img;
+    cv::Point2d lo_c = quad[0], hi_c = quad[0];
+    for (const cv::Point2d& p : quad) {
+      lo_c = {std::min(lo_c.x, p.x), std::min(lo_c.y, p.y)};
+      hi_c = {std::max(hi_c.x, p.x), std::max(hi_c.y, p.y)};
+    }
+    cv::Point2d centre;
+    std::uniform_real_distribution<double> ux(lo_c.x, hi_c.x), uy(lo_c.y, hi_c.y);
+    do {
+      centre = {ux(rng_), uy(rng_)};
+    } while (cv::pointPolygonTest(ToFloat(quad), cv::Point2f(centre), false) <= 0);
+    double lo = 0.0, hi = 2.0 * std::max(hi_c.x - lo_c.x, hi_c.y - lo_c.y);
+    for (int it = 0; it < 50; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (DiscCoveredFraction(quad, centre, mid) < f ? lo : hi) = mid;
+    }
+    PaintOccluder(&img, Disc(centre, 0.5 * (lo + hi)), shade);
+    return img;
+  }
+
+  // The object slid sideways until fraction f of the target tag is outside the image.
+  cv::Mat BorderImage(const Base& base, const TagTruth& target, double f, Eigen::Isometry3d* X_CO) {
+    const int side = std::uniform_int_distribution<int>(0, 3)(rng_);
+    const Eigen::Vector3d dir = side == 0   ? Eigen::Vector3d(-1, 0, 0)
+                                : side == 1 ? Eigen::Vector3d(1, 0, 0)
+                                : side == 2 ? Eigen::Vector3d(0, -1, 0)
+                                            : Eigen::Vector3d(0, 1, 0);
+    const auto outside = [&](double s) {
+      Eigen::Isometry3d X = base.X_CO;
+      X.translation() += s * dir;
+      for (const TagTruth& t : Truth(camera_, layout_, X, 90.0))
+        if (t.id == target.id) {
+          const Polygon q(t.corners.begin(), t.corners.end());
+          return 1.0 - Area(InsideImage(q, camera_.intrinsics)) / Area(q);
+        }
+      return 1.0;
+    };
+    if (f <= 0.0) return base.image;
+    double lo = 0.0, hi = 4.0 * base.X_CO.translation().z();
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (outside(mid) < f ? lo : hi) = mid;
+    }
+    X_CO->translation() += 0.5 * (lo + hi) * dir;
+    return Render(*X_CO);
+  }
+
+  // One occluded image: the estimate over all tags and from the occluded tag alone.
+  void OcclusionTrial(std::string_view kind, double f, int trial, OcclusionRow* row) {
+    static constexpr double kShades[3] = {30.0, 128.0, 220.0};
+    const Base& base = pool_[static_cast<std::size_t>(trial) % pool_.size()];
+    const TagTruth target = PickTarget(base);
+    Eigen::Isometry3d X_CO = base.X_CO;
+    const Polygon quad(target.corners.begin(), target.corners.end());
+    const cv::Mat img = kind == "card"   ? CardImage(base, quad, f, kShades[trial % 3])
+                        : kind == "disc" ? DiscImage(base, quad, f, kShades[trial % 3])
+                                         : BorderImage(base, target, f, &X_CO);
+    ++row->trials;
+    const PoseResult all = Process(img, nullptr);
+    row->detected += Detected(detections_, target.id);
+    ErrorAccumulator acc_all, acc_alone;
+    if (const ObjectPoseMeasurement* m = Measurement(all)) {
+      ++row->accepted_all;
+      row->used_occluded_tag += std::count(m->tag_ids.begin(), m->tag_ids.end(), target.id) > 0;
+      if (acc_all.Add(*m, X_CO, config_)) {
+        ++row->false_accepts_all;
+        Record(fmt::format("{}_all_tags", kind), f, *m, X_CO, img);
+      }
+    }
+    std::vector<TagDetection> alone;
+    for (const TagDetection& d : detections_)
+      if (d.id == target.id) alone.push_back(d);
+    PoseEstimatorState state;
+    const PoseResult one = estimator_.Estimate(alone, 0, std::nullopt, &state);
+    if (const ObjectPoseMeasurement* m = Measurement(one)) {
+      ++row->accepted_alone;
+      if (acc_alone.Add(*m, X_CO, config_)) {
+        ++row->false_accepts_alone;
+        Record(fmt::format("{}_alone", kind), f, *m, X_CO, img);
+      }
+    }
+  }
 
   // 2. Partial occlusion of one tag, by an occluder and by the image border.
-  int occluded_trials = 0, false_alone = 0, false_all = 0;
-  const double shades[3] = {30.0, 128.0, 220.0};
-  for (const std::string_view kind : {"card", "disc", "border"}) {
-    for (double f : config.occluded_fractions) {
-      OcclusionRow row;
-      row.kind = std::string(kind);
-      row.fraction = f;
-      for (int trial = 0; trial < config.occlusion_trials; ++trial) {
-        const Base& base = pool[static_cast<std::size_t>(trial) % pool.size()];
-        const TagTruth target = pick_target(base);
-        Eigen::Isometry3d X_CO = base.X_CO;
-        cv::Mat img;
-        const Polygon quad(target.corners.begin(), target.corners.end());
-        if (kind == "card") {
-          img = base.image.clone();
-          if (f > 0.0) {
-            // A straight-edged card from a random side, covering fraction f of the black square
-            // and reaching a little past the tag.
-            const double a = std::uniform_real_distribution<double>(0.0, 2.0 * M_PI)(rng);
-            const cv::Point2d n(std::cos(a), std::sin(a));
-            double lo = 1e300, hi = -1e300;
-            for (const cv::Point2d& p : quad)
-              lo = std::min(lo, n.dot(p)), hi = std::max(hi, n.dot(p));
-            for (int it = 0; it < 60; ++it) {
-              const double mid = 0.5 * (lo + hi);
-              (CoveredFraction(quad, n, mid) > f ? lo : hi) = mid;
-            }
-            cv::Point2d centre(0, 0);
-            for (const cv::Point2d& p : quad) centre += 0.25 * p;
-            Polygon card;
-            for (const cv::Point2d& p : quad) card.push_back(centre + 1.6 * (p - centre));
-            PaintOccluder(&img, ClipHalfPlane(card, n, 0.5 * (lo + hi)), shades[trial % 3]);
-          }
-        } else if (kind == "disc") {
-          img = base.image.clone();
-          if (f > 0.0) {
-            // A round occluder (a fingertip) centred at a random point of the black square,
-            // its radius set so that it covers fraction f of the square.
-            cv::Point2d lo_c = quad[0], hi_c = quad[0];
-            for (const cv::Point2d& p : quad) {
-              lo_c = {std::min(lo_c.x, p.x), std::min(lo_c.y, p.y)};
-              hi_c = {std::max(hi_c.x, p.x), std::max(hi_c.y, p.y)};
-            }
-            cv::Point2d centre;
-            std::uniform_real_distribution<double> ux(lo_c.x, hi_c.x), uy(lo_c.y, hi_c.y);
-            do {
-              centre = {ux(rng), uy(rng)};
-            } while (cv::pointPolygonTest(ToFloat(quad), cv::Point2f(centre), false) <= 0);
-            double lo = 0.0, hi = 2.0 * std::max(hi_c.x - lo_c.x, hi_c.y - lo_c.y);
-            for (int it = 0; it < 50; ++it) {
-              const double mid = 0.5 * (lo + hi);
-              (DiscCoveredFraction(quad, centre, mid) < f ? lo : hi) = mid;
-            }
-            PaintOccluder(&img, Disc(centre, 0.5 * (lo + hi)), shades[trial % 3]);
-          }
-        } else {
-          // Slide the object sideways until fraction f of the tag is outside the image.
-          const int side = std::uniform_int_distribution<int>(0, 3)(rng);
-          const Eigen::Vector3d dir = side == 0   ? Eigen::Vector3d(-1, 0, 0)
-                                      : side == 1 ? Eigen::Vector3d(1, 0, 0)
-                                      : side == 2 ? Eigen::Vector3d(0, -1, 0)
-                                                  : Eigen::Vector3d(0, 1, 0);
-          const auto outside = [&](double s) {
-            Eigen::Isometry3d X = base.X_CO;
-            X.translation() += s * dir;
-            for (const TagTruth& t : Truth(camera, layout, X, 90.0))
-              if (t.id == target.id) {
-                const Polygon q(t.corners.begin(), t.corners.end());
-                return 1.0 - Area(InsideImage(q, camera.intrinsics)) / Area(q);
-              }
-            return 1.0;
-          };
-          img = base.image;
-          if (f > 0.0) {
-            double lo = 0.0, hi = 4.0 * base.X_CO.translation().z();
-            for (int it = 0; it < 60; ++it) {
-              const double mid = 0.5 * (lo + hi);
-              (outside(mid) < f ? lo : hi) = mid;
-            }
-            X_CO.translation() += 0.5 * (lo + hi) * dir;
-            img = render(X_CO);
-          }
+  void RunOcclusion() {
+    int occluded_trials = 0, false_alone = 0, false_all = 0;
+    for (const std::string_view kind : {"card", "disc", "border"}) {
+      for (double f : config_.occluded_fractions) {
+        OcclusionRow row;
+        row.kind = std::string(kind);
+        row.fraction = f;
+        for (int trial = 0; trial < config_.occlusion_trials; ++trial) {
+          OcclusionTrial(kind, f, trial, &row);
+          if (f > 0.0) ++occluded_trials;
         }
-        ++row.trials;
-        const PoseResult all = process(img, nullptr);
-        const bool seen = Detected(detections, target.id);
-        row.detected += seen;
-        ErrorAccumulator acc_all, acc_alone;
-        if (const ObjectPoseMeasurement* m = Measurement(all)) {
-          ++row.accepted_all;
-          row.used_occluded_tag += std::count(m->tag_ids.begin(), m->tag_ids.end(), target.id) > 0;
-          if (acc_all.Add(*m, X_CO, config)) {
-            ++row.false_accepts_all;
-            record(fmt::format("{}_all_tags", kind), f, *m, X_CO, img);
-          }
+        if (f > 0.0) {
+          false_alone += row.false_accepts_alone;
+          false_all += row.false_accepts_all;
         }
-        std::vector<TagDetection> alone;
-        for (const TagDetection& d : detections)
-          if (d.id == target.id) alone.push_back(d);
-        PoseEstimatorState state;
-        const PoseResult one = estimator.Estimate(alone, 0, std::nullopt, &state);
-        if (const ObjectPoseMeasurement* m = Measurement(one)) {
-          ++row.accepted_alone;
-          if (acc_alone.Add(*m, X_CO, config)) {
-            ++row.false_accepts_alone;
-            record(fmt::format("{}_alone", kind), f, *m, X_CO, img);
-          }
-        }
-        if (f > 0.0) ++occluded_trials;
+        result_.occlusion.push_back(row);
       }
-      if (f > 0.0) {
-        false_alone += row.false_accepts_alone;
-        false_all += row.false_accepts_all;
-      }
-      result.occlusion.push_back(row);
+      Say(fmt::format("occlusion by {} done", kind));
     }
-    say(fmt::format("occlusion by {} done", kind));
-  }
-  if (occluded_trials > 0) {
-    result.false_accept_rate = static_cast<double>(false_alone) / occluded_trials;
-    result.false_accept_rate_all_tags = static_cast<double>(false_all) / occluded_trials;
+    if (occluded_trials > 0) {
+      result_.false_accept_rate = static_cast<double>(false_alone) / occluded_trials;
+      result_.false_accept_rate_all_tags = static_cast<double>(false_all) / occluded_trials;
+    }
   }
 
-  // 3. Pixel noise and motion blur on the clean robustness images.
-  const auto degrade = [&](const std::vector<double>& levels, bool noise) {
+  // 3. Pixel noise or motion blur on the clean robustness images.
+  std::vector<DegradationRow> Degrade(const std::vector<double>& levels, bool noise) {
     std::vector<DegradationRow> rows;
     for (double level : levels) {
       DegradationRow row;
       row.level = level;
       ErrorAccumulator acc;
-      for (int i = 0; i < config.degradation_trials; ++i) {
-        const Base& base = pool[static_cast<std::size_t>(i) % pool.size()];
+      for (int i = 0; i < config_.degradation_trials; ++i) {
+        const Base& base = pool_[static_cast<std::size_t>(i) % pool_.size()];
         const cv::Mat img =
             noise ? AddPixelNoise(base.image, level,
-                                  config.seed * 7919 + static_cast<std::uint64_t>(i))
+                                  config_.seed * 7919 + static_cast<std::uint64_t>(i))
                   : AddMotionBlur(base.image, level,
-                                  std::uniform_real_distribution<double>(0.0, M_PI)(rng));
-        const PoseResult r = process(img, nullptr);
+                                  std::uniform_real_distribution<double>(0.0, M_PI)(rng_));
+        const PoseResult r = Process(img, nullptr);
         acc.AddImage();
         if (const ObjectPoseMeasurement* m = Measurement(r))
-          if (acc.Add(*m, base.X_CO, config))
-            record(noise ? "noise" : "blur", level, *m, base.X_CO, img);
+          if (acc.Add(*m, base.X_CO, config_))
+            Record(noise ? "noise" : "blur", level, *m, base.X_CO, img);
         for (const TagTruth& t : base.truth) {
           if (!t.in_view) continue;
           ++row.tags;
-          row.detected += Detected(detections, t.id);
+          row.detected += Detected(detections_, t.id);
         }
       }
       row.errors = acc.Stats();
       rows.push_back(row);
     }
     return rows;
-  };
-  result.noise = degrade(config.noise_sigmas, true);
-  say("noise done");
-  result.blur = degrade(config.blur_lengths_px, false);
-  say("blur done");
-  return result;
+  }
+
+  const VisionBenchmarkConfig& config_;
+  const VisionConfig& vision_;
+  const CameraConfig& camera_;
+  const TagLayout& layout_;
+  const BenchmarkImageSource& source_;
+  const std::function<void(const std::string&)>& progress_;
+  TagDetector detector_;
+  const TagEdgeVerifier verifier_;
+  const PoseEstimator estimator_;
+  cv::Mat grey_;
+  std::vector<TagDetection> detections_;
+  std::mt19937_64 rng_;
+  VisionBenchmarkResult result_;
+  std::vector<SizeBin> bins_;
+  std::vector<double> times_, detect_times_, pose_times_, first_times_;
+  std::vector<Base> pool_;
+};
+
+}  // namespace
+
+VisionBenchmarkResult RunVisionBenchmark(const VisionBenchmarkConfig& config,
+                                         const VisionConfig& vision, const CameraConfig& camera,
+                                         const TagLayout& layout,
+                                         const BenchmarkImageSource& source,
+                                         const std::function<void(const std::string&)>& progress) {
+  config.Validate();
+  return BenchmarkRun(config, vision, camera, layout, source, progress).Run();
 }
 
 nlohmann::json ToJson(const VisionBenchmarkResult& r) {

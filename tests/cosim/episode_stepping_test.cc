@@ -9,22 +9,14 @@
 #include "core/error.h"
 #include "cosim/episode.h"
 #include "cosim/estimator.h"
-#include "support/paper_fixture.h"
+#include "support/episode_fixture.h"
 
 namespace vfg::cosim {
 namespace {
 
-EpisodeOutputs TraceTo(Trace* trace) {
-  EpisodeOutputs out;
-  out.trace = trace;
-  return out;
-}
+using testing::TraceTo;
 
-Scenario Shipped(const std::string& name, double duration) {
-  Scenario s = LoadScenario(testing::SourceRoot() / "experiments" / name);
-  s.duration_s = duration;
-  return s;
-}
+using testing::Shipped;
 
 void ExpectSameTrace(const Trace& a, const Trace& b) {
   ASSERT_EQ(a.rows(), b.rows());

@@ -6,16 +6,12 @@
 
 #include <cmath>
 
-#include "support/paper_fixture.h"
+#include "support/episode_fixture.h"
 
 namespace vfg::cosim {
 namespace {
 
-Scenario Shipped(const std::string& name, double duration) {
-  Scenario s = LoadScenario(testing::SourceRoot() / "experiments" / name);
-  s.duration_s = duration;
-  return s;
-}
+using testing::Shipped;
 
 TEST(Episode, GroundTruthGraspHoldsAndMovesTowardTheTarget) {
   Episode episode(Shipped("paper_ground_truth.yaml", 12.0));

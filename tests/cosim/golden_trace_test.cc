@@ -12,16 +12,12 @@
 #include <sstream>
 
 #include "cosim/episode.h"
-#include "support/paper_fixture.h"
+#include "support/episode_fixture.h"
 
 namespace vfg::cosim {
 namespace {
 
-EpisodeOutputs TraceTo(Trace* trace) {
-  EpisodeOutputs out;
-  out.trace = trace;
-  return out;
-}
+using testing::TraceTo;
 
 namespace fs = std::filesystem;
 
