@@ -5,7 +5,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <opencv2/calib3d.hpp>
 #include <optional>
@@ -17,60 +16,6 @@
 
 namespace vfg::cam {
 namespace {
-
-using FailFn = std::function<void(bool in_consistency, std::string_view key, std::string reason)>;
-
-// Every range check of the config, shared by Validate() and the YAML parser.
-void CheckPoseConfig(const PoseEstimatorConfig& c, const FailFn& fail) {
-  const auto need = [&](bool ok, bool group, std::string_view key, double value,
-                        std::string_view range) {
-    if (!ok) fail(group, key, fmt::format("must be {}, got {}", range, vfg::FormatNumber(value)));
-  };
-  need(c.max_hamming >= 0 && c.max_hamming <= 3, false, "max_hamming", c.max_hamming, "in [0, 3]");
-  need(c.min_decision_margin >= 0.0 && c.min_decision_margin <= 255.0, false, "min_decision_margin",
-       c.min_decision_margin, "in [0, 255] grey levels");
-  need(c.min_tag_side_px >= 4.0 && c.min_tag_side_px <= 4096.0, false, "min_tag_side_px",
-       c.min_tag_side_px, "in [4, 4096] px");
-  need(c.min_border_distance_px >= 0.0 && c.min_border_distance_px <= 100.0, false,
-       "min_border_distance_px", c.min_border_distance_px, "in [0, 100] px");
-  need(c.min_edge_support >= 0.0 && c.min_edge_support <= 1.0, false, "min_edge_support",
-       c.min_edge_support, "in [0, 1]");
-  need(c.min_edge_contrast >= 0.0 && c.min_edge_contrast <= 255.0, false, "min_edge_contrast",
-       c.min_edge_contrast, "in [0, 255] grey levels");
-  need(c.max_edge_offset_px > 0.0 && c.max_edge_offset_px <= 20.0, false, "max_edge_offset_px",
-       c.max_edge_offset_px, "in (0, 20] px");
-  need(c.max_edge_residual_px > 0.0 && c.max_edge_residual_px <= 20.0, false,
-       "max_edge_residual_px", c.max_edge_residual_px, "in (0, 20] px");
-  need(c.edge_noise_sigmas >= 0.0 && c.edge_noise_sigmas <= 20.0, false, "edge_noise_sigmas",
-       c.edge_noise_sigmas, "in [0, 20]");
-  need(c.max_cell_mismatches >= 0 && c.max_cell_mismatches <= 100, false, "max_cell_mismatches",
-       c.max_cell_mismatches, "in [0, 100]");
-  need(c.max_tag_reprojection_rms_px > 0.0 && c.max_tag_reprojection_rms_px <= 50.0, false,
-       "max_tag_reprojection_rms_px", c.max_tag_reprojection_rms_px, "in (0, 50] px");
-  need(c.max_reprojection_rms_px > 0.0 && c.max_reprojection_rms_px <= 50.0, false,
-       "max_reprojection_rms_px", c.max_reprojection_rms_px, "in (0, 50] px");
-  need(c.max_translation_sigma_m > 0.0 && c.max_translation_sigma_m <= 10.0, false,
-       "max_translation_sigma_m", c.max_translation_sigma_m, "in (0, 10] m");
-  need(c.max_rotation_sigma_deg > 0.0 && c.max_rotation_sigma_deg <= 180.0, false,
-       "max_rotation_sigma_deg", c.max_rotation_sigma_deg, "in (0, 180] deg");
-  need(c.ambiguity_ratio >= 1.0 && c.ambiguity_ratio <= 100.0, false, "ambiguity_ratio",
-       c.ambiguity_ratio, "in [1, 100]");
-  need(c.corner_noise_px > 0.0 && c.corner_noise_px <= 10.0, false, "corner_noise_px",
-       c.corner_noise_px, "in (0, 10] px");
-  need(c.max_unresolved_ambiguity_deg >= 0.0 && c.max_unresolved_ambiguity_deg <= 180.0, false,
-       "max_unresolved_ambiguity_deg", c.max_unresolved_ambiguity_deg, "in [0, 180] deg");
-  const PoseEstimatorConfig::Consistency& k = c.consistency;
-  need(k.window_s >= 0.0 && k.window_s <= 60.0, true, "window_s", k.window_s,
-       "in [0, 60] s (0 turns the check off)");
-  need(k.max_translation_m > 0.0 && k.max_translation_m <= 10.0, true, "max_translation_m",
-       k.max_translation_m, "in (0, 10] m");
-  need(k.max_speed_m_s >= 0.0 && k.max_speed_m_s <= 100.0, true, "max_speed_m_s", k.max_speed_m_s,
-       "in [0, 100] m/s");
-  need(k.max_rotation_deg > 0.0 && k.max_rotation_deg <= 180.0, true, "max_rotation_deg",
-       k.max_rotation_deg, "in (0, 180] deg");
-  need(k.max_angular_speed_deg_s >= 0.0 && k.max_angular_speed_deg_s <= 36000.0, true,
-       "max_angular_speed_deg_s", k.max_angular_speed_deg_s, "in [0, 36000] deg/s");
-}
 
 // A layout tag that passed the image gates, with its corners ready for PnP.
 struct UsableTag {
@@ -274,52 +219,11 @@ std::string TagList(std::span<const UsableTag> tags) {
 
 }  // namespace
 
-void PoseEstimatorConfig::Validate() const {
-  CheckPoseConfig(*this, [](bool group, std::string_view key, std::string reason) {
-    throw vfg::Error(fmt::format("pose.{}{}: {}", group ? "consistency." : "", key, reason));
-  });
-}
+void PoseEstimatorConfig::Validate() const { ValidateFields(*this, "pose"); }
 
 PoseEstimatorConfig ParsePoseEstimatorConfig(const vfg::ConfigNode& node) {
   PoseEstimatorConfig c;
-  c.max_hamming = node.Get<int>("max_hamming", c.max_hamming);
-  c.min_decision_margin = node.Get<double>("min_decision_margin", c.min_decision_margin);
-  c.min_tag_side_px = node.Get<double>("min_tag_side_px", c.min_tag_side_px);
-  c.min_border_distance_px = node.Get<double>("min_border_distance_px", c.min_border_distance_px);
-  c.verify_edges = node.Get<bool>("verify_edges", c.verify_edges);
-  c.min_edge_support = node.Get<double>("min_edge_support", c.min_edge_support);
-  c.min_edge_contrast = node.Get<double>("min_edge_contrast", c.min_edge_contrast);
-  c.max_edge_offset_px = node.Get<double>("max_edge_offset_px", c.max_edge_offset_px);
-  c.max_edge_residual_px = node.Get<double>("max_edge_residual_px", c.max_edge_residual_px);
-  c.edge_noise_sigmas = node.Get<double>("edge_noise_sigmas", c.edge_noise_sigmas);
-  c.max_cell_mismatches = node.Get<int>("max_cell_mismatches", c.max_cell_mismatches);
-  c.max_tag_reprojection_rms_px =
-      node.Get<double>("max_tag_reprojection_rms_px", c.max_tag_reprojection_rms_px);
-  c.max_reprojection_rms_px =
-      node.Get<double>("max_reprojection_rms_px", c.max_reprojection_rms_px);
-  c.max_translation_sigma_m =
-      node.Get<double>("max_translation_sigma_m", c.max_translation_sigma_m);
-  c.max_rotation_sigma_deg = node.Get<double>("max_rotation_sigma_deg", c.max_rotation_sigma_deg);
-  c.ambiguity_ratio = node.Get<double>("ambiguity_ratio", c.ambiguity_ratio);
-  c.corner_noise_px = node.Get<double>("corner_noise_px", c.corner_noise_px);
-  c.max_unresolved_ambiguity_deg =
-      node.Get<double>("max_unresolved_ambiguity_deg", c.max_unresolved_ambiguity_deg);
-  const std::optional<vfg::ConfigNode> k = node.MaybeChild("consistency");
-  if (k) {
-    PoseEstimatorConfig::Consistency& s = c.consistency;
-    s.window_s = k->GetSeconds("window_s", s.window_s, 0.0);
-    s.max_translation_m = k->Get<double>("max_translation_m", s.max_translation_m);
-    s.max_speed_m_s = k->Get<double>("max_speed_m_s", s.max_speed_m_s);
-    s.max_rotation_deg = k->Get<double>("max_rotation_deg", s.max_rotation_deg);
-    s.max_angular_speed_deg_s =
-        k->Get<double>("max_angular_speed_deg_s", s.max_angular_speed_deg_s);
-  }
-  CheckPoseConfig(c, [&](bool group, std::string_view key, std::string reason) {
-    if (group && k) k->Fail(key, reason);
-    node.Fail(group ? fmt::format("consistency.{}", key) : std::string(key), reason);
-  });
-  if (k) k->Finish();
-  node.Finish();
+  ReadFields(node, c);
   return c;
 }
 

@@ -30,6 +30,7 @@
 #include "camera/vision/tag_detector.h"
 #include "core/config_node.h"
 #include "core/enum_names.h"
+#include "core/field_list.h"
 #include "core/time.h"
 
 namespace vfg::cam {
@@ -93,9 +94,42 @@ struct PoseEstimatorConfig {
     double max_speed_m_s = 1.0;
     double max_rotation_deg = 5.0;
     double max_angular_speed_deg_s = 180.0;
+
+    template <class Self, class V>
+    static void Fields(Self& s, V& v) {
+      v("window_s", s.window_s, Between(0, 60, "s").Seconds().Note("0 turns the check off"));
+      v("max_translation_m", s.max_translation_m, AboveUpTo(0, 10, "m"));
+      v("max_speed_m_s", s.max_speed_m_s, Between(0, 100, "m/s"));
+      v("max_rotation_deg", s.max_rotation_deg, AboveUpTo(0, 180, "deg"));
+      v("max_angular_speed_deg_s", s.max_angular_speed_deg_s, Between(0, 36000, "deg/s"));
+    }
   } consistency;
 
-  /// Throws vfg::Error naming the first invalid field.
+  /// The field list (core/field_list.h): the vision file's `pose:` keys and their ranges.
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("max_hamming", s.max_hamming, Between(0, 3));
+    v("min_decision_margin", s.min_decision_margin, Between(0, 255, "grey levels"));
+    v("min_tag_side_px", s.min_tag_side_px, Between(4, 4096, "px"));
+    v("min_border_distance_px", s.min_border_distance_px, Between(0, 100, "px"));
+    v("verify_edges", s.verify_edges);
+    v("min_edge_support", s.min_edge_support, Between(0, 1));
+    v("min_edge_contrast", s.min_edge_contrast, Between(0, 255, "grey levels"));
+    v("max_edge_offset_px", s.max_edge_offset_px, AboveUpTo(0, 20, "px"));
+    v("max_edge_residual_px", s.max_edge_residual_px, AboveUpTo(0, 20, "px"));
+    v("edge_noise_sigmas", s.edge_noise_sigmas, Between(0, 20));
+    v("max_cell_mismatches", s.max_cell_mismatches, Between(0, 100));
+    v("max_tag_reprojection_rms_px", s.max_tag_reprojection_rms_px, AboveUpTo(0, 50, "px"));
+    v("max_reprojection_rms_px", s.max_reprojection_rms_px, AboveUpTo(0, 50, "px"));
+    v("max_translation_sigma_m", s.max_translation_sigma_m, AboveUpTo(0, 10, "m"));
+    v("max_rotation_sigma_deg", s.max_rotation_sigma_deg, AboveUpTo(0, 180, "deg"));
+    v("ambiguity_ratio", s.ambiguity_ratio, Between(1, 100));
+    v("corner_noise_px", s.corner_noise_px, AboveUpTo(0, 10, "px"));
+    v("max_unresolved_ambiguity_deg", s.max_unresolved_ambiguity_deg, Between(0, 180, "deg"));
+    v.Section("consistency", s.consistency);
+  }
+
+  /// Throws vfg::Error naming the first invalid field ("pose.KEY = VALUE: reason").
   void Validate() const;
 };
 

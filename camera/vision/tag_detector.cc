@@ -8,7 +8,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <opencv2/imgproc.hpp>
 #include <string_view>
 
@@ -26,44 +25,21 @@ bool IsSupportedDecimation(double d) {
   return d == 1.5 || (d >= 1.0 && d <= 8.0 && d == std::floor(d));
 }
 
-// Every range check of the config, shared by Validate() and the YAML parser.
-void CheckDetectorConfig(const DetectorConfig& c,
-                         const std::function<void(std::string_view, std::string)>& fail) {
-  if (c.family != "tag36h11")
-    fail("family", fmt::format("only 'tag36h11' is supported, got '{}'", c.family));
-  if (c.threads < 1 || c.threads > 64)
-    fail("threads", fmt::format("must be in [1, 64], got {}", c.threads));
-  if (!IsSupportedDecimation(c.decimate))
-    fail("decimate", fmt::format("must be 1, 1.5 or a whole number up to 8, got {}",
-                                 vfg::FormatNumber(c.decimate)));
-  if (!(std::abs(c.sigma) <= 10.0))
-    fail("sigma", fmt::format("must be in [-10, 10] px, got {}", vfg::FormatNumber(c.sigma)));
-  if (!(c.decode_sharpening >= 0.0 && c.decode_sharpening <= 10.0))
-    fail("decode_sharpening",
-         fmt::format("must be in [0, 10], got {}", vfg::FormatNumber(c.decode_sharpening)));
-  if (c.max_bits_corrected < 0 || c.max_bits_corrected > 3)
-    fail("max_bits_corrected", fmt::format("must be in [0, 3], got {}", c.max_bits_corrected));
-}
-
 }  // namespace
 
-void DetectorConfig::Validate() const {
-  CheckDetectorConfig(*this, [](std::string_view key, std::string reason) {
-    throw vfg::Error(fmt::format("detector.{}: {}", key, reason));
-  });
+void DetectorConfig::Check(FieldChecker& c) const {
+  c.Require(family == "tag36h11", "family",
+            fmt::format("only 'tag36h11' is supported, got '{}'", family));
+  c.Require(
+      IsSupportedDecimation(decimate), "decimate",
+      fmt::format("must be 1, 1.5 or a whole number up to 8, got {}", vfg::FormatNumber(decimate)));
 }
+
+void DetectorConfig::Validate() const { ValidateFields(*this, "detector"); }
 
 DetectorConfig ParseDetectorConfig(const vfg::ConfigNode& node) {
   DetectorConfig c;
-  c.family = node.Get<std::string>("family", c.family);
-  c.threads = node.Get<int>("threads", c.threads);
-  c.decimate = node.Get<double>("decimate", c.decimate);
-  c.sigma = node.Get<double>("sigma", c.sigma);
-  c.refine_edges = node.Get<bool>("refine_edges", c.refine_edges);
-  c.decode_sharpening = node.Get<double>("decode_sharpening", c.decode_sharpening);
-  c.max_bits_corrected = node.Get<int>("max_bits_corrected", c.max_bits_corrected);
-  CheckDetectorConfig(c, [&](std::string_view key, std::string reason) { node.Fail(key, reason); });
-  node.Finish();
+  ReadFields(node, c);
   return c;
 }
 

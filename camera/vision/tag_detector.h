@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/config_node.h"
+#include "core/field_list.h"
 
 namespace vfg::cam {
 
@@ -32,6 +33,19 @@ struct DetectorConfig {
   /// Bit errors the library corrects when decoding (0..3); reported as `hamming`.
   int max_bits_corrected = 2;
 
+  /// The field list (core/field_list.h).
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("family", s.family);
+    v("threads", s.threads, Between(1, 64));
+    v("decimate", s.decimate);
+    v("sigma", s.sigma, Between(-10, 10, "px"));
+    v("refine_edges", s.refine_edges);
+    v("decode_sharpening", s.decode_sharpening, Between(0, 10));
+    v("max_bits_corrected", s.max_bits_corrected, Between(0, 3));
+  }
+  /// The family and the decimation factors the library supports.
+  void Check(FieldChecker& c) const;
   /// Throws vfg::Error naming the first invalid field.
   void Validate() const;
 };

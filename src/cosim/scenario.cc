@@ -115,6 +115,8 @@ void Scenario::Validate() const {
   ValidateFields(initial, "initial_state");
   controller.Validate();
   if (camera) camera->camera.Validate();
+  estimation.vision.detector.Validate();
+  estimation.vision.pose.Validate();
   ValidateFields(look, "scene");
   if (look.backdrop) ValidateFields(*look.backdrop, "scene.backdrop");
 }
