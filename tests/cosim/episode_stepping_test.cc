@@ -64,6 +64,20 @@ TEST(EpisodeStepping, StepUntilGivesTheRunThatRunGives) {
   EXPECT_EQ(stepped.summary().camera_frames, s.camera_frames);
 }
 
+TEST(EpisodeStepping, ResetStartsTheSameRunOver) {
+  Episode episode(Shipped("fig4.yaml", 0.3));
+  Trace first(Episode::TraceColumns()), second(Episode::TraceColumns());
+  episode.Reset(TraceTo(&first));
+  ASSERT_TRUE(episode.StepUntil(0.2));
+  episode.Reset(TraceTo(&second));  // mid-run: the world and the camera start over
+  EXPECT_EQ(episode.time_s(), 0.0);
+  while (episode.Step()) {
+  }
+  Trace whole(Episode::TraceColumns());
+  Episode(Shipped("fig4.yaml", 0.3)).Run(TraceTo(&whole));
+  ExpectSameTrace(whole, second);
+}
+
 TEST(EpisodeStepping, ReadingBeforeResetIsAClearError) {
   Episode e(Shipped("paper_ground_truth.yaml", 0.1));
   EXPECT_THROW(e.Step(), vfg::Error);

@@ -5,18 +5,11 @@
 #include <limits>
 #include <opencv2/calib3d.hpp>
 
+#include "camera/opencv_camera.h"
 #include "camera/tag_family.h"
 
 namespace vfg::cam::testing {
 namespace {
-
-cv::Mat CameraMatrix(const Intrinsics& k) {
-  return (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
-}
-
-cv::Mat DistortionVector(const Distortion& d) {
-  return (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
-}
 
 // Whether p lies inside the convex polygon (either winding).
 bool InsideConvex(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {

@@ -5,6 +5,7 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "camera/opencv_camera.h"
 #include "vision_test_support.h"
 
 namespace vfg::cam::testing {
@@ -47,8 +48,7 @@ TEST(SyntheticScene, DistortedRaysReprojectToTheirPixels) {
                                cv::Point2d(5, 400), cv::Point2d(319.5, 239.5)}) {
     std::vector<cv::Point2d> in{px}, ideal;
     const cv::Mat K = (cv::Mat_<double>(3, 3) << 600, 0, 319.5, 0, 600, 239.5, 0, 0, 1);
-    const cv::Mat D = (cv::Mat_<double>(1, 5) << cam.distortion.k1, cam.distortion.k2,
-                       cam.distortion.p1, cam.distortion.p2, cam.distortion.k3);
+    const cv::Mat D = DistortionVector(cam.distortion);
     cv::undistortPoints(in, ideal, K, D, cv::noArray(), cv::noArray(),
                         cv::TermCriteria(cv::TermCriteria::COUNT, 40, 0.0));
     const cv::Point2d back = sc.Project(Eigen::Vector3d(ideal[0].x, ideal[0].y, 1.0) * 0.7);
