@@ -184,29 +184,8 @@ SweepConfig LoadSweepConfig(const std::filesystem::path& file) {
     }
     f->Finish();
   }
-  if (auto o = root.MaybeChild("outage")) {
-    OutageTemplate& t = c.outage;
-    t.size = o->Get<Eigen::Vector3d>("size", t.size);
-    o->Require(t.size.minCoeff() > 0, "size", "extents must be > 0");
-    t.out_before = o->Get<Eigen::Vector3d>("out_before", t.out_before);
-    t.covering = o->Get<Eigen::Vector3d>("covering", t.covering);
-    t.out_after = o->Get<Eigen::Vector3d>("out_after", t.out_after);
-    t.onset_s = o->GetSeconds("onset_s", t.onset_s, 0.0);
-    t.duration_s = o->GetSeconds("duration_s", t.duration_s, 0.0);
-    t.travel_s = o->GetSeconds("travel_s", t.travel_s, 0.0);
-    o->Require(t.travel_s > 0, "travel_s", "must be > 0 s");
-    o->Finish();
-  }
-  if (auto f = root.MaybeChild("frameout")) {
-    FrameoutTemplate& t = c.frameout;
-    t.look_at = f->Get<Eigen::Vector3d>("look_at", t.look_at);
-    t.away = f->Get<Eigen::Vector3d>("away", t.away);
-    t.onset_s = f->GetSeconds("onset_s", t.onset_s, 0.0);
-    t.duration_s = f->GetSeconds("duration_s", t.duration_s, 0.0);
-    t.turn_s = f->GetSeconds("turn_s", t.turn_s, 0.0);
-    f->Require(t.turn_s > 0, "turn_s", "must be > 0 s");
-    f->Finish();
-  }
+  if (auto o = root.MaybeChild("outage")) ReadFields(*o, c.outage);
+  if (auto f = root.MaybeChild("frameout")) ReadFields(*f, c.frameout);
   if (auto s = root.MaybeChild("smoke")) {
     c.smoke_episodes = s->Get<int>("episodes", c.smoke_episodes);
     s->Require(c.smoke_episodes >= 1, "episodes", "must be >= 1");

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/config_node.h"
+#include "core/field_list.h"
 
 namespace vfg::sweep {
 
@@ -46,11 +47,31 @@ struct OutageTemplate {
   Eigen::Vector3d covering = Eigen::Vector3d(0.31, 0.06, 0.41);     ///< on the line of sight
   Eigen::Vector3d out_after = Eigen::Vector3d(1.55, 0.06, 0.41);    ///< outside the view, end
   double onset_s = 3.0, duration_s = 2.0, travel_s = 0.3;           ///< defaults of the parameters
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("size", s.size, Above(0, "m"));
+    v("out_before", s.out_before);
+    v("covering", s.covering);
+    v("out_after", s.out_after);
+    v("onset_s", s.onset_s, AtLeast(0, "s").Seconds());
+    v("duration_s", s.duration_s, AtLeast(0, "s").Seconds());
+    v("travel_s", s.travel_s, Above(0, "s").Seconds());
+  }
 };
 struct FrameoutTemplate {
   Eigen::Vector3d look_at = Eigen::Vector3d(0.13, 0.50, 0.69);  ///< the object
   Eigen::Vector3d away = Eigen::Vector3d(0.93, 0.50, 0.69);     ///< the object out of view
   double onset_s = 4.0, duration_s = 2.0, turn_s = 0.5;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("look_at", s.look_at);
+    v("away", s.away);
+    v("onset_s", s.onset_s, AtLeast(0, "s").Seconds());
+    v("duration_s", s.duration_s, AtLeast(0, "s").Seconds());
+    v("turn_s", s.turn_s, Above(0, "s").Seconds());
+  }
 };
 
 struct SweepConfig {
