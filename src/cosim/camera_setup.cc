@@ -30,6 +30,11 @@ CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
   return s;
 }
 
+void OccluderSpec::Check(FieldChecker& c) const {
+  c.Require(half_extents_m.minCoeff() > 0.0, "size", "extents must be > 0 m");
+  c.Require(!path.empty(), "path", "needs at least one keyframe");
+}
+
 void SceneLook::Check(FieldChecker& c) const {
   c.Require(light_direction.norm() > 1e-9, "light_direction", "must not be zero");
 }
@@ -76,14 +81,11 @@ std::vector<OccluderSpec> ParseOccluders(const vfg::ConfigNode& root) {
   if (!root.Has("occluders")) return out;
   for (const vfg::ConfigNode& o : root.Children("occluders")) {
     OccluderSpec s;
-    s.name = o.Get<std::string>("name", fmt::format("occluder{}", out.size()));
-    const Eigen::Vector3d size = o.Get<Eigen::Vector3d>("size");
-    o.Require(size.minCoeff() > 0.0, "size", "extents must be > 0 m");
-    s.half_extents_m = size / 2;
-    const Eigen::Vector3d c = o.Get<Eigen::Vector3d>("color", s.rgb.cast<double>());
-    o.Require(c.minCoeff() >= 0.0 && c.maxCoeff() <= 1.0, "color", "entries must be in [0, 1]");
-    s.rgb = c.cast<float>();
+    s.name = fmt::format("occluder{}", out.size());
+    ReadListedFields(o, s);
+    s.half_extents_m = o.Get<Eigen::Vector3d>("size") / 2;
     s.path = ParseKeyframePath(o, "path", "position");
+    CheckFieldsAt(o, s);
     o.Finish();
     out.push_back(s);
   }

@@ -21,6 +21,7 @@
 #include "camera/camera_model.h"
 #include "camera/tag_layout.h"
 #include "core/config_node.h"
+#include "core/field_list.h"
 #include "cosim/keyframes.h"
 #include "cosim/scene_builder.h"
 #include "model/kinematics.h"
@@ -33,6 +34,15 @@ struct OccluderSpec {
   Eigen::Vector3d half_extents_m = Eigen::Vector3d::Constant(0.05);
   Eigen::Vector3f rgb = Eigen::Vector3f(0.2f, 0.25f, 0.3f);
   KeyframePath path;
+
+  /// The field list; `size` (full extents, kept as half extents) and `path` are read beside it.
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("name", s.name);
+    v("color", s.rgb, Between(0, 1));
+  }
+  /// Positive extents and a path to follow.
+  void Check(FieldChecker& c) const;
 };
 
 struct CameraSetup {

@@ -118,6 +118,8 @@ void Scenario::Validate() const {
   estimation.vision.detector.Validate();
   estimation.vision.pose.Validate();
   ValidateFields(look, "scene");
+  for (std::size_t i = 0; i < occluders.size(); ++i)
+    ValidateFields(occluders[i], fmt::format("occluders[{}]", i));
   if (look.backdrop) ValidateFields(*look.backdrop, "scene.backdrop");
 }
 
