@@ -6,26 +6,27 @@
 
 namespace vfg::cosim {
 
+void CameraSetup::Check(FieldChecker& c) const {
+  c.Require(camera.realism.blur_subframes == 1 || camera.timing.exposure_us > 0, "realism",
+            "blur_subframes > 1 needs an exposure (timing.exposure_s > 0)");
+  c.Require(look_at_path.empty() || camera.mount.link.empty(), "look_at_path",
+            "a look-at path needs a camera fixed in the world");
+}
+
 CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
   CameraSetup s;
-  s.model_file = node.GetExistingFile("model");
-  s.tags_file = node.GetExistingFile("tags");
+  ReadListedFields(node, s);
   s.camera = cam::LoadCameraConfig(s.model_file);
   // The scenario may change the camera file's timing and image realism (sweeps vary them).
   if (auto t = node.MaybeChild("timing"))
     s.camera.timing = cam::ParseCameraTiming(*t, s.camera.timing);
   if (auto r = node.MaybeChild("realism"))
     s.camera.realism = cam::ParseImageRealism(*r, s.camera.realism, s.camera.timing.exposure_us);
-  node.Require(s.camera.realism.blur_subframes == 1 || s.camera.timing.exposure_us > 0, "realism",
-               "blur_subframes > 1 needs an exposure (timing.exposure_s > 0)");
   // ... and where the camera is (datasets jitter it).
   if (auto m = node.MaybeChild("mount")) s.camera.mount = cam::ParseCameraMount(*m, s.camera.mount);
   s.tags = cam::LoadTagLayout(s.tags_file);
-  if (node.Has("look_at_path")) {
-    s.look_at_path = ParseKeyframePath(node, "look_at_path", "look_at");
-    node.Require(s.camera.mount.link.empty(), "look_at_path",
-                 "a look-at path needs a camera fixed in the world");
-  }
+  if (node.Has("look_at_path")) s.look_at_path = ParseKeyframePath(node, "look_at_path", "look_at");
+  CheckFieldsAt(node, s);
   node.Finish();
   return s;
 }

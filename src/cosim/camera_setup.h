@@ -52,6 +52,16 @@ struct CameraSetup {
   cam::TagLayout tags;
   /// When not empty, the camera keeps its position and turns to look at this moving point.
   KeyframePath look_at_path;
+
+  /// The field list; the camera file's `timing`, `realism` and `mount` overrides and the
+  /// `look_at_path` are read beside it.
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("model", s.model_file, NoRule().Required());
+    v("tags", s.tags_file, NoRule().Required());
+  }
+  /// Blur needs an exposure; a look-at path needs a camera fixed in the world.
+  void Check(FieldChecker& c) const;
 };
 
 /// Reads `camera:` (required keys model, tags).

@@ -114,7 +114,10 @@ void Scenario::Validate() const {
   ValidateFields(*this, "");
   ValidateFields(initial, "initial_state");
   controller.Validate();
-  if (camera) camera->camera.Validate();
+  if (camera) {
+    ValidateFields(*camera, "camera");
+    camera->camera.Validate();
+  }
   estimation.vision.detector.Validate();
   estimation.vision.pose.Validate();
   ValidateFields(look, "scene");
