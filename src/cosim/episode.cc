@@ -357,7 +357,18 @@ bool Episode::End() {
 
 bool Episode::done() const { return loop().done; }
 TimeUs Episode::time_us() const { return sim_->time_us(); }
-EpisodeSummary Episode::summary() const { return loop().s; }
+EpisodeSummary Episode::summary() const {
+  EpisodeSummary s = loop().s;
+  if (loop().done) return s;
+  // Mid-run: the counters and times so far (the end-of-run figures come with End).
+  s.physics_steps = loop().step;
+  s.slip_steps = sim_->slip_steps();
+  s.sim_time_s = time_s();
+  s.wall_time_s = Since(loop().wall_start);
+  s.real_time_factor = s.wall_time_s > 0 ? s.sim_time_s / s.wall_time_s : 0.0;
+  s.switch_count = loop().state.switches;
+  return s;
+}
 const Eigen::VectorXd& Episode::q() const { return sim_->q(); }
 const Eigen::VectorXd& Episode::qd() const { return sim_->qd(); }
 const sim::ObjectState& Episode::object_state() const { return sim_->object(); }

@@ -108,7 +108,8 @@ class Episode {
   bool done() const;
   TimeUs time_us() const;
   double time_s() const { return UsToSeconds(time_us()); }
-  /// The summary so far (final once done()).
+  /// The summary: mid-run the counters, times and switches so far (errors, equilibrium and
+  /// outage figures are computed when the run ends); final once done().
   EpisodeSummary summary() const;
   /// Joint state, the true object state and the fingertip contacts (dr, forces) now.
   const Eigen::VectorXd& q() const;

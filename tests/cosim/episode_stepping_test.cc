@@ -49,6 +49,8 @@ TEST(EpisodeStepping, StepUntilGivesTheRunThatRunGives) {
   EXPECT_EQ(stepped.controller_state().mode, control::ControlMode::kObject);
   EXPECT_EQ(stepped.control_output().torques.u.size(), 18);
   EXPECT_EQ(stepped.contacts().size(), 3u);
+  EXPECT_EQ(stepped.summary().physics_steps, 600);  // 0.3 s at dt 0.5 ms
+  EXPECT_NEAR(stepped.summary().sim_time_s, 0.3, 1e-12);
   EXPECT_GT(stepped.contacts()[0].dr, 0.0);
   // The last frame's estimate against the truth at its mid-exposure.
   const CapturedFrame& f = *stepped.last_frame();
