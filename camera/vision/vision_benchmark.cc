@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -12,7 +11,7 @@
 
 #include "camera/image_noise.h"
 #include "camera/opencv_camera.h"
-#include "camera/vision/tag_verifier.h"
+#include "camera/vision/vision_pipeline.h"
 #include "core/error.h"
 #include "core/rotation.h"
 
@@ -296,8 +295,8 @@ struct Timing {
   double detect_ms = 0.0, pose_ms = 0.0;
 };
 
-// One benchmark run: the detector and estimator as VisionPipeline combines them (kept apart to
-// time each), the image source, one seeded generator drawn in a fixed order, the result.
+// One benchmark run: the vision pipeline (which times detection and pose apart), the image
+// source, one seeded generator drawn in a fixed order, the result.
 class BenchmarkRun {
  public:
   BenchmarkRun(const VisionBenchmarkConfig& config, const VisionConfig& vision,
@@ -305,14 +304,11 @@ class BenchmarkRun {
                const BenchmarkImageSource& source,
                const std::function<void(const std::string&)>& progress)
       : config_(config),
-        vision_(vision),
         camera_(camera),
         layout_(layout),
         source_(source),
         progress_(progress),
-        detector_(vision.detector),
-        verifier_(camera),
-        estimator_(vision.pose, camera, layout),
+        pipeline_(vision, camera, layout),
         rng_(config.seed) {
     for (std::size_t i = 0; i + 1 < config.tag_size_bins_px.size(); ++i)
       bins_.push_back({config.tag_size_bins_px[i], config.tag_size_bins_px[i + 1], 0, 0});
@@ -347,25 +343,14 @@ class BenchmarkRun {
 
   // Detection and pose on a fresh state (every image on its own, no previous estimate).
   PoseResult Process(const cv::Mat& img, Timing* timing) {
-    using Clock = std::chrono::steady_clock;
     PoseEstimatorState state;
-    const auto t0 = Clock::now();
-    const cv::Mat* g = &img;
-    if (img.channels() == 3) {
-      cv::cvtColor(img, grey_, cv::COLOR_BGR2GRAY);
-      g = &grey_;
-    }
-    const DetectStatus status = detector_.Detect(*g, &detections_);
-    if (!status.ok)
-      throw vfg::Error(fmt::format("vision benchmark: the detector failed: {}", status.message));
-    if (vision_.pose.verify_edges)
-      for (TagDetection& d : detections_) verifier_.Verify(*g, &d);
-    const auto t1 = Clock::now();
-    PoseResult r = estimator_.Estimate(detections_, 0, std::nullopt, &state);
-    const auto t2 = Clock::now();
+    PoseResult r = pipeline_.Process(img, 0, std::nullopt, &state);
+    if (const Unavailable* u = std::get_if<Unavailable>(&r);
+        u != nullptr && u->reason == UnavailableReason::kDetectorFailure)
+      throw vfg::Error(fmt::format("vision benchmark: the detector failed: {}", u->detail));
     if (timing != nullptr) {
-      timing->detect_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-      timing->pose_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+      timing->detect_ms = 1e3 * pipeline_.last_detect_seconds();
+      timing->pose_ms = 1e3 * pipeline_.last_pose_seconds();
     }
     return r;
   }
@@ -396,7 +381,7 @@ class BenchmarkRun {
       for (SizeBin& b : bins_)
         if (t.size_px >= b.min_px && t.size_px < b.max_px) {
           ++b.tags;
-          b.detected += Detected(detections_, t.id);
+          b.detected += Detected(pipeline_.detections(), t.id);
         }
     }
   }
@@ -580,7 +565,7 @@ class BenchmarkRun {
                                          : BorderImage(base, target, f, &X_CO);
     ++row->trials;
     const PoseResult all = Process(img, nullptr);
-    row->detected += Detected(detections_, target.id);
+    row->detected += Detected(pipeline_.detections(), target.id);
     ErrorAccumulator acc_all, acc_alone;
     if (const ObjectPoseMeasurement* m = Measurement(all)) {
       ++row->accepted_all;
@@ -591,10 +576,10 @@ class BenchmarkRun {
       }
     }
     std::vector<TagDetection> alone;
-    for (const TagDetection& d : detections_)
+    for (const TagDetection& d : pipeline_.detections())
       if (d.id == target.id) alone.push_back(d);
     PoseEstimatorState state;
-    const PoseResult one = estimator_.Estimate(alone, 0, std::nullopt, &state);
+    const PoseResult one = pipeline_.estimator().Estimate(alone, 0, std::nullopt, &state);
     if (const ObjectPoseMeasurement* m = Measurement(one)) {
       ++row->accepted_alone;
       if (acc_alone.Add(*m, X_CO, config_)) {
@@ -652,7 +637,7 @@ class BenchmarkRun {
         for (const TagTruth& t : base.truth) {
           if (!t.in_view) continue;
           ++row.tags;
-          row.detected += Detected(detections_, t.id);
+          row.detected += Detected(pipeline_.detections(), t.id);
         }
       }
       row.errors = acc.Stats();
@@ -662,16 +647,11 @@ class BenchmarkRun {
   }
 
   const VisionBenchmarkConfig& config_;
-  const VisionConfig& vision_;
   const CameraConfig& camera_;
   const TagLayout& layout_;
   const BenchmarkImageSource& source_;
   const std::function<void(const std::string&)>& progress_;
-  TagDetector detector_;
-  const TagEdgeVerifier verifier_;
-  const PoseEstimator estimator_;
-  cv::Mat grey_;
-  std::vector<TagDetection> detections_;
+  VisionPipeline pipeline_;
   std::mt19937_64 rng_;
   VisionBenchmarkResult result_;
   std::vector<SizeBin> bins_;
