@@ -19,7 +19,6 @@ CameraRig::CameraRig(const CameraSetup& setup, std::unique_ptr<Estimator> estima
                      bool keep_depth_mask)
     : setup_(setup),
       scenes_(scenes),
-      hand_(hand),
       mount_body_(mount_body),
       keep_depth_mask_(keep_depth_mask),
       renderer_(setup.camera),

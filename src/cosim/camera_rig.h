@@ -74,7 +74,6 @@ class CameraRig {
 
   const CameraSetup& setup_;
   const SceneBuilder& scenes_;
-  const model::HandArmModel& hand_;
   int mount_body_;
   bool keep_depth_mask_;
   cam::Renderer renderer_;

@@ -8,11 +8,6 @@ void PhysicsConfig::Check(FieldChecker& c) const {
   c.Require(IsWholeMicroseconds(dt_s), "dt_s", "must be a whole number of microseconds");
 }
 
-void PhysicsConfig::Validate() const {
-  ValidateFields(*this, "physics");
-  ValidateFields(contact, "contact");
-}
-
 PhysicsConfig ParsePhysicsConfig(const vfg::ConfigNode* physics, const vfg::ConfigNode* contact) {
   PhysicsConfig c;
   if (physics) ReadFields(*physics, c);

@@ -33,8 +33,6 @@ struct PhysicsConfig {
     v("solver_iterations", s.solver_iterations, Between(1, 10000));
   }
   void Check(FieldChecker& c) const;
-  /// Throws vfg::Error naming the first field out of range.
-  void Validate() const;
 };
 
 /// Reads `physics:` and `contact:` mappings (either may be absent: defaults). Validates ranges.
