@@ -121,8 +121,8 @@ int SweepCommand(const SweepOptions& options) {
 
 int BenchSweepCommand(const BenchSweepOptions& options) {
   sweep::SweepConfig config = sweep::LoadSweepConfig(options.sweep);
-  config.smoke_episodes = options.episodes;
-  config.smoke_duration_s = options.duration_s;
+  config.smoke.episodes = options.episodes;
+  config.smoke.duration_s = options.duration_s;
   const std::vector<sweep::EpisodeSpec> episodes = sweep::SmokeEpisodes(config);
   fmt::print("bench sweep: {} episodes of {:g} s from {} ({})\n", episodes.size(),
              options.duration_s, config.name, MachineDescription());

@@ -16,14 +16,18 @@ namespace fields_detail {
 
 template <class T>
 nlohmann::json ToJson(const T& v) {
-  if constexpr (std::is_enum_v<T>) {
+  if constexpr (kIsOptional<T>) {
+    return v ? ToJson(*v) : nlohmann::json();
+  } else if constexpr (std::is_enum_v<T>) {
     return EnumName(v);
   } else if constexpr (std::is_same_v<T, std::filesystem::path>) {
     return v.string();
   } else if constexpr (std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, Eigen::Vector3f>) {
     return {static_cast<double>(v.x()), static_cast<double>(v.y()), static_cast<double>(v.z())};
-  } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
+  } else if constexpr (std::is_same_v<T, Eigen::Vector2d> || std::is_same_v<T, Eigen::Vector2i>) {
     return {v.x(), v.y()};
+  } else if constexpr (std::is_same_v<T, Interval> || std::is_same_v<T, IntRange>) {
+    return {v.lo, v.hi};
   } else if constexpr (std::is_same_v<T, Eigen::Matrix3d>) {
     nlohmann::json rows = nlohmann::json::array();
     for (int r = 0; r < 3; ++r) rows.push_back({v(r, 0), v(r, 1), v(r, 2)});
@@ -46,7 +50,10 @@ class JsonWriter {
   }
   template <class S>
   void Section(const char* key, const S& section, bool = false) {
-    json_[key] = FieldsToJson(section);
+    if constexpr (kIsOptional<S>)
+      json_[key] = section ? FieldsToJson(*section) : nlohmann::json();
+    else
+      json_[key] = FieldsToJson(section);
   }
   nlohmann::json& json() { return json_; }
 

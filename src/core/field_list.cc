@@ -43,4 +43,16 @@ std::string FieldRule::Reason() const {
   return reason;
 }
 
+namespace fields_detail {
+
+std::vector<double> ReadPair(const ConfigNode& node, const char* key, bool whole) {
+  const std::vector<double> v = node.Get<std::vector<double>>(key);
+  const char* what = whole ? "two whole numbers" : "two numbers";
+  if (v.size() != 2) node.Fail(key, fmt::format("needs {}, got {}", what, v.size()));
+  if (whole && (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1])))
+    node.Fail(key, fmt::format("needs {}", what));
+  return v;
+}
+
+}  // namespace fields_detail
 }  // namespace vfg

@@ -16,7 +16,8 @@
 // is read, so it reaches exactly the fields listed.
 //
 // Field types: double, int, std::int64_t, std::uint64_t, bool, std::string, Eigen::Vector3d,
-// Eigen::Matrix3d, std::vector<std::string>, std::filesystem::path (an existing file), enums
+// Eigen::Vector2d/2i, Eigen::Matrix3d, std::vector<std::string>, std::filesystem::path (an
+// existing file), Interval/IntRange (core/interval.h: [lo, hi], the rule on both ends), enums
 // with a name table (core/enum_names.h), and nested structs with Fields of their own (Section).
 
 #include <fmt/format.h>
@@ -25,12 +26,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
 #include <type_traits>
 
 #include "core/config_node.h"
 #include "core/enum_names.h"
 #include "core/error.h"
+#include "core/interval.h"
 #include "core/time.h"
 
 namespace vfg {
@@ -96,8 +99,27 @@ template <class T>
 constexpr bool kIsNumber = std::is_arithmetic_v<T> && !std::is_same_v<T, bool>;
 // Fixed-size Eigen vectors: the rule applies to each entry.
 template <class T>
-constexpr bool kIsVector = std::is_same_v<T, Eigen::Vector3d> ||
-                           std::is_same_v<T, Eigen::Vector3f> || std::is_same_v<T, Eigen::Vector2d>;
+constexpr bool kIsVector =
+    std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, Eigen::Vector3f> ||
+    std::is_same_v<T, Eigen::Vector2d> || std::is_same_v<T, Eigen::Vector2i>;
+template <class T>
+constexpr bool kIsOptional = false;
+template <class T>
+constexpr bool kIsOptional<std::optional<T>> = true;
+template <class T>
+constexpr bool kIsRange = std::is_same_v<T, Interval> || std::is_same_v<T, IntRange>;
+
+// Why a range breaks its rule (lo > hi, or an end outside it); empty if it keeps it.
+template <class T>
+std::string RangeProblem(const Range<T>& r, const FieldRule& rule) {
+  if (r.lo > r.hi) return "needs lo <= hi";
+  if (!rule.Admits(static_cast<double>(r.lo)) || !rule.Admits(static_cast<double>(r.hi)))
+    return "both ends " + rule.Reason();
+  return "";
+}
+
+// Two numbers of a YAML list [a, b]; whole numbers if `whole`.
+std::vector<double> ReadPair(const ConfigNode& node, const char* key, bool whole);
 
 template <class T>
 bool EntriesAdmitted(const T& v, const FieldRule& rule) {
@@ -119,7 +141,9 @@ class Reader {
   template <class T>
   void operator()(const char* key, T& value, const FieldRule& rule = {}) {
     if (!rule.required && !node_.Has(key)) return;
-    if constexpr (std::is_enum_v<T>) {
+    if constexpr (kIsOptional<T>) {
+      (*this)(key, value.emplace(), rule);
+    } else if constexpr (std::is_enum_v<T>) {
       value = node_.GetEnum(key, value);
     } else if constexpr (std::is_same_v<T, std::filesystem::path>) {
       value = node_.GetExistingFile(key);
@@ -132,9 +156,14 @@ class Reader {
     } else if constexpr (std::is_same_v<T, Eigen::Vector3f>) {
       value = node_.Get<Eigen::Vector3d>(key).cast<float>();
     } else if constexpr (std::is_same_v<T, Eigen::Vector2d>) {
-      const std::vector<double> v = node_.Get<std::vector<double>>(key);
-      if (v.size() != 2) node_.Fail(key, "needs two numbers");
+      const std::vector<double> v = ReadPair(node_, key, false);
       value = Eigen::Vector2d(v[0], v[1]);
+    } else if constexpr (std::is_same_v<T, Eigen::Vector2i>) {
+      const std::vector<double> v = ReadPair(node_, key, true);
+      value = Eigen::Vector2i(static_cast<int>(v[0]), static_cast<int>(v[1]));
+    } else if constexpr (kIsRange<T>) {
+      const std::vector<double> v = ReadPair(node_, key, std::is_same_v<T, IntRange>);
+      value = {static_cast<decltype(value.lo)>(v[0]), static_cast<decltype(value.lo)>(v[1])};
     } else {
       value = node_.Get<T>(key);
     }
@@ -142,6 +171,9 @@ class Reader {
       if (!rule.Admits(static_cast<double>(value))) node_.Fail(key, rule.Reason());
     if constexpr (kIsVector<T>)
       if (!EntriesAdmitted(value, rule)) node_.Fail(key, "entries " + rule.Reason());
+    if constexpr (kIsRange<T>)
+      if (const std::string problem = RangeProblem(value, rule); !problem.empty())
+        node_.Fail(key, problem);
   }
 
   /// A time given in seconds and kept in integer microseconds.
@@ -184,13 +216,22 @@ class Validator {
 
   template <class T>
   void operator()(const char* key, const T& value, const FieldRule& rule = {}) {
-    if constexpr (kIsNumber<T>) {
+    if constexpr (kIsOptional<T>) {
+      if (value)
+        (*this)(key, *value, rule);
+      else if (rule.required)
+        Fail(key, "is required");
+    } else if constexpr (kIsNumber<T>) {
       const double v = static_cast<double>(value);
       if (!rule.Admits(v)) Fail(key, fmt::format("= {}: {}", FormatNumber(v), rule.Reason()));
       if (rule.seconds && std::abs(v) > kMaxConfigSeconds)
         Fail(key, fmt::format("= {}: must be at most {} s", FormatNumber(v), kMaxConfigSeconds));
     } else if constexpr (kIsVector<T>) {
       if (!EntriesAdmitted(value, rule)) Fail(key, "entries " + rule.Reason());
+    } else if constexpr (kIsRange<T>) {
+      if (const std::string problem = RangeProblem(value, rule); !problem.empty())
+        Fail(key, fmt::format("= [{}, {}]: {}", FormatNumber(value.lo), FormatNumber(value.hi),
+                              problem));
     } else if constexpr (std::is_enum_v<T>) {
       if (EnumCode(value) < 0) Fail(key, "is not one of " + EnumNameList<T>());
     } else if constexpr (std::is_same_v<T, std::filesystem::path>) {
@@ -265,17 +306,29 @@ void ValidateFields(const S& s, const std::string& path) {
   }
 }
 
+// A std::optional section is engaged when its mapping is given.
 template <class S>
 void fields_detail::Reader::Section(const char* key, S& section, bool required) {
-  if (required)
-    ReadFields(node_.Child(key), section);
-  else if (const std::optional<ConfigNode> child = node_.MaybeChild(key))
+  const std::optional<ConfigNode> child =
+      required ? std::optional<ConfigNode>(node_.Child(key)) : node_.MaybeChild(key);
+  if (!child) return;
+  if constexpr (kIsOptional<S>)
+    ReadFields(*child, section.emplace());
+  else
     ReadFields(*child, section);
 }
 
 template <class S>
-void fields_detail::Validator::Section(const char* key, const S& section, bool) {
-  ValidateFields(section, path_.empty() ? std::string(key) : path_ + "." + key);
+void fields_detail::Validator::Section(const char* key, const S& section, bool required) {
+  const std::string path = path_.empty() ? std::string(key) : path_ + "." + key;
+  if constexpr (kIsOptional<S>) {
+    if (section)
+      ValidateFields(*section, path);
+    else if (required)
+      Fail(key, "is required");
+  } else {
+    ValidateFields(section, path);
+  }
 }
 
 }  // namespace vfg

@@ -173,6 +173,7 @@ void Worker(Shared* s) {
 GenerationSummary GenerateDataset(const DatasetConfig& config, const fs::path& dir,
                                   const GenerateOptions& options) {
   const auto t0 = Clock::now();
+  config.Validate();
   if (options.workers < 1) throw vfg::Error("dataset: --workers must be >= 1");
   const int workers = std::min(options.workers, config.episodes);
   const cam::CameraConfig& camera = config.base.camera->camera;

@@ -49,7 +49,8 @@ struct GenerateOptions {
   std::function<void(double sim_s_done, std::int64_t frames)> progress;
 };
 
-/// Writes the dataset into `dir` (created if needed; should be empty). Throws vfg::Error (or
+/// Writes the dataset into `dir` (created if needed; should be empty). Validates `config` first
+/// (DatasetConfig::Validate: a config built in code is checked as a file is). Throws vfg::Error (or
 /// ConfigError for an episode whose overrides do not make a valid scenario).
 GenerationSummary GenerateDataset(const DatasetConfig& config, const std::filesystem::path& dir,
                                   const GenerateOptions& options);

@@ -32,10 +32,9 @@ void NormalBasis(const Eigen::Vector3d& n, Eigen::Vector3d* a, Eigen::Vector3d* 
 
 std::string YamlColour(const Eigen::Vector3d& c) { return YamlVector(c); }
 
-Eigen::Vector3d UniformColour(BlockRandom* r, const Eigen::Vector3d& lo,
-                              const Eigen::Vector3d& hi) {
+Eigen::Vector3d UniformColour(BlockRandom* r, const ColourRange& range) {
   Eigen::Vector3d c;
-  for (int i = 0; i < 3; ++i) c[i] = r->Uniform(lo[i], hi[i]);
+  for (int i = 0; i < 3; ++i) c[i] = r->Uniform(range.color_min[i], range.color_max[i]);
   return c;
 }
 
@@ -102,7 +101,7 @@ EpisodePlan PlanEpisode(const DatasetConfig& config, int episode) {
 
   // The controller's goal.
   if (rz.target) {
-    BlockRandom r(rz.target->seed, episode, kTarget);
+    BlockRandom r(rz.target->seed.value_or(config.seed), episode, kTarget);
     const Eigen::Vector3d x_d = base.controller.x_d + r.Offset(rz.target->position_offset_m);
     const Eigen::Matrix3d R_d = base.controller.R_d * r.SmallRotation(rz.target->rotation_deg);
     o.push_back("controller.x_d=" + YamlVector(x_d));
@@ -112,7 +111,7 @@ EpisodePlan PlanEpisode(const DatasetConfig& config, int episode) {
   // Where the camera is (its mount pose, in the mount's parent frame).
   Eigen::Isometry3d X_PC = camera.camera.mount.pose;
   if (rz.camera) {
-    BlockRandom r(rz.camera->seed, episode, kCamera);
+    BlockRandom r(rz.camera->seed.value_or(config.seed), episode, kCamera);
     X_PC.translation() += r.Offset(rz.camera->position_offset_m);
     X_PC.linear() = X_PC.linear() * r.SmallRotation(rz.camera->rotation_deg);
     o.push_back(fmt::format("camera.mount={{link: \"{}\", pose: {{position: {}, rotation: {}}}}}",
@@ -122,7 +121,7 @@ EpisodePlan PlanEpisode(const DatasetConfig& config, int episode) {
 
   // Light and background colour.
   if (rz.light) {
-    BlockRandom r(rz.light->seed, episode, kLight);
+    BlockRandom r(rz.light->seed.value_or(config.seed), episode, kLight);
     const Eigen::Vector3d d = base.look.light_direction.normalized();
     Eigen::Vector3d a, b;
     NormalBasis(d, &a, &b);
@@ -135,15 +134,14 @@ EpisodePlan PlanEpisode(const DatasetConfig& config, int episode) {
       o.push_back("scene.light_intensity=" + YamlNumber(r.Uniform(*rz.light->intensity)));
   }
   if (rz.background) {
-    BlockRandom r(rz.background->seed, episode, kBackground);
-    o.push_back("scene.background=" +
-                YamlColour(UniformColour(&r, rz.background->color_min, rz.background->color_max)));
+    BlockRandom r(rz.background->seed.value_or(config.seed), episode, kBackground);
+    o.push_back("scene.background=" + YamlColour(UniformColour(&r, rz.background->colours)));
   }
 
   // A tiled wall across the camera's view, beyond the hand-arm.
   if (rz.backdrop) {
     const BackdropRandomization& b = *rz.backdrop;
-    BlockRandom r(b.seed, episode, kBackdrop);
+    BlockRandom r(b.seed.value_or(config.seed), episode, kBackdrop);
     const bool present = r.Chance(b.probability);
     const double distance = r.Uniform(b.distance_m);
     const std::uint64_t tiles_seed = r.Bits() >> 1;
@@ -156,16 +154,16 @@ EpisodePlan PlanEpisode(const DatasetConfig& config, int episode) {
           "scene.backdrop={{center: {}, normal: {}, up: {}, size: [{}, {}], tiles: [{}, {}], "
           "color_min: {}, color_max: {}, colors: {}, seed: {}}}",
           YamlVector(X_PC.translation() + distance * z), YamlVector(-z), YamlVector(-y),
-          YamlNumber(w), YamlNumber(h), b.tiles_u, b.tiles_v, YamlColour(b.color_min),
-          YamlColour(b.color_max), b.colors, tiles_seed));
+          YamlNumber(w), YamlNumber(h), b.tiles.x(), b.tiles.y(), YamlColour(b.colours.color_min),
+          YamlColour(b.colours.color_max), b.colors, tiles_seed));
     }
   }
 
   // Boxes that cross the line of sight from the camera to the object's start.
   if (rz.occluders) {
     const OccluderRandomization& oc = *rz.occluders;
-    BlockRandom r(oc.seed, episode, kOccluders);
-    const int count = r.Integer(oc.count_min, oc.count_max);
+    BlockRandom r(oc.seed.value_or(config.seed), episode, kOccluders);
+    const int count = r.Integer(oc.count.lo, oc.count.hi);
     const Eigen::Vector3d eye = X_PC.translation();
     const Eigen::Vector3d sight = base.initial.object_position - eye;
     Eigen::Vector3d a, b;
@@ -174,7 +172,7 @@ EpisodePlan PlanEpisode(const DatasetConfig& config, int episode) {
     for (int k = 0; k < count; ++k) {
       Eigen::Vector3d size;
       for (int i = 0; i < 3; ++i) size[i] = r.Uniform(oc.size_min[i], oc.size_max[i]);
-      const Eigen::Vector3d colour = UniformColour(&r, oc.color_min, oc.color_max);
+      const Eigen::Vector3d colour = UniformColour(&r, oc.colours);
       const double speed = r.Uniform(oc.speed_m_s);
       const Eigen::Vector3d crossing = eye + r.Uniform(oc.sight_fraction) * sight;
       const double t_cross = r.Uniform(oc.crossing_fraction) * duration;
@@ -192,15 +190,15 @@ EpisodePlan PlanEpisode(const DatasetConfig& config, int episode) {
 
   // Image noise and motion blur.
   if (rz.noise) {
-    BlockRandom r(rz.noise->seed, episode, kNoise);
+    BlockRandom r(rz.noise->seed.value_or(config.seed), episode, kNoise);
     o.push_back("camera.realism.noise_sigma=" + YamlNumber(r.Uniform(rz.noise->sigma)));
     o.push_back(fmt::format("camera.realism.seed={}", plan.seed));
   }
   if (rz.blur) {
     const BlurRandomization& b = *rz.blur;
-    BlockRandom r(b.seed, episode, kBlur);
+    BlockRandom r(b.seed.value_or(config.seed), episode, kBlur);
     const bool blurred = r.Chance(b.probability);
-    const int subframes = r.Integer(b.subframes_min, b.subframes_max);
+    const int subframes = r.Integer(b.subframes.lo, b.subframes.hi);
     const double exposure = r.Uniform(b.exposure_s);
     o.push_back("camera.timing.exposure_s=" + YamlNumber(blurred ? exposure : 0.0));
     o.push_back(fmt::format("camera.realism.blur_subframes={}", blurred ? subframes : 1));

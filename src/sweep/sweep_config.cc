@@ -186,13 +186,7 @@ SweepConfig LoadSweepConfig(const std::filesystem::path& file) {
   }
   if (auto o = root.MaybeChild("outage")) ReadFields(*o, c.outage);
   if (auto f = root.MaybeChild("frameout")) ReadFields(*f, c.frameout);
-  if (auto s = root.MaybeChild("smoke")) {
-    c.smoke_episodes = s->Get<int>("episodes", c.smoke_episodes);
-    s->Require(c.smoke_episodes >= 1, "episodes", "must be >= 1");
-    c.smoke_duration_s = s->GetSeconds("duration_s", c.smoke_duration_s, 0.0);
-    s->Require(c.smoke_duration_s > 0, "duration_s", "must be > 0 s");
-    s->Finish();
-  }
+  if (auto s = root.MaybeChild("smoke")) ReadFields(*s, c.smoke);
   const std::vector<vfg::ConfigNode> blocks = root.Children("blocks");
   root.Require(!blocks.empty(), "blocks", "a sweep needs at least one block");
   std::set<std::string> names;
@@ -273,10 +267,10 @@ std::vector<EpisodeSpec> EnumerateEpisodes(const SweepConfig& config) {
 std::vector<EpisodeSpec> SmokeEpisodes(const SweepConfig& config) {
   const std::vector<EpisodeSpec> all = EnumerateEpisodes(config);
   std::vector<EpisodeSpec> out;
-  const int n = std::min<int>(config.smoke_episodes, static_cast<int>(all.size()));
+  const int n = std::min<int>(config.smoke.episodes, static_cast<int>(all.size()));
   for (int k = 0; k < n; ++k) {
     EpisodeSpec e = all[static_cast<std::size_t>(k) * all.size() / n];
-    e.overrides.push_back(fmt::format("duration_s={}", Number(config.smoke_duration_s)));
+    e.overrides.push_back(fmt::format("duration_s={}", Number(config.smoke.duration_s)));
     e.id = HashId(config.base_scenario.string(), e.overrides);
     out.push_back(std::move(e));
   }

@@ -74,6 +74,18 @@ struct FrameoutTemplate {
   }
 };
 
+/// --smoke: how many episodes (spread over the list) and how long each runs.
+struct SmokeOptions {
+  int episodes = 4;
+  double duration_s = 3.0;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("episodes", s.episodes, AtLeast(1));
+    v("duration_s", s.duration_s, Above(0, "s").Seconds());
+  }
+};
+
 struct SweepConfig {
   std::filesystem::path file;
   std::string name;
@@ -83,9 +95,7 @@ struct SweepConfig {
   OutageTemplate outage;
   FrameoutTemplate frameout;
   std::vector<SweepBlock> blocks;
-  /// --smoke: how many episodes (spread over the list) and how long each runs.
-  int smoke_episodes = 4;
-  double smoke_duration_s = 3.0;
+  SmokeOptions smoke;
 };
 
 /// One episode of the sweep.
@@ -104,8 +114,8 @@ SweepConfig LoadSweepConfig(const std::filesystem::path& file);
 /// outermost, then the grid in file order, last axis fastest).
 std::vector<EpisodeSpec> EnumerateEpisodes(const SweepConfig& config);
 
-/// The episodes --smoke runs: `smoke_episodes` of them spread evenly over the list, each with
-/// duration_s = smoke_duration_s.
+/// The episodes --smoke runs: `smoke.episodes` of them spread evenly over the list, each with
+/// duration_s = smoke.duration_s.
 std::vector<EpisodeSpec> SmokeEpisodes(const SweepConfig& config);
 
 /// Names of all parameters (derived ones included), in the order of first appearance.

@@ -127,6 +127,38 @@ TEST_F(BadDatasetFiles, TheBaseScenarioMustExistAndHaveAPinholeCamera) {
   EXPECT_EQ(bad_set.key(), "controller.K_p") << bad_set.what();
 }
 
+// Expects Validate() to throw a vfg::Error whose message holds `needle`.
+void ExpectInvalid(const DatasetConfig& c, const std::string& needle) {
+  try {
+    c.Validate();
+    ADD_FAILURE() << "no error; expected one naming " << needle;
+  } catch (const vfg::Error& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(DatasetConfig, ConfigsChangedInCodeAreValidatedAsFilesAre) {
+  const DatasetConfig shipped =
+      LoadDatasetConfig(testing::SourceRoot() / "experiments" / "dataset.yaml");
+  EXPECT_NO_THROW(shipped.Validate());
+  DatasetConfig c = shipped;
+  c.episodes = 0;
+  ExpectInvalid(c, "episodes = 0");
+  c = shipped;
+  c.randomize.occluders->count = {3, 1};
+  ExpectInvalid(c, "randomize.occluders.count = [3, 1]: needs lo <= hi");
+  c = shipped;
+  c.randomize.blur->exposure_s.hi = 0.05;
+  ExpectInvalid(c, "randomize.blur.exposure_s");
+  c = shipped;
+  c.randomize.background->colours.color_min.x() = 1.0;
+  c.randomize.background->colours.color_max.x() = 0.5;
+  ExpectInvalid(c, "randomize.background.color_max");
+  c = shipped;
+  c.base.physics.dt_s = -1.0;  // the base scenario is checked too
+  ExpectInvalid(c, "dt");
+}
+
 TEST(DatasetConfig, OverridesChangeTheFilesFields) {
   const DatasetConfig c = LoadDatasetConfig(testing::SourceRoot() / "experiments" / "dataset.yaml",
                                             {"episodes=3", "duration_s=1.5"});

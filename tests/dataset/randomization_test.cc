@@ -103,7 +103,7 @@ TEST_F(Randomisation, DrawsDependOnlyOnTheSeedsAndTheEpisode) {
   EXPECT_NE(PlanEpisode(config, 7).overrides, PlanEpisode(config, 8).overrides);
   DatasetConfig other = config;
   other.seed = config.seed + 1;
-  other.randomize.target->seed = config.randomize.target->seed + 1;
+  other.randomize.target->seed = config.randomize.target->seed.value_or(config.seed) + 1;
   EXPECT_NE(PlanEpisode(other, 7).overrides, PlanEpisode(config, 7).overrides);
   // Dropping the noise block leaves the target's draws alone.
   DatasetConfig without_noise = config;
