@@ -60,24 +60,14 @@ int RenderCommand(const RenderOptions& options) {
     fmt::print(stderr, "note: the run {} before {:g} s ({}); rendering its last state at {:g} s\n",
                EnumName(summary.status), t, summary.status_detail, summary.sim_time_s);
 
-  const sim::Simulation& sim = episode.simulation();
-  const double t_state = episode.time_s();
-  const cosim::CameraView view = cosim::ViewOfEpisode(episode);
-  const Eigen::Isometry3d& X_WC = view.X_WC;
-  cam::RenderedFrame frame;
-  renderer.Render(view.scene, X_WC, cam::RenderOutputs::kRgbDepthMask, &frame);
-  const auto frame_index = static_cast<std::int64_t>(t_state * scenario.camera->camera.timing.fps);
-  cam::AddCameraNoise(scenario.camera->camera.realism, frame_index, &frame.rgb);
-
-  WritePng(staging.path() / "rgb.png", frame.rgb);
-  WritePng(staging.path() / "depth.png", FalseColourDepth(frame.depth));
-  WritePng(staging.path() / "mask.png", FalseColourMask(frame.mask));
-  WritePng(staging.path() / "mask_ids.png", frame.mask);
-  const Eigen::Isometry3d X_CO = X_WC.inverse() * sim.object().X_WO;
+  const cosim::RenderedView r = cosim::RenderEpisodeView(episode, renderer);
+  const double t_state = r.t_s;
+  WritePng(staging.path() / "rgb.png", r.frame.rgb);
+  WritePng(staging.path() / "depth.png", FalseColourDepth(r.frame.depth));
+  WritePng(staging.path() / "mask.png", FalseColourMask(r.frame.mask));
+  WritePng(staging.path() / "mask_ids.png", r.frame.mask);
   nlohmann::json tags = nlohmann::json::array();
-  for (const cam::TagVisibility& v :
-       cam::ComputeTagVisibility(scenario.camera->camera, scenario.camera->tags, X_CO, frame.mask,
-                                 cosim::instance::kObject)) {
+  for (const cam::TagVisibility& v : r.tags) {
     nlohmann::json corners = nlohmann::json::array();
     for (const Eigen::Vector2d& c : v.corners_px) corners.push_back({c.x(), c.y()});
     tags.push_back({{"id", v.id},
@@ -94,9 +84,9 @@ int RenderCommand(const RenderOptions& options) {
     legend[std::to_string(cosim::instance::kOccluderBase + k)] = scenario.occluders[k].name;
   const nlohmann::json info = {{"scenario", scenario.name},
                                {"t_s", t_state},
-                               {"X_WC", PoseJson(X_WC)},
-                               {"X_WO", PoseJson(sim.object().X_WO)},
-                               {"X_CO", PoseJson(X_CO)},
+                               {"X_WC", PoseJson(r.X_WC)},
+                               {"X_WO", PoseJson(r.X_WO)},
+                               {"X_CO", PoseJson(r.X_CO)},
                                {"tags", tags},
                                {"instance_ids", legend},
                                {"gl", renderer.gl_description()},

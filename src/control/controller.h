@@ -55,7 +55,9 @@ struct ControllerContext {
 
 /// What one control update sees.
 struct ControlInput {
-  const model::KinematicsData& kin;  ///< the hand's kinematics now
+  double t_s;                        ///< simulated time of the update [s]
+  const Eigen::VectorXd& q;          ///< joint angles now [rad]
+  const model::KinematicsData& kin;  ///< the hand's kinematics now (at q)
   const Eigen::VectorXd& qd;         ///< joint velocities now [rad/s]
   /// The object's pose now, when it is available (absent: lost, stale or not yet seen).
   const std::optional<PoseMeasurement>& measurement;

@@ -1,5 +1,6 @@
 #include "cosim/camera_view.h"
 
+#include "camera/image_noise.h"
 #include "core/error.h"
 #include "cosim/episode.h"
 
@@ -24,6 +25,22 @@ CameraView ViewOfEpisode(const Episode& episode) {
                               episode.simulation().q(), episode.simulation().object().X_WO,
                               episode.time_s(), &kin, &view.scene);
   return view;
+}
+
+RenderedView RenderEpisodeView(const Episode& episode, cam::Renderer& renderer) {
+  const CameraSetup& camera = *episode.scenario().camera;
+  const CameraView view = ViewOfEpisode(episode);
+  RenderedView r;
+  r.t_s = episode.time_s();
+  r.X_WC = view.X_WC;
+  r.X_WO = episode.simulation().object().X_WO;
+  r.X_CO = r.X_WC.inverse() * r.X_WO;
+  renderer.Render(view.scene, r.X_WC, cam::RenderOutputs::kRgbDepthMask, &r.frame);
+  const auto frame_index = static_cast<std::int64_t>(r.t_s * camera.camera.timing.fps);
+  cam::AddCameraNoise(camera.camera.realism, frame_index, &r.frame.rgb);
+  r.tags = cam::ComputeTagVisibility(camera.camera, camera.tags, r.X_CO, r.frame.mask,
+                                     instance::kObject);
+  return r;
 }
 
 }  // namespace vfg::cosim

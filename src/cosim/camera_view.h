@@ -7,7 +7,9 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "camera/render/renderer.h"
 #include "camera/render/scene.h"
+#include "camera/tag_visibility.h"
 #include "cosim/camera_setup.h"
 #include "cosim/scene_builder.h"
 #include "model/kinematics.h"
@@ -32,5 +34,19 @@ struct CameraView {
 /// The camera's view of an episode's current state (after Reset or any Step). Throws vfg::Error
 /// if its scenario has no camera.
 CameraView ViewOfEpisode(const Episode& episode);
+
+/// The episode's current state as `vfgrasp render` shows it: colour (with the camera's pixel
+/// noise for the frame index of t), depth and instance mask, the poses, and every tag's
+/// visibility (ground truth).
+struct RenderedView {
+  double t_s = 0.0;
+  cam::RenderedFrame frame;
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_CO = Eigen::Isometry3d::Identity();
+  std::vector<cam::TagVisibility> tags;
+};
+/// Renders ViewOfEpisode with `renderer` (made for the scenario's camera).
+RenderedView RenderEpisodeView(const Episode& episode, cam::Renderer& renderer);
 
 }  // namespace vfg::cosim

@@ -32,14 +32,15 @@ double Since(Clock::time_point t0) {
 struct Episode::Loop {
   Loop(const Episode& e, const EpisodeOutputs& out)
       : outputs(out),
-        entry(*control::FindController(e.scenario_.controller.variant)),
+        entry(e.plugins_.controller ? *e.plugins_.controller
+                                    : *control::FindController(e.scenario_.controller.variant)),
         context(e.scenario_.controller.Context(e.hand_)),
         controller(entry.make(context)),
         kin(e.hand_),
         lost_since(e.hand_.fingertips.size(), -1) {}
 
   EpisodeOutputs outputs;
-  const control::ControllerEntry& entry;
+  control::ControllerEntry entry;
   control::ControllerContext context;
   std::unique_ptr<control::Controller> controller;
   std::unique_ptr<SceneBuilder> scenes;
@@ -66,8 +67,9 @@ struct Episode::Loop {
 
 std::vector<std::string> Episode::TraceColumns() { return TraceColumnNames(); }
 
-Episode::Episode(const Scenario& scenario)
+Episode::Episode(const Scenario& scenario, EpisodePlugins plugins)
     : scenario_((scenario.Validate(), scenario)),
+      plugins_(std::move(plugins)),
       hand_(model::LoadHandArmUrdf(scenario.model.hand_arm_urdf, scenario.model.joint_order,
                                    scenario.model.fingertip_links)),
       object_(model::LoadObjectUrdf(scenario.model.object_urdf)),
@@ -103,8 +105,11 @@ void Episode::Reset(const EpisodeOutputs& outputs) {
   const bool reads_truth = l.entry.pose_source == control::PoseSource::kTruth;
   if (sc.camera && (!reads_truth || !outputs.video_file.empty() || outputs.on_frame)) {
     l.scenes = std::make_unique<SceneBuilder>(hand_, object_, sc.camera->tags, sc.look);
+    const EstimatorContext context{*sc.camera, sc.estimation.vision};
     l.rig = std::make_unique<CameraRig>(
-        *sc.camera, MakeEstimator(sc.estimation.estimator, {*sc.camera, sc.estimation.vision}),
+        *sc.camera,
+        plugins_.estimator ? plugins_.estimator->make(context)
+                           : MakeEstimator(sc.estimation.estimator, context),
         *l.scenes, hand_, camera_mount_body_, outputs.depth_and_mask);
     if (!outputs.video_file.empty())
       l.video = std::make_unique<CameraVideo>(outputs.video_file, sc.camera->camera);
@@ -115,7 +120,7 @@ void Episode::Reset(const EpisodeOutputs& outputs) {
   l.controls_per_trace =
       std::max(1LL, std::llround(sc.controller.rate_hz / sc.output.trace_rate_hz));
   l.t_end = SecondsToUs(sc.duration_s);
-  l.s.controller = sc.controller.variant;
+  l.s.controller = l.entry.name;
   l.s.min_dr_m = std::numeric_limits<double>::infinity();
   l.s.max_dr_m = -std::numeric_limits<double>::infinity();
 }
@@ -138,6 +143,13 @@ bool Episode::StepUntil(double t_s) {
   bool running = !loop().done;
   while (running && sim_->time_us() < t) running = Step();
   return running;
+}
+
+void Episode::Abort(const std::string& detail) {
+  if (loop().done) return;
+  loop_->s.status = RunStatus::kError;
+  loop_->s.status_detail = detail;
+  End();
 }
 
 EpisodeSummary Episode::Run(const EpisodeOutputs& outputs) {
@@ -183,7 +195,7 @@ bool Episode::ControlStage(TimeUs t) {
   const auto t0 = Clock::now();
   const std::optional<control::PoseMeasurement> pose = EstimateStage(t);
   const control::ControllerState before = l.state;
-  l.out = l.controller->Compute({l.kin, sim_->qd(), pose}, &l.state);
+  l.out = l.controller->Compute({UsToSeconds(t), sim_->q(), l.kin, sim_->qd(), pose}, &l.state);
   if (control::IsObjectVirtualSwitch(before.mode, l.state.mode)) ProbeSwitch(before, l.out);
   l.s.stage_times.control += Since(t0);
 
@@ -213,8 +225,8 @@ void Episode::ProbeSwitch(const control::ControllerState& before,
   control::ControllerState alt_state = before;
   const std::optional<control::PoseMeasurement> old_input =
       loss ? before.last : std::optional<control::PoseMeasurement>();
-  const control::ControlOutput alt =
-      l.controller->Compute({l.kin, sim_->qd(), old_input}, &alt_state);
+  const control::ControlOutput alt = l.controller->Compute(
+      {UsToSeconds(sim_->time_us()), sim_->q(), l.kin, sim_->qd(), old_input}, &alt_state);
   l.outages.RecordSwitch(loss, (out.torques.u - alt.torques.u).norm() / alt.torques.u.norm());
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "control/controller.h"
+#include "control/controller_registry.h"
 #include "core/enum_names.h"
 #include "cosim/camera_rig.h"
 #include "cosim/grasp_checks.h"
@@ -74,6 +75,13 @@ struct EpisodeOutputs {
   bool depth_and_mask = false;
 };
 
+/// A controller and an estimator given in code instead of the ones the scenario names (e.g. the
+/// Python module's callbacks). Either may be left out.
+struct EpisodePlugins {
+  std::optional<control::ControllerEntry> controller;  ///< instead of `controller.variant`
+  std::optional<EstimatorEntry> estimator;             ///< instead of `estimation.estimator`
+};
+
 /// One run of a scenario that can be stepped. Run() is Reset() and Step() until done(), with
 /// the outputs; between steps everything a user would want to look at can be read.
 ///
@@ -90,7 +98,7 @@ class Episode {
  public:
   /// Loads the models the scenario names (throws vfg::Error for missing or invalid assets) and
   /// validates the scenario (so that one built in code is checked too).
-  explicit Episode(const Scenario& scenario);
+  explicit Episode(const Scenario& scenario, EpisodePlugins plugins = {});
   ~Episode();
 
   /// Puts the world in the initial state and starts a run writing `outputs`. With a controller
@@ -103,6 +111,9 @@ class Episode {
   bool StepUntil(double t_s);
   /// Reset(outputs), Step() to the end, and the summary.
   EpisodeSummary Run(const EpisodeOutputs& outputs = {});
+  /// Ends a running episode with status `error` and `detail` (e.g. a plug-in that failed
+  /// mid-step); the summary is completed as at any other end. Does nothing once done().
+  void Abort(const std::string& detail);
 
   // ---- Between steps (after Reset) ----
   bool done() const;
@@ -155,6 +166,7 @@ class Episode {
   bool End();
 
   Scenario scenario_;
+  EpisodePlugins plugins_;
   model::HandArmModel hand_;
   model::RigidObjectModel object_;
   std::unique_ptr<sim::Simulation> sim_;

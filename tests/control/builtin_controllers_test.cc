@@ -15,7 +15,7 @@ namespace {
 class Switching : public ::testing::Test {
  protected:
   void SetUp() override {
-    model::ComputeKinematics(hand, testing::Table3Q(), &kin);
+    model::ComputeKinematics(hand, q, &kin);
     qd = Eigen::VectorXd::LinSpaced(18, -0.1, 0.2);
     measured.x = Eigen::Vector3d(0.15, 0.49, 0.69);
     measured.R = ExpSO3(Eigen::Vector3d(0.05, -0.1, 0.2));
@@ -29,10 +29,11 @@ class Switching : public ::testing::Test {
   // One update: the torques into *u, the output into *out.
   void Update(const Controller& c, const std::optional<PoseMeasurement>& m, ControllerState* state,
               ControlTorques* u, ControlOutput* out) const {
-    *out = c.Compute({kin, qd, m}, state);
+    *out = c.Compute({0.0, q, kin, qd, m}, state);
     *u = out->torques;
   }
   model::HandArmModel hand = testing::PaperHand();
+  Eigen::VectorXd q = testing::Table3Q();
   model::KinematicsData kin{hand};
   ControllerConfig table2 = PaperTable2();
   Eigen::VectorXd qd;

@@ -41,14 +41,15 @@ TEST(ControllerRegistry, BuildsARegisteredControllerOfOurOwn) {
                       [](const ControllerContext& c) { return std::make_unique<DampingOnly>(c); }});
   const model::HandArmModel hand = testing::PaperHand();
   model::KinematicsData kin(hand);
-  model::ComputeKinematics(hand, testing::Table3Q(), &kin);
+  const Eigen::VectorXd q = testing::Table3Q();
+  model::ComputeKinematics(hand, q, &kin);
   const ControllerConfig config = PaperTable2();
   const std::unique_ptr<Controller> c = MakeController("damping_only_unit", config.Context(hand));
   const Eigen::VectorXd qd = Eigen::VectorXd::Constant(18, 0.5);
   ControllerState state;
-  const ControlOutput out = c->Compute({kin, qd, std::nullopt}, &state);
+  const ControlOutput out = c->Compute({0.0, q, kin, qd, std::nullopt}, &state);
   EXPECT_LT((out.torques.u + 0.5 * config.damping).norm(), 1e-15);
-  c->Compute({kin, qd, std::nullopt}, &state);
+  c->Compute({0.0, q, kin, qd, std::nullopt}, &state);
   EXPECT_EQ(state.memory[0], 2.0);
 }
 
