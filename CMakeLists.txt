@@ -11,6 +11,9 @@ endif()
 
 option(VFGRASP_WERROR "Treat compiler warnings as errors on vfgrasp targets" OFF)
 option(VFGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VFGRASP_BUILD_PYTHON "Build the Python module (build/python/vfgrasp*.so)" ON)
+# The libraries are linked into the Python module too: position-independent code.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Dependencies, all from Debian 12 packages (see .ci/install-deps).
 find_package(PkgConfig REQUIRED)
@@ -27,6 +30,15 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio aruco)
 find_package(apriltag REQUIRED)
 find_package(Threads REQUIRED)
+if(VFGRASP_BUILD_PYTHON)
+  # Debian's interpreter, where python3-numpy, python3-pytest and python3-opencv live.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
 
 # Warnings for our own targets only (third-party headers are included as SYSTEM).
 function(vfgrasp_target_flags target)

@@ -18,3 +18,16 @@ foreach(dir core model sim control cosim app camera sweep dataset)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The Python module's tests (pytest from Debian), one ctest entry per file.
+if(VFGRASP_BUILD_PYTHON)
+  file(GLOB python_tests ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${python_tests})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    add_test(NAME python.${test_name}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python.${test_name} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/experiments/python;VFGRASP_BIN=$<TARGET_FILE:vfgrasp>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

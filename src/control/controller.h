@@ -61,6 +61,10 @@ struct ControlInput {
   const Eigen::VectorXd& qd;         ///< joint velocities now [rad/s]
   /// The object's pose now, when it is available (absent: lost, stale or not yet seen).
   const std::optional<PoseMeasurement>& measurement;
+  /// True when the loop asks, on a copy of the state, what the other mode's torque would have
+  /// been (the torque jump at a switch); a controller with memory outside ControllerState must
+  /// not update it then.
+  bool what_if = false;
 };
 
 /// Mutable state carried between control updates.

@@ -226,7 +226,7 @@ void Episode::ProbeSwitch(const control::ControllerState& before,
   const std::optional<control::PoseMeasurement> old_input =
       loss ? before.last : std::optional<control::PoseMeasurement>();
   const control::ControlOutput alt = l.controller->Compute(
-      {UsToSeconds(sim_->time_us()), sim_->q(), l.kin, sim_->qd(), old_input}, &alt_state);
+      {UsToSeconds(sim_->time_us()), sim_->q(), l.kin, sim_->qd(), old_input, true}, &alt_state);
   l.outages.RecordSwitch(loss, (out.torques.u - alt.torques.u).norm() / alt.torques.u.norm());
 }
 

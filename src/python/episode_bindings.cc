@@ -1,0 +1,286 @@
+// vfgrasp.Episode (a steppable run), vfgrasp.run and vfgrasp.render.
+
+#include <fmt/format.h>
+
+#include "app/run_command.h"
+#include "callback.h"
+#include "cosim/camera_view.h"
+#include "cosim/episode.h"
+#include "cosim/summary_json.h"
+#include "frame.h"
+#include "py_controller.h"
+#include "py_estimator.h"
+#include "python_module.h"
+#include "scenario_handle.h"
+
+namespace vfg::python {
+namespace {
+
+// The plug-ins of a run: Python functions in place of the scenario's controller / estimator.
+cosim::EpisodePlugins Plugins(const cosim::Scenario& sc, const py::object& controller,
+                              const py::object& estimator, const py::object& pose_source) {
+  cosim::EpisodePlugins plugins;
+  if (!controller.is_none()) {
+    control::PoseSource source = control::FindController(sc.controller.variant)->pose_source;
+    if (!pose_source.is_none()) {
+      const std::string name = pose_source.cast<std::string>();
+      if (name != "estimator" && name != "truth")
+        throw py::value_error("pose_source must be 'estimator' or 'truth', got '" + name + "'");
+      source = name == "truth" ? control::PoseSource::kTruth : control::PoseSource::kEstimator;
+    }
+    plugins.controller = PythonControllerEntry(controller, source);
+  }
+  if (!estimator.is_none()) {
+    if (!sc.camera)
+      throw vfg::Error(sc.file.string() + ": an estimator needs a camera, the scenario has none");
+    plugins.estimator = PythonEstimatorEntry(estimator);
+  }
+  return plugins;
+}
+
+// Runs f without the GIL; a Python exception from a callback is re-raised (after on_error).
+template <class F, class E>
+auto WithoutGil(F&& f, E&& on_error) -> decltype(f()) {
+  std::optional<py::error_already_set> raised;
+  std::string detail;
+  try {
+    py::gil_scoped_release release;
+    return f();
+  } catch (const CallbackError& e) {
+    raised = e.error();
+    detail = e.what();
+  }
+  on_error(detail);
+  throw *raised;
+}
+
+py::dict RunResult(const cosim::EpisodeSummary& summary, const cosim::Trace& trace) {
+  py::dict result;
+  result["summary"] = JsonToPython(cosim::SummaryToJson(summary));
+  result["trace"] = TraceToDict(trace);
+  return result;
+}
+
+py::dict ContactDict(const sim::ContactState& c) {
+  py::dict d;
+  d["in_contact"] = c.in_contact;
+  d["dr"] = c.dr;
+  d["normal_force"] = c.normal_force;
+  d["tangential_force"] = c.tangential_force_W;
+  d["point"] = c.point_W;
+  d["normal"] = c.normal_W;
+  return d;
+}
+
+class PyEpisode {
+ public:
+  PyEpisode(const ScenarioHandle& sc, const py::object& controller, const py::object& estimator,
+            const py::object& pose_source, bool depth_and_mask)
+      : episode_(sc.scenario, Plugins(sc.scenario, controller, estimator, pose_source)),
+        depth_and_mask_(depth_and_mask) {
+    Reset();
+  }
+
+  void Reset() {
+    trace_ = std::make_unique<cosim::Trace>(cosim::Episode::TraceColumns());
+    cosim::EpisodeOutputs outputs;
+    outputs.trace = trace_.get();
+    outputs.depth_and_mask = depth_and_mask_;
+    episode_.Reset(outputs);
+  }
+  bool Step() {
+    return WithoutGil([&] { return episode_.Step(); }, Abort());
+  }
+  bool StepUntil(double t) {
+    return WithoutGil([&] { return episode_.StepUntil(t); }, Abort());
+  }
+  py::dict Run() {
+    WithoutGil(
+        [&] {
+          while (episode_.Step()) {
+          }
+          return true;
+        },
+        Abort());
+    return RunResult(episode_.summary(), *trace_);
+  }
+
+  const cosim::Episode& episode() const { return episode_; }
+  const cosim::Trace& trace() const { return *trace_; }
+
+  py::object Measurement() const {
+    const std::optional<cosim::CameraMeasurement>& m = episode_.last_measurement();
+    if (!m || !m->valid) return py::none();
+    py::dict d = PoseToDict(m->X_WO);
+    d["frame"] = m->frame;
+    d["t_capture"] = UsToSeconds(m->t_capture_us);
+    d["t_release"] = UsToSeconds(m->t_release_us);
+    d["tag_ids"] = m->tag_ids;
+    return d;
+  }
+  py::object MeasurementReason() const {
+    const std::optional<cosim::CameraMeasurement>& m = episode_.last_measurement();
+    if (!m) return py::str("no_measurement_yet");
+    if (m->valid) return py::none();
+    return py::str(EnumName(m->reason));
+  }
+
+ private:
+  std::function<void(const std::string&)> Abort() {
+    return [this](const std::string& detail) { episode_.Abort(detail); };
+  }
+
+  cosim::Episode episode_;
+  bool depth_and_mask_ = false;
+  std::unique_ptr<cosim::Trace> trace_;
+};
+
+py::dict Render(const ScenarioHandle& sc, double t) {
+  const cosim::Scenario& scenario = sc.scenario;
+  if (!scenario.camera) throw vfg::Error(scenario.file.string() + ": the scenario has no camera");
+  if (!(t >= 0.0 && t <= scenario.duration_s))
+    throw py::value_error(fmt::format("t = {} is outside [0, {}] s", t, scenario.duration_s));
+  cosim::Episode episode(scenario);
+  cosim::RenderedView view;
+  {
+    py::gil_scoped_release release;
+    cam::Renderer renderer(scenario.camera->camera);
+    episode.Reset();
+    episode.StepUntil(t);
+    view = cosim::RenderEpisodeView(episode, renderer);
+  }
+  auto images = std::make_shared<Frame>();
+  images->bgr = view.frame.rgb;
+  images->depth = view.frame.depth;
+  images->mask = view.frame.mask;
+  images->t_capture_s = view.t_s;
+  images->X_WC = view.X_WC;
+  const py::object owner = py::cast(images);
+  py::dict r;
+  r["t"] = view.t_s;
+  r["rgb"] = RgbView(images->bgr, owner);
+  r["bgr"] = ImageView(images->bgr, owner);
+  r["depth"] = ImageView(images->depth, owner);
+  r["mask"] = ImageView(images->mask, owner);
+  r["X_WC"] = Eigen::Matrix4d(view.X_WC.matrix());
+  r["X_WO"] = Eigen::Matrix4d(view.X_WO.matrix());
+  r["X_CO"] = Eigen::Matrix4d(view.X_CO.matrix());
+  py::list tags;
+  for (const cam::TagVisibility& v : view.tags) {
+    py::dict tag;
+    tag["id"] = v.id;
+    tag["faces_camera"] = v.faces_camera;
+    tag["area_px"] = v.area_px;
+    tag["in_frame_fraction"] = v.in_frame_fraction;
+    tag["visible_fraction"] = v.visible_fraction;
+    tag["corners_px"] = v.corners_px;
+    tags.append(tag);
+  }
+  r["tags"] = tags;
+  return r;
+}
+
+py::dict Run(const ScenarioHandle& sc, const py::object& out, const py::object& controller,
+             const py::object& estimator, const py::object& pose_source, bool video, bool force) {
+  cosim::EpisodePlugins plugins = Plugins(sc.scenario, controller, estimator, pose_source);
+  const auto ignore = [](const std::string&) {};
+  if (out.is_none()) {
+    cosim::Episode episode(sc.scenario, std::move(plugins));
+    cosim::Trace trace(cosim::Episode::TraceColumns());
+    cosim::EpisodeOutputs outputs;
+    outputs.trace = &trace;
+    const cosim::EpisodeSummary summary = WithoutGil([&] { return episode.Run(outputs); }, ignore);
+    return RunResult(summary, trace);
+  }
+  const std::string dir = py::str(out).cast<std::string>();
+  app::RunWriteOptions options;
+  options.progress = false;
+  options.no_video = !video;
+  options.force = force;
+  options.overrides = sc.overrides;
+  const app::ScenarioRun run = WithoutGil(
+      [&] { return app::RunScenarioInto(sc.scenario, dir, options, std::move(plugins)); }, ignore);
+  return RunResult(run.summary, run.trace);
+}
+
+}  // namespace
+
+void BindEpisode(py::module_& m) {
+  py::class_<PyEpisode>(m, "Episode",
+                        "A run you can step: physics, camera, estimator and controller in one "
+                        "loop. Starts reset (t = 0).")
+      .def(py::init<const ScenarioHandle&, const py::object&, const py::object&, const py::object&,
+                    bool>(),
+           py::arg("scenario"), py::arg("controller") = py::none(),
+           py::arg("estimator") = py::none(), py::arg("pose_source") = py::none(),
+           py::arg("depth_and_mask") = false,
+           "controller: f(vfgrasp.ControlInput) -> torques (18) or (torques, mode), called at the "
+           "controller's rate; estimator: f(vfgrasp.Frame, vfgrasp.Camera) -> X_CO (4x4 or (R, "
+           "t)), None, or (None, reason[, detail]), called at every capture; pose_source "
+           "('estimator' | 'truth'): where a Python controller's pose comes from (default: as "
+           "the scenario's controller); depth_and_mask: render them for every frame.")
+      .def("reset", &PyEpisode::Reset, "back to t = 0 (a new trace)")
+      .def("step", &PyEpisode::Step, "one physics step; False once the run has ended")
+      .def("step_until", &PyEpisode::StepUntil, py::arg("t"),
+           "steps until time t [s] or the end; False once the run has ended")
+      .def("run", &PyEpisode::Run, "steps to the end; {'summary': dict, 'trace': {column: array}}")
+      .def_property_readonly("t", [](const PyEpisode& e) { return e.episode().time_s(); })
+      .def_property_readonly("q", [](const PyEpisode& e) { return e.episode().q(); })
+      .def_property_readonly("qd", [](const PyEpisode& e) { return e.episode().qd(); })
+      .def_property_readonly(
+          "object_pose",
+          [](const PyEpisode& e) { return PoseToDict(e.episode().object_state().X_WO); },
+          "the true object pose {position, rotation}")
+      .def_property_readonly(
+          "fingertips",
+          [](const PyEpisode& e) {
+            py::list tips;
+            for (const sim::ContactState& c : e.episode().contacts()) tips.append(ContactDict(c));
+            return tips;
+          },
+          "per fingertip: in_contact, dr [m], normal_force [N], tangential_force, point, normal")
+      .def_property_readonly(
+          "frame",
+          [](const PyEpisode& e) -> py::object {
+            const cosim::CapturedFrame* f = e.episode().last_frame();
+            if (!f) return py::none();
+            return py::cast(std::make_shared<Frame>(CopiedFrame(*f)));
+          },
+          "the last camera frame (a copy), or None")
+      .def_property_readonly("measurement", &PyEpisode::Measurement,
+                             "the newest released pose {position, rotation, frame, t_capture, "
+                             "t_release, tag_ids} (world frame), or None when it is invalid")
+      .def_property_readonly("measurement_reason", &PyEpisode::MeasurementReason,
+                             "why the newest measurement is invalid (None when valid)")
+      .def_property_readonly(
+          "availability",
+          [](const PyEpisode& e) { return EnumName(e.episode().availability().state); },
+          "whether the controller had a pose at the last update, or why not")
+      .def_property_readonly(
+          "mode", [](const PyEpisode& e) { return EnumName(e.episode().controller_state().mode); })
+      .def_property_readonly(
+          "torques", [](const PyEpisode& e) { return e.episode().control_output().torques.u; },
+          "the torques of the last control update")
+      .def_property_readonly("done", [](const PyEpisode& e) { return e.episode().done(); })
+      .def_property_readonly(
+          "status", [](const PyEpisode& e) { return EnumName(e.episode().summary().status); })
+      .def_property_readonly("summary",
+                             [](const PyEpisode& e) {
+                               return JsonToPython(cosim::SummaryToJson(e.episode().summary()));
+                             })
+      .def_property_readonly(
+          "trace", [](const PyEpisode& e) { return TraceToDict(e.trace()); },
+          "{column: array} of the rows so far");
+  m.def("run", &Run, py::arg("scenario"), py::arg("out") = py::none(),
+        py::arg("controller") = py::none(), py::arg("estimator") = py::none(),
+        py::arg("pose_source") = py::none(), py::arg("video") = true, py::arg("force") = false,
+        "Runs a scenario to the end: {'summary': dict, 'trace': {column: array}}. out: a folder "
+        "to write as `vfgrasp run --out` does (None: nothing written). controller, estimator, "
+        "pose_source: as for Episode.");
+  m.def("render", &Render, py::arg("scenario"), py::arg("t"),
+        "The camera's view at time t as `vfgrasp render` writes it: rgb/bgr/depth/mask arrays, "
+        "X_WC, X_WO, X_CO (4x4) and each tag's visibility.");
+  m.attr("TRACE_COLUMNS") = cosim::Episode::TraceColumns();
+}
+
+}  // namespace vfg::python

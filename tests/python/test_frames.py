@@ -1,0 +1,42 @@
+"""What Python sees of the camera: ep.frame equals `vfgrasp render`'s rgb.png byte for byte."""
+import subprocess
+
+import cv2
+import numpy as np
+
+import vfgrasp
+
+
+def test_episode_frame_equals_the_render_commands_png(experiment, vfgrasp_bin, tmp_path):
+    sc = vfgrasp.load_scenario(experiment("fig4"))
+    ep = vfgrasp.Episode(sc)
+    ep.step_until(1.0)
+    frame = ep.frame
+    assert frame.index == 29 and abs(frame.t_capture - 29 / 30) < 1e-6
+    out = tmp_path / "render"
+    subprocess.run([vfgrasp_bin, "render", experiment("fig4"), "--at", repr(frame.t_capture),
+                    "--out", str(out), "--quiet"], check=True)
+    png = cv2.imread(str(out / "rgb.png"), cv2.IMREAD_UNCHANGED)  # B G R
+    assert png.shape == frame.bgr.shape
+    assert np.array_equal(png, frame.bgr)
+    assert np.array_equal(png[..., ::-1], frame.rgb)
+    # vfgrasp.render gives the same image and the tags' ground truth.
+    view = vfgrasp.render(sc, frame.t_capture)
+    assert np.array_equal(view["bgr"], png)
+    assert {t["id"] for t in view["tags"]} == set(range(8))
+    ids = cv2.imread(str(out / "mask_ids.png"), cv2.IMREAD_UNCHANGED)
+    assert np.array_equal(view["mask"], ids)
+
+
+def test_frames_are_snapshots_and_depth_comes_when_asked(experiment):
+    sc = vfgrasp.load_scenario(experiment("fig4"))
+    ep = vfgrasp.Episode(sc, depth_and_mask=True)
+    ep.step_until(0.2)
+    first = ep.frame
+    kept = first.rgb.copy()
+    ep.step_until(0.5)
+    assert ep.frame.index > first.index
+    assert np.array_equal(first.rgb, kept)  # the snapshot did not change
+    assert first.depth.dtype == np.float32 and first.mask.dtype == np.uint16
+    assert first.depth.max() > 0.1
+    assert vfgrasp.Episode(sc).frame is None
