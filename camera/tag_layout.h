@@ -12,10 +12,24 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/field_list.h"
+
 namespace vfg::cam {
+
+/// A vertex of a face's outline in face coordinates (u, v) [m].
+struct FaceVertex {
+  double u = 0.0, v = 0.0;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& f) {
+    f("u", s.u, NoRule().Required());
+    f("v", s.v, NoRule().Required());
+  }
+};
 
 /// A planar face of the object, in the object frame.
 struct ObjectFace {
@@ -23,15 +37,28 @@ struct ObjectFace {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();   ///< a point on the face [m]
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< outward unit normal
   Eigen::Vector3d u_axis = Eigen::Vector3d::UnitX();  ///< unit in-face axis, orthogonal to normal
-  Eigen::Vector2d u_range = {-1, 1};  ///< extent of the face along u from origin [m]
-  Eigen::Vector2d v_range = {-1, 1};  ///< extent of the face along v from origin [m]
-  /// The face's outline as a convex polygon in (u, v), counter-clockwise; built from the ranges
-  /// when the file gives `u_range`/`v_range`, or given directly as `polygon` (e.g. a triangle).
+  /// Extents of a rectangular face along u and v from origin [m] (or `polygon` instead).
+  std::optional<Eigen::Vector2d> u_range, v_range;
+  /// The outline of a face that is not a rectangle: convex, counter-clockwise in (u, v).
+  std::vector<FaceVertex> polygon;
+  /// The face's outline as a convex polygon in (u, v), counter-clockwise: `polygon`, or the
+  /// rectangle of the ranges (derived by TagLayout::Derive).
   std::vector<Eigen::Vector2d> outline;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("name", s.name, NoRule().Required());
+    v("origin", s.origin, NoRule().Required());
+    v("normal", s.normal, NoRule().Required());
+    v("u_axis", s.u_axis, NoRule().Required());
+    v("u_range", s.u_range);
+    v("v_range", s.v_range);
+    v.List("polygon", s.polygon);
+  }
+  void Check(FieldChecker& c) const;
 
   /// True if (u, v) lies on the face (inside the outline, within `tolerance` m).
   bool Contains(const Eigen::Vector2d& uv, double tolerance = 1e-9) const;
-
   Eigen::Vector3d v_axis() const { return normal.cross(u_axis); }
 };
 
@@ -43,10 +70,19 @@ struct TagPlacement {
   double size_m = 0.05;
   /// Tag centre in face coordinates (u, v) [m].
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
-  /// In-plane rotation of x_T from u toward v [rad].
-  double rotation_rad = 0.0;
-  /// Tag pose in the object frame (derived from the fields above).
+  /// In-plane rotation of x_T from u toward v [deg].
+  double rotation_deg = 0.0;
+  /// Tag pose in the object frame (derived from the fields above by TagLayout::Derive).
   Eigen::Isometry3d X_OT = Eigen::Isometry3d::Identity();
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("id", s.id, Between(0, 586).Required().Note("tag36h11 ids"));
+    v("face", s.face, NoRule().Required());
+    v("size", s.size_m, FieldRule{0, 1, true, true, "m"}.Required());
+    v("position", s.position, NoRule().Required());
+    v("rotation_deg", s.rotation_deg);
+  }
 };
 
 /// The object's tags.
@@ -56,6 +92,21 @@ struct TagLayout {
   double surface_offset_m = 0.0;
   std::vector<ObjectFace> faces;
   std::vector<TagPlacement> tags;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("family", s.family, NoRule().Required());
+    v("surface_offset_m", s.surface_offset_m, FieldRule{0, 0.01, false, true, "m"});
+    v.List("faces", s.faces, true);
+    v.List("tags", s.tags, true);
+  }
+  /// Unique face names and tag ids, known faces, every tag (with its white border) on its face.
+  void Check(FieldChecker& c) const;
+  /// Makes the derived parts (unit axes, outlines, tag poses) from the fields; call after
+  /// changing a layout in code.
+  void Derive();
+  /// Checks a layout built or changed in code as the loader checks a file (vfg::Error).
+  void Validate() const;
 
   /// Tag with this id, or nullptr.
   const TagPlacement* FindTag(int id) const;

@@ -55,6 +55,12 @@ class JsonWriter {
     else
       json_[key] = FieldsToJson(section);
   }
+  template <class S>
+  void List(const char* key, const std::vector<S>& items, bool = false) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const S& item : items) list.push_back(FieldsToJson(item));
+    json_[key] = list;
+  }
   nlohmann::json& json() { return json_; }
 
  private:

@@ -45,6 +45,27 @@ std::string FieldRule::Reason() const {
 
 namespace fields_detail {
 
+void NodeChecker::Require(bool condition, std::string_view key, const std::string& reason) {
+  if (condition) return;
+  const std::size_t dot = key.find('.'), bracket = key.find('[');
+  if (bracket != std::string_view::npos && bracket < dot) {
+    // "list[i].rest": the i-th entry of the list
+    const std::string_view list = key.substr(0, bracket);
+    const std::size_t close = key.find(']', bracket);
+    const std::size_t index = std::stoul(std::string(key.substr(bracket + 1, close - bracket - 1)));
+    if (node_.Has(list)) {
+      const std::vector<ConfigNode> entries = node_.Children(list);
+      if (index < entries.size() && close + 1 < key.size())
+        NodeChecker(entries[index]).Require(false, key.substr(close + 2), reason);
+    }
+    node_.Fail(list, reason);
+  }
+  if (dot != std::string_view::npos)
+    if (const std::optional<ConfigNode> child = node_.MaybeChild(key.substr(0, dot)))
+      NodeChecker(*child).Require(false, key.substr(dot + 1), reason);
+  node_.Fail(key, reason);
+}
+
 std::vector<double> ReadPair(const ConfigNode& node, const char* key, bool whole) {
   const std::vector<double> v = node.Get<std::vector<double>>(key);
   const char* what = whole ? "two whole numbers" : "two numbers";

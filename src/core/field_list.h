@@ -29,6 +29,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "core/config_node.h"
 #include "core/enum_names.h"
@@ -187,23 +188,21 @@ class Reader {
   /// A nested struct read from the mapping `key` (absent: left as it is, unless required).
   template <class S>
   void Section(const char* key, S& section, bool required = false);
+  /// A list of nested structs read from the sequence `key` (absent: left as it is, unless
+  /// required).
+  template <class S>
+  void List(const char* key, std::vector<S>& items, bool required = false);
 
  private:
   const ConfigNode& node_;
 };
 
-// Reports at the line of `key`; "a.b" names key b of the child mapping a.
+// Reports at the line of `key`; "a.b" names key b of the child mapping a, "a[2].b" key b of
+// the third entry of the list a.
 class NodeChecker final : public FieldChecker {
  public:
   explicit NodeChecker(const ConfigNode& node) : node_(node) {}
-  void Require(bool condition, std::string_view key, const std::string& reason) override {
-    if (condition) return;
-    const std::size_t dot = key.find('.');
-    if (dot != std::string_view::npos)
-      if (const std::optional<ConfigNode> child = node_.MaybeChild(key.substr(0, dot)))
-        NodeChecker(*child).Require(false, key.substr(dot + 1), reason);
-    node_.Fail(key, reason);
-  }
+  void Require(bool condition, std::string_view key, const std::string& reason) override;
 
  private:
   const ConfigNode& node_;
@@ -248,6 +247,8 @@ class Validator {
 
   template <class S>
   void Section(const char* key, const S& section, bool required = false);
+  template <class S>
+  void List(const char* key, const std::vector<S>& items, bool required = false);
 
   [[noreturn]] void Fail(std::string_view key, const std::string& what) const {
     throw vfg::Error(fmt::format("{}{}{} {}", path_, path_.empty() ? "" : ".", key, what));
@@ -319,6 +320,13 @@ void fields_detail::Reader::Section(const char* key, S& section, bool required) 
 }
 
 template <class S>
+void fields_detail::Reader::List(const char* key, std::vector<S>& items, bool required) {
+  if (!required && !node_.Has(key)) return;
+  items.clear();
+  for (const ConfigNode& child : node_.Children(key)) ReadFields(child, items.emplace_back());
+}
+
+template <class S>
 void fields_detail::Validator::Section(const char* key, const S& section, bool required) {
   const std::string path = path_.empty() ? std::string(key) : path_ + "." + key;
   if constexpr (kIsOptional<S>) {
@@ -329,6 +337,14 @@ void fields_detail::Validator::Section(const char* key, const S& section, bool r
   } else {
     ValidateFields(section, path);
   }
+}
+
+template <class S>
+void fields_detail::Validator::List(const char* key, const std::vector<S>& items, bool required) {
+  if (required && items.empty()) Fail(key, "needs at least one entry");
+  const std::string path = path_.empty() ? std::string(key) : path_ + "." + key;
+  for (std::size_t i = 0; i < items.size(); ++i)
+    ValidateFields(items[i], fmt::format("{}[{}]", path, i));
 }
 
 }  // namespace vfg

@@ -59,6 +59,40 @@ faces:
   EXPECT_THROW(
       LoadTagLayout(write(faces + "tags: [{id: 1, face: g, size: 0.1, position: [0, 0]}]")),
       ConfigError);
+  // Errors about one entry of a list name it and its line.
+  try {
+    LoadTagLayout(write(faces + "tags:\n  - {id: 1, face: f, size: 0.1, position: [0, 0]}\n"
+                                "  - {id: 1, face: f, size: 0.01, position: [0, 0]}\n"));
+    ADD_FAILURE() << "no error for a tag id used twice";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "tags[1].id") << e.what();
+    EXPECT_EQ(e.line(), 8) << e.what();
+  }
+  try {
+    LoadTagLayout(write(faces + "tags: [{id: 1, face: f, size: 1.5, position: [0, 0]}]"));
+    ADD_FAILURE() << "no error for a 1.5 m tag";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "tags[0].size") << e.what();
+  }
+}
+
+TEST(TagLayout, LayoutsChangedInCodeAreValidatedAsFilesAre) {
+  const TagLayout shipped = LoadTagLayout(kLayout);
+  EXPECT_NO_THROW(shipped.Validate());
+  TagLayout moved = shipped;
+  moved.tags[2].position.x() += 1.0;  // off its face
+  EXPECT_THROW(moved.Validate(), vfg::Error);
+  TagLayout unknown = shipped;
+  unknown.tags[0].face = "lid";
+  try {
+    unknown.Validate();
+    ADD_FAILURE() << "no error for an unknown face";
+  } catch (const vfg::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no face named 'lid'"), std::string::npos) << e.what();
+  }
+  TagLayout big = shipped;
+  big.tags[1].id = 600;
+  EXPECT_THROW(big.Validate(), vfg::Error);
 }
 
 }  // namespace

@@ -58,8 +58,10 @@ SyntheticScene ObjectScene(const TagLayout& layout, const Eigen::Isometry3d& X_C
     X_OQ.translation() = f.origin;
     SyntheticQuad q;
     q.X_CQ = X_CO * X_OQ;
-    q.x_range = f.u_range;
-    q.y_range = {-f.v_range[1], -f.v_range[0]};
+    const Eigen::Vector2d u_range = f.u_range.value_or(Eigen::Vector2d(-1, 1));
+    const Eigen::Vector2d v_range = f.v_range.value_or(Eigen::Vector2d(-1, 1));
+    q.x_range = u_range;
+    q.y_range = {-v_range[1], -v_range[0]};
     if (!f.outline.empty()) {
       // Polygonal face (an end cap): its outline, and ranges that bound it.
       q.x_range = {1e9, -1e9};
