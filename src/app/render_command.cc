@@ -67,16 +67,7 @@ int RenderCommand(const RenderOptions& options) {
   WritePng(staging.path() / "mask.png", FalseColourMask(r.frame.mask));
   WritePng(staging.path() / "mask_ids.png", r.frame.mask);
   nlohmann::json tags = nlohmann::json::array();
-  for (const cam::TagVisibility& v : r.tags) {
-    nlohmann::json corners = nlohmann::json::array();
-    for (const Eigen::Vector2d& c : v.corners_px) corners.push_back({c.x(), c.y()});
-    tags.push_back({{"id", v.id},
-                    {"faces_camera", v.faces_camera},
-                    {"area_px", v.area_px},
-                    {"in_frame_fraction", v.in_frame_fraction},
-                    {"visible_fraction", v.visible_fraction},
-                    {"corners_px", corners}});
-  }
+  for (const cam::TagVisibility& v : r.tags) tags.push_back(cosim::TagVisibilityJson(v));
   nlohmann::json legend;
   for (std::uint16_t id : {0, 1, 2, 3, 4, 5, 6})
     legend[std::to_string(id)] = cosim::SceneBuilder::InstanceName(id);

@@ -18,6 +18,9 @@ enum class PoseSource {
   kEstimator,  ///< the scenario's estimator on the camera's frames (available or not)
   kTruth,      ///< the simulation's true pose, always available (no camera needed)
 };
+inline constexpr EnumTable<PoseSource, 2> kPoseSourceNames = {
+    {{PoseSource::kEstimator, "estimator"}, {PoseSource::kTruth, "truth"}}};
+constexpr const auto& NamesOf(PoseSource) { return kPoseSourceNames; }
 
 struct ControllerEntry {
   std::string name;         ///< as `controller.variant` names it

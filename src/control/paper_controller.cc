@@ -16,9 +16,7 @@ class PaperController final : public FallbackController {
     const ControllerContext& c = context();
     // On entering, latch the virtual targets from the last valid measurement.
     if (state->mode != ControlMode::kVirtualFrame) {
-      state->anchor = AnchorVirtualFrame(in.kin);
-      if (c.virtual_frame == VirtualFrameKind::kFingertipAttitudesFromObject)
-        state->anchor.R_vir = state->last->R;
+      state->anchor = AnchorAtLoss(c.virtual_frame, in.kin, state->last->R);
       const Eigen::Matrix3d& R = state->last->R;
       const Eigen::Matrix3d& R_vir = state->anchor.R_vir;
       state->x_d_vir = x_c + (c.x_d - state->last->x);  // eq. 18

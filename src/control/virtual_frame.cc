@@ -49,6 +49,13 @@ VirtualFrameAnchor AnchorVirtualFrame(const model::KinematicsData& kin) {
   return a;
 }
 
+VirtualFrameAnchor AnchorAtLoss(VirtualFrameKind kind, const model::KinematicsData& kin,
+                                const Eigen::Matrix3d& R_last) {
+  VirtualFrameAnchor a = AnchorVirtualFrame(kin);
+  if (kind == VirtualFrameKind::kFingertipAttitudesFromObject) a.R_vir = R_last;
+  return a;
+}
+
 Eigen::Matrix3d VirtualAttitude(VirtualFrameKind kind, const model::KinematicsData& kin,
                                 const VirtualFrameAnchor& anchor) {
   if (kind == VirtualFrameKind::kFingertipPositions) return VirtualAttitudeFromPositions(kin);

@@ -45,6 +45,10 @@ struct VirtualFrameAnchor {
 
 /// Anchor for option B taken now.
 VirtualFrameAnchor AnchorVirtualFrame(const model::KinematicsData& kin);
+/// The anchor taken at the loss of the pose: as above, starting at the last measured attitude
+/// R_last for kFingertipAttitudesFromObject.
+VirtualFrameAnchor AnchorAtLoss(VirtualFrameKind kind, const model::KinematicsData& kin,
+                                const Eigen::Matrix3d& R_last);
 
 /// The virtual frame's attitude now.
 Eigen::Matrix3d VirtualAttitude(VirtualFrameKind kind, const model::KinematicsData& kin,

@@ -43,4 +43,15 @@ RenderedView RenderEpisodeView(const Episode& episode, cam::Renderer& renderer) 
   return r;
 }
 
+nlohmann::json TagVisibilityJson(const cam::TagVisibility& v) {
+  nlohmann::json corners = nlohmann::json::array();
+  for (const Eigen::Vector2d& c : v.corners_px) corners.push_back({c.x(), c.y()});
+  return {{"id", v.id},
+          {"faces_camera", v.faces_camera},
+          {"area_px", v.area_px},
+          {"in_frame_fraction", v.in_frame_fraction},
+          {"visible_fraction", v.visible_fraction},
+          {"corners_px", corners}};
+}
+
 }  // namespace vfg::cosim

@@ -5,6 +5,7 @@
 // all see through it.
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "camera/render/renderer.h"
@@ -48,5 +49,9 @@ struct RenderedView {
 };
 /// Renders ViewOfEpisode with `renderer` (made for the scenario's camera).
 RenderedView RenderEpisodeView(const Episode& episode, cam::Renderer& renderer);
+
+/// One tag's visibility as render.json lists it (id, faces_camera, area_px, in_frame_fraction,
+/// visible_fraction, corners_px).
+nlohmann::json TagVisibilityJson(const cam::TagVisibility& v);
 
 }  // namespace vfg::cosim

@@ -7,6 +7,11 @@
 namespace vfg::dataset {
 namespace {
 
+// "key.path=value": an '=' after a non-empty key.
+bool IsAssignment(const std::string& o) {
+  return o.find('=') != std::string::npos && o.front() != '=';
+}
+
 bool IsSplitName(const std::string& split) {
   if (split.empty()) return false;
   for (char ch : split)
@@ -56,8 +61,7 @@ void DatasetConfig::Check(FieldChecker& c) const {
   c.Require(!name.empty() && name.find('/') == std::string::npos, "name",
             "must be a non-empty name without '/' (it names the output folder)");
   for (const std::string& o : fixed_overrides)
-    c.Require(o.find('=') != std::string::npos && o.front() != '=', "set",
-              fmt::format("'{}' is not key.path=value", o));
+    c.Require(IsAssignment(o), "set", fmt::format("'{}' is not key.path=value", o));
   c.Require(first_scene_id + episodes <= 1000000, "first_scene_id",
             "scene ids (first_scene_id + episode) must be in [0, 999999]");
   c.Require(IsSplitName(split), "split",
@@ -86,8 +90,7 @@ DatasetConfig ParseDatasetConfig(const vfg::ConfigNode& root) {
   // The base scenario as every episode starts from it (Check: it must have a pinhole camera).
   std::vector<vfg::ConfigOverride> fixed;
   for (const std::string& o : c.fixed_overrides) {
-    root.Require(o.find('=') != std::string::npos && o.front() != '=', "set",
-                 fmt::format("'{}' is not key.path=value", o));
+    root.Require(IsAssignment(o), "set", fmt::format("'{}' is not key.path=value", o));
     fixed.push_back({o, root.Where("set")});
   }
   c.base = cosim::LoadScenario(c.base_scenario, fixed);

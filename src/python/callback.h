@@ -30,6 +30,13 @@ class CallbackError : public std::runtime_error {
   throw CallbackError(where, py::error_already_set());
 }
 
+/// "python:" + the callable's __name__ (its type's name for an object with __call__): the name
+/// of a Python plug-in in summaries.
+inline std::string PluginName(const py::handle& fn) {
+  const py::object name = py::getattr(fn, "__name__", py::type::of(fn).attr("__name__"));
+  return "python:" + py::str(name).cast<std::string>();
+}
+
 /// A Python callable that may be copied and destroyed without the GIL (entries of the
 /// controller and estimator registries are copied by the loop).
 class SharedCallable {

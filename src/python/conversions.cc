@@ -29,15 +29,14 @@ py::dict PoseToDict(const Eigen::Isometry3d& X) {
 
 Eigen::Isometry3d PoseFromPython(const py::handle& pose, const char* what) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (py::isinstance<py::tuple>(pose) || py::isinstance<py::list>(pose)) {
+  // A pair (R, t) is a tuple or a two-entry list; anything else must be a 4 x 4 matrix.
+  const bool pair_like = py::isinstance<py::tuple>(pose) || py::isinstance<py::list>(pose);
+  if (pair_like && py::len(pose) == 2) {
     const py::sequence pair = py::reinterpret_borrow<py::sequence>(pose);
-    if (pair.size() != 2)
-      throw py::value_error(fmt::format("{}: a pose is a 4x4 matrix or a pair (R, t)", what));
     X.linear() = pair[0].cast<Eigen::Matrix3d>();
     X.translation() = pair[1].cast<Eigen::Vector3d>();
   } else {
-    const Eigen::Matrix4d T = pose.cast<Eigen::Matrix4d>();
-    X.matrix() = T;
+    X.matrix() = pose.cast<Eigen::Matrix4d>();
   }
   if (!X.matrix().allFinite())
     throw py::value_error(fmt::format("{}: the pose is not finite", what));
@@ -68,7 +67,7 @@ py::array ImageView(const cv::Mat& image, py::handle owner) {
     default:
       throw py::type_error(fmt::format("no numpy view for OpenCV image type {}", image.type()));
   }
-  py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  view.attr("setflags")(py::arg("write") = false);
   return view;
 }
 
@@ -77,7 +76,7 @@ py::array RgbView(const cv::Mat& bgr, py::handle owner) {
   py::array view(py::dtype::of<std::uint8_t>(), {h, w, py::ssize_t{3}},
                  {static_cast<py::ssize_t>(bgr.step[0]), py::ssize_t{3}, py::ssize_t{-1}},
                  bgr.data + 2, owner);
-  py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  view.attr("setflags")(py::arg("write") = false);
   return view;
 }
 

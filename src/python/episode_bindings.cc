@@ -24,9 +24,11 @@ cosim::EpisodePlugins Plugins(const cosim::Scenario& sc, const py::object& contr
     control::PoseSource source = control::FindController(sc.controller.variant)->pose_source;
     if (!pose_source.is_none()) {
       const std::string name = pose_source.cast<std::string>();
-      if (name != "estimator" && name != "truth")
-        throw py::value_error("pose_source must be 'estimator' or 'truth', got '" + name + "'");
-      source = name == "truth" ? control::PoseSource::kTruth : control::PoseSource::kEstimator;
+      const std::optional<control::PoseSource> parsed = ParseEnum<control::PoseSource>(name);
+      if (!parsed)
+        throw py::value_error(fmt::format("pose_source must be one of {}, got '{}'",
+                                          EnumNameList<control::PoseSource>(), name));
+      source = *parsed;
     }
     plugins.controller = PythonControllerEntry(controller, source);
   }
@@ -165,18 +167,9 @@ py::dict Render(const ScenarioHandle& sc, double t) {
   r["X_WC"] = Eigen::Matrix4d(view.X_WC.matrix());
   r["X_WO"] = Eigen::Matrix4d(view.X_WO.matrix());
   r["X_CO"] = Eigen::Matrix4d(view.X_CO.matrix());
-  py::list tags;
-  for (const cam::TagVisibility& v : view.tags) {
-    py::dict tag;
-    tag["id"] = v.id;
-    tag["faces_camera"] = v.faces_camera;
-    tag["area_px"] = v.area_px;
-    tag["in_frame_fraction"] = v.in_frame_fraction;
-    tag["visible_fraction"] = v.visible_fraction;
-    tag["corners_px"] = v.corners_px;
-    tags.append(tag);
-  }
-  r["tags"] = tags;
+  nlohmann::json tags = nlohmann::json::array();
+  for (const cam::TagVisibility& v : view.tags) tags.push_back(cosim::TagVisibilityJson(v));
+  r["tags"] = JsonToPython(tags);
   return r;
 }
 

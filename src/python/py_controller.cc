@@ -84,9 +84,7 @@ class PythonController final : public control::Controller {
       state->last = *in.measurement;
       state->anchor.R_tip.clear();
     } else if (state->last && state->anchor.R_tip.empty()) {
-      state->anchor = control::AnchorVirtualFrame(in.kin);
-      if (context_.virtual_frame == control::VirtualFrameKind::kFingertipAttitudesFromObject)
-        state->anchor.R_vir = state->last->R;
+      state->anchor = control::AnchorAtLoss(context_.virtual_frame, in.kin, state->last->R);
     }
   }
 
@@ -163,9 +161,7 @@ class PythonController final : public control::Controller {
 }  // namespace
 
 control::ControllerEntry PythonControllerEntry(py::object fn, control::PoseSource source) {
-  const std::string name =
-      "python:" + py::str(py::getattr(fn, "__name__", py::str(py::type::of(fn).attr("__name__"))))
-                      .cast<std::string>();
+  const std::string name = PluginName(fn);
   SharedCallable callable(std::move(fn));
   return {name, "a Python function", source, [callable, name](const control::ControllerContext& c) {
             return std::make_unique<PythonController>(callable, name, c);

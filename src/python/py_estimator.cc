@@ -81,9 +81,7 @@ class PythonEstimator final : public cosim::Estimator {
 }  // namespace
 
 cosim::EstimatorEntry PythonEstimatorEntry(py::object fn) {
-  const std::string name =
-      "python:" + py::str(py::getattr(fn, "__name__", py::str(py::type::of(fn).attr("__name__"))))
-                      .cast<std::string>();
+  const std::string name = PluginName(fn);
   SharedCallable callable(std::move(fn));
   return {name, "a Python function", [callable, name](const cosim::EstimatorContext& c) {
             return std::make_unique<PythonEstimator>(callable, name, c.setup);

@@ -11,17 +11,14 @@
 namespace vfg::python {
 namespace {
 
-// "key=value" for one override; the value as YAML (strings as given, lists/dicts as JSON, which
-// is YAML's flow style).
+// "key=value" for one override; the value as YAML: strings as given, everything else as JSON
+// (YAML's flow style), numpy arrays and scalars through their tolist().
 std::string Assignment(const std::string& key, const py::handle& value) {
-  if (py::isinstance<py::bool_>(value)) return key + "=" + (value.cast<bool>() ? "true" : "false");
   if (py::isinstance<py::str>(value)) return key + "=" + value.cast<std::string>();
-  if (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value))
-    return key + "=" + py::repr(value).cast<std::string>();
-  const py::object dumps = py::module_::import("json").attr("dumps");
-  return key + "=" +
-         dumps(py::module_::import("numpy").attr("asarray")(value).attr("tolist")())
-             .cast<std::string>();
+  const py::cpp_function to_list([](const py::object& o) { return o.attr("tolist")(); });
+  const py::object json =
+      py::module_::import("json").attr("dumps")(value, py::arg("default") = to_list);
+  return key + "=" + json.cast<std::string>();
 }
 
 std::vector<std::string> OverrideList(const py::object& overrides) {

@@ -8,6 +8,12 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture
+def root():
+    """The repository root."""
+    return ROOT
+
+
+@pytest.fixture
 def experiment():
     """The path of a shipped scenario by name."""
     return lambda name: str(ROOT / "experiments" / f"{name}.yaml")

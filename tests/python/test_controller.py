@@ -1,5 +1,7 @@
 """Python controllers in the loop: the numpy paper controller reproduces the C++ one; a Python
 exception ends the episode with status error and is re-raised with its traceback."""
+import re
+
 import numpy as np
 import pytest
 
@@ -79,3 +81,9 @@ def test_run_reraises_and_writes_nothing(experiment, tmp_path):
     with pytest.raises(KeyError):
         vfgrasp.run(sc, out=str(tmp_path / "out"), controller=failing)
     assert not (tmp_path / "out").exists()
+
+
+def test_pose_source_names_come_from_the_table(experiment):
+    sc = vfgrasp.load_scenario(experiment("paper_ground_truth"))
+    with pytest.raises(ValueError, match=re.escape("pose_source must be one of estimator | truth")):
+        vfgrasp.Episode(sc, controller=lambda inp: np.zeros(18), pose_source="camera")

@@ -78,3 +78,18 @@ def test_an_exception_in_the_estimator_is_reraised(experiment):
                          estimator=lambda frame, camera: (None, "sleepy"))
     with pytest.raises(ValueError, match="reason 'sleepy' is not one of"):
         ep.step_until(0.5)
+
+
+def test_a_pose_may_be_a_nested_list_or_a_pair(experiment):
+    episode = {}
+
+    def as_list(frame, camera):
+        X_CO = np.linalg.inv(frame.X_WC) @ pose_matrix(episode["ep"].object_pose)
+        if frame.index % 2:
+            return X_CO[:3, :3], X_CO[:3, 3]
+        return X_CO.tolist()  # 4 lists of 4 numbers
+
+    ep = episode["ep"] = vfgrasp.Episode(vfgrasp.load_scenario(experiment("fig4")),
+                                         estimator=as_list)
+    ep.step_until(0.2)
+    assert ep.measurement is not None and ep.summary["valid_frames"] == ep.summary["camera_frames"]

@@ -16,11 +16,11 @@ def test_shipped_scenario_loads_with_overrides(experiment):
     assert echo["duration_s"] == 2.5
 
 
-def test_a_wrong_key_names_file_line_and_key(tmp_path, experiment):
+def test_a_wrong_key_names_file_line_and_key(tmp_path, experiment, root):
     text = open(experiment("paper_ground_truth")).read()
     text = text.replace("  rate_hz: 1000", "  rate_hz: 1000\n  rate_khz: 1")
     bad = tmp_path / "bad.yaml"
-    bad.write_text(text.replace("../assets/", experiment("x").rsplit("/", 2)[0] + "/assets/"))
+    bad.write_text(text.replace("../assets/", f"{root}/assets/"))
     with pytest.raises(vfgrasp.ConfigError) as caught:
         vfgrasp.load_scenario(str(bad))
     e = caught.value
