@@ -19,9 +19,18 @@ namespace vfg::cam {
 /// other image depths or sigma outside [0, 1000].
 void AddGaussianNoise(double sigma, std::uint64_t seed, std::int64_t frame_index, cv::Mat* image);
 
-/// AddGaussianNoise with the camera's realism settings (noise_sigma, seed).
-inline void AddCameraNoise(const ImageRealism& realism, std::int64_t frame_index, cv::Mat* image) {
-  AddGaussianNoise(realism.noise_sigma, realism.seed, frame_index, image);
+/// The same noise for an image that holds only `region` of an image `image_width` pixels wide:
+/// each of its pixels gets exactly the value it would get in the whole image (the generators
+/// still run through the draws of the rows above and the columns beside the region, so the
+/// cost is that of the region's rows at the whole width).
+void AddGaussianNoise(double sigma, std::uint64_t seed, std::int64_t frame_index,
+                      const cv::Rect& region, int image_width, cv::Mat* image);
+
+/// AddGaussianNoise with the camera's realism settings (noise_sigma, seed), for an image that
+/// holds `region` of the camera's image (the whole of it, or a region of interest).
+inline void AddCameraNoise(const ImageRealism& realism, std::int64_t frame_index,
+                           const cv::Rect& region, int image_width, cv::Mat* image) {
+  AddGaussianNoise(realism.noise_sigma, realism.seed, frame_index, region, image_width, image);
 }
 
 }  // namespace vfg::cam

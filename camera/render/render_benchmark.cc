@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <vector>
 
 #include "core/error.h"
@@ -14,15 +15,16 @@ namespace {
 constexpr int kWarmupFrames = 5;
 
 RenderRate TimeMode(Renderer* renderer, const Scene& scene, const Eigen::Isometry3d& X_WC,
-                    RenderOutputs outputs, int frames) {
+                    RenderOutputs outputs, int frames,
+                    const std::optional<cv::Rect>& region = std::nullopt) {
   using Clock = std::chrono::steady_clock;
   RenderedFrame frame;
-  for (int i = 0; i < kWarmupFrames; ++i) renderer->Render(scene, X_WC, outputs, &frame);
+  for (int i = 0; i < kWarmupFrames; ++i) renderer->Render(scene, X_WC, outputs, &frame, region);
   std::vector<double> ms(static_cast<std::size_t>(frames));
   const Clock::time_point start = Clock::now();
   for (int i = 0; i < frames; ++i) {
     const Clock::time_point t0 = Clock::now();
-    renderer->Render(scene, X_WC, outputs, &frame);
+    renderer->Render(scene, X_WC, outputs, &frame, region);
     ms[static_cast<std::size_t>(i)] =
         std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   }
@@ -40,6 +42,7 @@ RenderRate TimeMode(Renderer* renderer, const Scene& scene, const Eigen::Isometr
 
 RenderBenchmark BenchmarkRenderer(const CameraConfig& camera, const Scene& scene,
                                   const Eigen::Isometry3d& X_WC, int frames,
+                                  const std::vector<cv::Rect>& regions,
                                   const RendererOptions& options) {
   if (frames < 1)
     throw vfg::Error(fmt::format("render benchmark: frames must be >= 1, got {}", frames));
@@ -52,6 +55,9 @@ RenderBenchmark BenchmarkRenderer(const CameraConfig& camera, const Scene& scene
   result.rgb = TimeMode(&renderer, scene, X_WC, RenderOutputs::kRgb, frames);
   result.triangles = renderer.last_triangle_count();
   result.rgb_depth_mask = TimeMode(&renderer, scene, X_WC, RenderOutputs::kRgbDepthMask, frames);
+  for (const cv::Rect& region : regions)
+    result.regions.emplace_back(
+        region, TimeMode(&renderer, scene, X_WC, RenderOutputs::kRgb, frames, region));
   return result;
 }
 

@@ -2,6 +2,10 @@
 // Rendering throughput of one scene through one camera, for `vfgrasp bench render`.
 
 #include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "camera/camera_model.h"
 #include "camera/render/renderer.h"
@@ -25,15 +29,18 @@ struct RenderBenchmark {
   int triangles = 0;          ///< triangles drawn per frame (after culling and level of detail)
   RenderRate rgb;             ///< RenderOutputs::kRgb
   RenderRate rgb_depth_mask;  ///< RenderOutputs::kRgbDepthMask
-  std::string gl;             ///< GL version / renderer strings
+  /// RenderOutputs::kRgb of each region asked for (regions of interest), in the order asked.
+  std::vector<std::pair<cv::Rect, RenderRate>> regions;
+  std::string gl;  ///< GL version / renderer strings
 };
 
 /// Renders `scene` from X_WC `frames` times in each mode (after a few untimed warm-up frames)
 /// with a renderer made from `camera` and `options`, including readback and, if the camera has
-/// distortion, the remap. Noise and motion blur are not included. Throws vfg::Error for frames < 1
-/// and whatever the renderer throws.
+/// distortion, the remap; then RGB in each of `regions`. Noise and motion blur are not included.
+/// Throws vfg::Error for frames < 1 and whatever the renderer throws.
 RenderBenchmark BenchmarkRenderer(const CameraConfig& camera, const Scene& scene,
                                   const Eigen::Isometry3d& X_WC, int frames,
+                                  const std::vector<cv::Rect>& regions = {},
                                   const RendererOptions& options = {});
 
 }  // namespace vfg::cam

@@ -141,10 +141,23 @@ void ValidateCamera(const CameraConfig& c) {
   if (!c.distortion.Coefficients().allFinite()) fail("distortion coefficients must be finite");
 }
 
-// Makes `image` a continuous rows x cols matrix of `type`, reusing its buffer when it can.
-void Prepare(int rows, int cols, int type, cv::Mat* image) {
+// Makes `image` a continuous matrix of `size` and `type`, reusing its buffer when it can.
+void Prepare(cv::Size size, int type, cv::Mat* image) {
   if (!image->isContinuous()) image->release();
-  image->create(rows, cols, type);
+  image->create(size, type);
+}
+
+// Unit inward normals (camera frame) of the four side planes of the view through the outer
+// edges of the border pixels of `region` of an image with intrinsics `k`.
+std::array<Eigen::Vector3d, 4> SidePlanes(const Intrinsics& k, const cv::Rect& region) {
+  const double left = (region.x - 0.5 - k.cx) / k.fx;
+  const double right = (region.x + region.width - 0.5 - k.cx) / k.fx;
+  const double top = (region.y - 0.5 - k.cy) / k.fy;
+  const double bottom = (region.y + region.height - 0.5 - k.cy) / k.fy;
+  return {Eigen::Vector3d(1.0, 0.0, -left).normalized(),
+          Eigen::Vector3d(-1.0, 0.0, right).normalized(),
+          Eigen::Vector3d(0.0, 1.0, -top).normalized(),
+          Eigen::Vector3d(0.0, -1.0, bottom).normalized()};
 }
 
 }  // namespace
@@ -172,9 +185,12 @@ struct Renderer::Impl {
   ~Impl();
 
   void Render(const Scene& scene, const Eigen::Isometry3d& X_WC, RenderOutputs outputs,
-              RenderedFrame* frame);
+              const std::optional<cv::Rect>& region, RenderedFrame* frame);
   void RenderExposure(std::span<const Scene> scenes, std::span<const Eigen::Isometry3d> X_WC,
-                      RenderOutputs outputs, RenderedFrame* frame);
+                      RenderOutputs outputs, const std::optional<cv::Rect>& region,
+                      RenderedFrame* frame);
+  // Makes `region` (or the whole image) the part that Draw and the readbacks cover.
+  void SetRegion(const std::optional<cv::Rect>& region);
 
   // Rasterises one scene into the framebuffer (colour, plus z and ids if `full`).
   void Draw(const Scene& scene, const Eigen::Isometry3d& X_WC, bool full);
@@ -190,12 +206,19 @@ struct Renderer::Impl {
   // Geometry to draw for `shape` at X_CS and its triangle count; nullptr if it is out of view.
   const GpuGeometry* GeometryOf(const SceneShape& shape, const Eigen::Isometry3d& X_CS,
                                 int* triangles);
-  bool InView(const Eigen::Vector3d& centre_C, double radius) const;
+  // True unless a shape whose extent from `centre_C` along a unit direction n is at most
+  // support(n) lies wholly outside the view (beyond a side plane of the region, nearer than the
+  // near plane or farther than the far plane).
+  template <typename SupportFunction>
+  bool InView(const Eigen::Vector3d& centre_C, const SupportFunction& support) const;
+  bool InView(const Eigen::Vector3d& centre_C, double radius) const {
+    return InView(centre_C, [radius](const Eigen::Vector3d&) { return radius; });
+  }
   GLuint TagTexture(int tag_id);
   void ForgetUnusedMeshes();
   void CheckInputs(const Scene& scene, const Eigen::Isometry3d& X_WC) const;
 
-  // Readback of the framebuffer's attachments into images of the render size.
+  // Readback of the framebuffer's attachments (the region) into images of the region's size.
   void ReadColor(cv::Mat* rgb);
   void ReadDepthAndMask(cv::Mat* depth, cv::Mat* mask) const;
   // Final images from the pinhole ones: a remap with distortion, else they already are.
@@ -227,7 +250,9 @@ struct Renderer::Impl {
   std::unordered_map<const Mesh*, CachedMesh> meshes;
   std::vector<gl::Object> tag_textures;  // by tag id, created on first use
 
-  // View frustum of the render as unit inward normals of the four side planes (camera frame).
+  // The part of the render drawn and read back (whole unless a call asks for a region), and its
+  // view frustum as unit inward normals of the four side planes (camera frame).
+  cv::Rect region;
   std::array<Eigen::Vector3d, 4> side_planes;
   int last_triangles = 0;
 
@@ -309,15 +334,7 @@ Renderer::Impl::Impl(const CameraConfig& camera_config, const RendererOptions& r
   }
   tag_quad = UploadTagQuad();
 
-  // Side planes of the view through the outer edges of the border pixels.
-  const double left = (-0.5 - render_k.cx) / render_k.fx;
-  const double right = (render_k.width - 0.5 - render_k.cx) / render_k.fx;
-  const double top = (-0.5 - render_k.cy) / render_k.fy;
-  const double bottom = (render_k.height - 0.5 - render_k.cy) / render_k.fy;
-  side_planes = {Eigen::Vector3d(1.0, 0.0, -left).normalized(),
-                 Eigen::Vector3d(-1.0, 0.0, right).normalized(),
-                 Eigen::Vector3d(0.0, 1.0, -top).normalized(),
-                 Eigen::Vector3d(0.0, -1.0, bottom).normalized()};
+  SetRegion(std::nullopt);
   tag_textures.resize(static_cast<std::size_t>(TagFamily36h11Size()));
 
   // Fixed state: depth test, back faces culled (clockwise on screen, see projection.h), exact
@@ -362,6 +379,25 @@ void Renderer::Impl::CheckInputs(const Scene& scene, const Eigen::Isometry3d& X_
   if (!IsRigid(X_WC)) throw vfg::Error("render: X_WC must be a finite rigid transform");
 }
 
+void Renderer::Impl::SetRegion(const std::optional<cv::Rect>& requested) {
+  const cv::Rect whole(0, 0, render_k.width, render_k.height);
+  if (requested) {
+    if (distortion)
+      throw vfg::Error(fmt::format(
+          "render: camera '{}' has lens distortion; a region can only be rendered without it",
+          camera.name));
+    if (requested->empty() || (*requested & whole) != *requested)
+      throw vfg::Error(
+          fmt::format("render: region {}x{} at ({}, {}) is empty or not inside the {}x{} image",
+                      requested->width, requested->height, requested->x, requested->y, whole.width,
+                      whole.height));
+  }
+  const cv::Rect wanted = requested.value_or(whole);
+  if (wanted == region) return;
+  region = wanted;
+  side_planes = SidePlanes(render_k, region);
+}
+
 void Renderer::Impl::ForgetUnusedMeshes() {
   // A mesh only this cache still holds can no longer appear in a scene.
   for (auto it = meshes.begin(); it != meshes.end();) {
@@ -372,10 +408,13 @@ void Renderer::Impl::ForgetUnusedMeshes() {
   }
 }
 
-bool Renderer::Impl::InView(const Eigen::Vector3d& centre_C, double radius) const {
-  if (centre_C.z() + radius < camera.near_m || centre_C.z() - radius > camera.far_m) return false;
+template <typename SupportFunction>
+bool Renderer::Impl::InView(const Eigen::Vector3d& centre_C, const SupportFunction& support) const {
+  const double depth_extent = support(Eigen::Vector3d::UnitZ());
+  if (centre_C.z() + depth_extent < camera.near_m || centre_C.z() - depth_extent > camera.far_m)
+    return false;
   for (const Eigen::Vector3d& n : side_planes)
-    if (n.dot(centre_C) < -radius) return false;
+    if (n.dot(centre_C) < -support(n)) return false;
   return true;
 }
 
@@ -402,8 +441,15 @@ const GpuGeometry* Renderer::Impl::GeometryOf(const SceneShape& shape,
       }
       geometry = &it->second.geometry;
       radius = it->second.bounding_radius * shape.mesh_scale.maxCoeff();
+      if (!InView(centre_C, radius)) return nullptr;
+    } else {
+      // A box's extent along n: the sum of its half-extents projected on n.
+      const Eigen::Matrix3d& R = X_CS.linear();
+      const auto box_support = [&](const Eigen::Vector3d& n) {
+        return (R.transpose() * n).cwiseAbs().dot(shape.half_extents_m);
+      };
+      if (!InView(centre_C, box_support)) return nullptr;
     }
-    if (!InView(centre_C, radius)) return nullptr;
     *triangles = geometry->index_count / 3;
     return geometry;
   }
@@ -412,7 +458,18 @@ const GpuGeometry* Renderer::Impl::GeometryOf(const SceneShape& shape,
   const bool is_sphere = shape.kind == ShapeKind::kSphere;
   const double radius =
       is_sphere ? shape.radius_m : std::hypot(shape.radius_m, 0.5 * shape.length_m);
-  if (!InView(centre_C, radius)) return nullptr;
+  if (is_sphere) {
+    if (!InView(centre_C, radius)) return nullptr;
+  } else {
+    // A cylinder's extent along n: its half-length along the axis a plus its radius across it.
+    const Eigen::Vector3d axis = X_CS.linear().col(2);
+    const auto cylinder_support = [&](const Eigen::Vector3d& n) {
+      const double along = std::abs(n.dot(axis));
+      return 0.5 * shape.length_m * along +
+             shape.radius_m * std::sqrt(std::max(0.0, 1.0 - along * along));
+    };
+    if (!InView(centre_C, cylinder_support)) return nullptr;
+  }
   const double nearest_z = std::max(centre_C.z() - radius, camera.near_m);
   const double focal = std::max(render_k.fx, render_k.fy);
   const double tolerance =
@@ -477,6 +534,14 @@ void Renderer::Impl::Draw(const Scene& scene, const Eigen::Isometry3d& X_WC, boo
   // Clear the attachments this pass writes.
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.get());
   glViewport(0, 0, render_k.width, render_k.height);
+  // GL's window row y is image row y (projection.h), so the scissor box is the region as it is.
+  const bool partial = region != cv::Rect(0, 0, render_k.width, render_k.height);
+  if (partial) {
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(region.x, region.y, region.width, region.height);
+  } else {
+    glDisable(GL_SCISSOR_TEST);
+  }
   glDrawBuffers(full ? 3 : 1, kDrawBuffers.data());
   const std::array<float, 4> background = {scene.background_rgb.x(), scene.background_rgb.y(),
                                            scene.background_rgb.z(), 1.0f};
@@ -580,9 +645,16 @@ void Renderer::Impl::DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW,
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(-1.0f, -4.0f);
   for (const SceneTag& tag : scene.tags) {
-    glBindTexture(GL_TEXTURE_2D, TagTexture(tag.tag_id));
     const double edge = tag.size_m * TagTotalWidthCells() / TagBlackWidthCells();
-    SetPose(p, X_CW * tag.X_WT, Eigen::Vector3d(edge, edge, 1.0));
+    const Eigen::Isometry3d X_CT = X_CW * tag.X_WT;
+    // Skip tags outside the view, and tags seen from behind (their quad faces -z_T; face
+    // culling would discard them), with a margin for the float arithmetic of the pipeline.
+    const Eigen::Vector3d& centre_C = X_CT.translation();
+    const Eigen::Vector3d front_C = -X_CT.linear().col(2);
+    if (!InView(centre_C, edge * M_SQRT1_2) || (-centre_C).dot(front_C) < -1e-4 * centre_C.norm())
+      continue;
+    glBindTexture(GL_TEXTURE_2D, TagTexture(tag.tag_id));
+    SetPose(p, X_CT, Eigen::Vector3d(edge, edge, 1.0));
     SetMaterial(p, tag.material);
     glUniform1f(p.ink, tag.ink);
     if (full) glUniform1ui(p.instance_id, tag.instance_id);
@@ -595,21 +667,21 @@ void Renderer::Impl::DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW,
 void Renderer::Impl::ReadColor(cv::Mat* rgb) {
   // Mesa copies RGBA8 to GL_RGBA without conversion; swizzling to BGR in OpenCV afterwards is
   // 1.6-1.7x faster than asking glReadPixels for GL_BGR (measured at 640x480 and 1280x720).
-  Prepare(render_k.height, render_k.width, CV_8UC4, &readback_rgba);
+  Prepare(region.size(), CV_8UC4, &readback_rgba);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, render_k.width, render_k.height, GL_RGBA, GL_UNSIGNED_BYTE,
+  glReadPixels(region.x, region.y, region.width, region.height, GL_RGBA, GL_UNSIGNED_BYTE,
                readback_rgba.data);
-  Prepare(render_k.height, render_k.width, CV_8UC3, rgb);
+  Prepare(region.size(), CV_8UC3, rgb);
   cv::cvtColor(readback_rgba, *rgb, cv::COLOR_RGBA2BGR);
 }
 
 void Renderer::Impl::ReadDepthAndMask(cv::Mat* depth, cv::Mat* mask) const {
-  Prepare(render_k.height, render_k.width, CV_32FC1, depth);
-  Prepare(render_k.height, render_k.width, CV_16UC1, mask);
+  Prepare(region.size(), CV_32FC1, depth);
+  Prepare(region.size(), CV_16UC1, mask);
   glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, render_k.width, render_k.height, GL_RED, GL_FLOAT, depth->data);
+  glReadPixels(region.x, region.y, region.width, region.height, GL_RED, GL_FLOAT, depth->data);
   glReadBuffer(GL_COLOR_ATTACHMENT2);
-  glReadPixels(0, 0, render_k.width, render_k.height, GL_RED_INTEGER, GL_UNSIGNED_SHORT,
+  glReadPixels(region.x, region.y, region.width, region.height, GL_RED_INTEGER, GL_UNSIGNED_SHORT,
                mask->data);
 }
 
@@ -618,6 +690,9 @@ void Renderer::Impl::Finish(bool full, RenderedFrame* frame) {
     frame->depth.release();
     frame->mask.release();
   }
+  // With distortion the region is the whole pinhole image, and the output is the whole image.
+  frame->region =
+      distortion ? cv::Rect(0, 0, camera.intrinsics.width, camera.intrinsics.height) : region;
   if (!distortion) return;
   distortion->RemapLinear(pinhole.rgb, &frame->rgb);
   if (full) {
@@ -627,8 +702,10 @@ void Renderer::Impl::Finish(bool full, RenderedFrame* frame) {
 }
 
 void Renderer::Impl::Render(const Scene& scene, const Eigen::Isometry3d& X_WC,
-                            RenderOutputs outputs, RenderedFrame* frame) {
+                            RenderOutputs outputs, const std::optional<cv::Rect>& wanted,
+                            RenderedFrame* frame) {
   CheckInputs(scene, X_WC);
+  SetRegion(wanted);
   const gl::CurrentScope current(context);
   ForgetUnusedMeshes();
   const bool full = outputs == RenderOutputs::kRgbDepthMask;
@@ -643,17 +720,18 @@ void Renderer::Impl::Render(const Scene& scene, const Eigen::Isometry3d& X_WC,
 
 void Renderer::Impl::RenderExposure(std::span<const Scene> scenes,
                                     std::span<const Eigen::Isometry3d> X_WC, RenderOutputs outputs,
-                                    RenderedFrame* frame) {
+                                    const std::optional<cv::Rect>& wanted, RenderedFrame* frame) {
   if (scenes.empty() || scenes.size() != X_WC.size())
     throw vfg::Error(
         fmt::format("render exposure: needs as many camera poses as scenes (>= 1), "
                     "got {} scenes and {} poses",
                     scenes.size(), X_WC.size()));
   if (scenes.size() == 1) {
-    Render(scenes[0], X_WC[0], outputs, frame);
+    Render(scenes[0], X_WC[0], outputs, wanted, frame);
     return;
   }
   for (std::size_t i = 0; i < scenes.size(); ++i) CheckInputs(scenes[i], X_WC[i]);
+  SetRegion(wanted);
   const gl::CurrentScope current(context);
   ForgetUnusedMeshes();
 
@@ -661,7 +739,7 @@ void Renderer::Impl::RenderExposure(std::span<const Scene> scenes,
   const bool full = outputs == RenderOutputs::kRgbDepthMask;
   const std::size_t middle = scenes.size() / 2;
   RenderedFrame& target = distortion ? pinhole : *frame;
-  accumulator.create(render_k.height, render_k.width, CV_32FC3);
+  accumulator.create(region.size(), CV_32FC3);
   accumulator.setTo(cv::Scalar::all(0));
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     const bool full_here = full && i == middle;
@@ -671,7 +749,7 @@ void Renderer::Impl::RenderExposure(std::span<const Scene> scenes,
     if (full_here) ReadDepthAndMask(&target.depth, &target.mask);
   }
   gl::CheckGlError("rendering an exposure");
-  Prepare(render_k.height, render_k.width, CV_8UC3, &target.rgb);
+  Prepare(region.size(), CV_8UC3, &target.rgb);
   accumulator.convertTo(target.rgb, CV_8U, 1.0 / static_cast<double>(scenes.size()));
   Finish(full, frame);
 }
@@ -711,11 +789,11 @@ class CallGuard {
 }  // namespace
 
 void Renderer::Render(const Scene& scene, const Eigen::Isometry3d& X_WC, RenderOutputs outputs,
-                      RenderedFrame* frame) {
+                      RenderedFrame* frame, const std::optional<cv::Rect>& region) {
   if (frame == nullptr) throw vfg::Error("render: frame must not be null");
   Impl& i = impl();
   const CallGuard guard(i.in_call);
-  i.Render(scene, X_WC, outputs, frame);
+  i.Render(scene, X_WC, outputs, region, frame);
 }
 
 RenderedFrame Renderer::Render(const Scene& scene, const Eigen::Isometry3d& X_WC,
@@ -727,11 +805,11 @@ RenderedFrame Renderer::Render(const Scene& scene, const Eigen::Isometry3d& X_WC
 
 void Renderer::RenderExposure(std::span<const Scene> scenes,
                               std::span<const Eigen::Isometry3d> X_WC, RenderOutputs outputs,
-                              RenderedFrame* frame) {
+                              RenderedFrame* frame, const std::optional<cv::Rect>& region) {
   if (frame == nullptr) throw vfg::Error("render exposure: frame must not be null");
   Impl& i = impl();
   const CallGuard guard(i.in_call);
-  i.RenderExposure(scenes, X_WC, outputs, frame);
+  i.RenderExposure(scenes, X_WC, outputs, region, frame);
 }
 
 const Intrinsics& Renderer::intrinsics() const { return impl().camera.intrinsics; }

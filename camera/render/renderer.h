@@ -35,6 +35,7 @@
 #include <Eigen/Geometry>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -56,6 +57,13 @@ struct RenderedFrame {
   cv::Mat rgb;    ///< CV_8UC3, B G R
   cv::Mat depth;  ///< CV_32FC1, camera-frame z [m], 0 = no surface (empty for kRgb)
   cv::Mat mask;   ///< CV_16UC1, instance ids, 0 = background (empty for kRgb)
+  /// The part of the camera's image the images hold, in its pixel coordinates: the whole image
+  /// (0, 0, width, height), or the region a render was asked for (the images are then that
+  /// region's size, and pixel (u, v) of the camera's image is (u - region.x, v - region.y)).
+  cv::Rect region;
+
+  /// True if the images are the whole camera image of `k`.
+  bool IsWhole(const Intrinsics& k) const { return region == cv::Rect(0, 0, k.width, k.height); }
 };
 
 /// Renderer settings that are not part of the camera model.
@@ -106,8 +114,15 @@ class Renderer {
   /// Renders `scene` seen by a camera at X_WC into `frame`. Throws vfg::Error for an invalid
   /// scene or pose. Meshes are uploaded the first time they are seen and reused while the scene
   /// still holds them; primitive shapes cost only their pose.
+  ///
+  /// `region` (a rectangle of the camera's image, inside it) renders only that part: the images
+  /// come out that size and their pixels are exactly the whole render's pixels there (same
+  /// projection, rasterisation limited to the region by the scissor test, shapes whose bounds
+  /// lie outside the region's view not drawn, only the region read back). Only for cameras
+  /// without lens distortion (the remap mixes pixels across the region's border); throws
+  /// vfg::Error otherwise or for a region that is empty or not inside the image.
   void Render(const Scene& scene, const Eigen::Isometry3d& X_WC, RenderOutputs outputs,
-              RenderedFrame* frame);
+              RenderedFrame* frame, const std::optional<cv::Rect>& region = std::nullopt);
   /// Convenience form that returns a new frame.
   RenderedFrame Render(const Scene& scene, const Eigen::Isometry3d& X_WC,
                        RenderOutputs outputs = RenderOutputs::kRgb);
@@ -116,9 +131,10 @@ class Renderer {
   /// exposure, see ExposureSubframeTimes) and averages their colour images, then applies lens
   /// distortion once. Depth and mask, when asked for, come from the middle sub-frame (index
   /// n / 2). One scene gives the same frame as Render. Throws vfg::Error if the spans are empty
-  /// or differ in length.
+  /// or differ in length. `region` as for Render.
   void RenderExposure(std::span<const Scene> scenes, std::span<const Eigen::Isometry3d> X_WC,
-                      RenderOutputs outputs, RenderedFrame* frame);
+                      RenderOutputs outputs, RenderedFrame* frame,
+                      const std::optional<cv::Rect>& region = std::nullopt);
 
   /// Intrinsics of the output images (the camera's).
   const Intrinsics& intrinsics() const;

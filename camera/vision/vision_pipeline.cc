@@ -5,6 +5,8 @@
 #include <chrono>
 #include <opencv2/imgproc.hpp>
 
+#include "core/error.h"
+
 namespace vfg::cam {
 
 VisionConfig ParseVisionConfig(const vfg::ConfigNode& node) {
@@ -23,13 +25,16 @@ VisionConfig LoadVisionConfig(const std::filesystem::path& file) {
 
 VisionPipeline::VisionPipeline(const VisionConfig& config, const CameraConfig& camera,
                                const TagLayout& layout)
-    : detector_(config.detector), verifier_(camera), estimator_(config.pose, camera, layout) {
+    : camera_(camera.intrinsics),
+      detector_(config.detector),
+      verifier_(camera),
+      estimator_(config.pose, camera, layout) {
   detections_.reserve(16);
 }
 
 PoseResult VisionPipeline::Process(const cv::Mat& image, TimeUs t_capture_us,
                                    const std::optional<Eigen::Isometry3d>& X_WC,
-                                   PoseEstimatorState* state) {
+                                   PoseEstimatorState* state, cv::Point origin) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   // One grey image for the detector and the verifier (colour comes in B G R order, as the renderer
@@ -38,6 +43,20 @@ PoseResult VisionPipeline::Process(const cv::Mat& image, TimeUs t_capture_us,
   if (image.channels() == 3) {
     cv::cvtColor(image, grey_, cv::COLOR_BGR2GRAY);
     grey = &grey_;
+  }
+  // A region goes onto a canvas of the whole image's size at its place, its border pixels
+  // replicated outward: the detector then works in the whole image's coordinates, and computes
+  // exactly what it would on the whole image for tags well inside the region.
+  const cv::Size whole(camera_.width, camera_.height);
+  if (origin != cv::Point() || grey->size() != whole) {
+    const cv::Rect region(origin, grey->size());
+    if ((region & cv::Rect(cv::Point(), whole)) != region)
+      throw vfg::Error(
+          fmt::format("vision: a {}x{} region at ({}, {}) is not inside the {}x{} image",
+                      region.width, region.height, region.x, region.y, whole.width, whole.height));
+    cv::copyMakeBorder(*grey, canvas_, region.y, whole.height - region.y - region.height, region.x,
+                       whole.width - region.x - region.width, cv::BORDER_REPLICATE);
+    grey = &canvas_;
   }
   const DetectStatus status = detector_.Detect(*grey, &detections_);
   if (!status.ok) {

@@ -46,11 +46,18 @@ class VisionPipeline {
   /// the camera model) captured at `t_capture_us`; X_WC, when given, adds X_WO. A detector
   /// failure comes back as Unavailable{kDetectorFailure}. Updates `state` as
   /// PoseEstimator::Estimate does.
+  ///
+  /// `image` may hold only a region of the camera's image, with its top-left pixel at `origin`
+  /// (a region of interest): it is placed on a canvas of the whole image's size with its border
+  /// pixels replicated outward, so that detection, verification, the gates and the pose work in
+  /// the whole image's coordinates and, for tags at least a few threshold tiles (8 px at
+  /// decimate 2) inside the region, compute exactly what they would on the whole image.
   [[nodiscard]] PoseResult Process(const cv::Mat& image, TimeUs t_capture_us,
                                    const std::optional<Eigen::Isometry3d>& X_WC,
-                                   PoseEstimatorState* state);
+                                   PoseEstimatorState* state, cv::Point origin = {});
 
-  /// Detections of the last Process call (empty after a detector failure).
+  /// Detections of the last Process call (empty after a detector failure), in the camera
+  /// image's coordinates.
   const std::vector<TagDetection>& detections() const { return detections_; }
   /// Wall time of the last Process call: detection (grey conversion, apriltag, edge
   /// verification) and pose estimation [s].
@@ -59,11 +66,12 @@ class VisionPipeline {
   const PoseEstimator& estimator() const { return estimator_; }
 
  private:
+  Intrinsics camera_;
   TagDetector detector_;
   TagEdgeVerifier verifier_;
   PoseEstimator estimator_;
   std::vector<TagDetection> detections_;
-  cv::Mat grey_;
+  cv::Mat grey_, canvas_;
   double detect_s_ = 0.0, pose_s_ = 0.0;
 };
 

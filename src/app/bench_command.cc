@@ -109,12 +109,32 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
     camera.intrinsics.height = h;
     camera.intrinsics.cx = (w - 1) * 0.5;
     camera.intrinsics.cy = (h - 1) * 0.5;
-    const cam::RenderBenchmark b = cam::BenchmarkRenderer(camera, scene, X_WC, options.frames);
+    // Regions of interest: squares about the object's origin as the camera sees it.
+    const Eigen::Vector3d p_C = X_WC.inverse() * episode.simulation().object().X_WO.translation();
+    const cv::Point centre(
+        static_cast<int>(camera.intrinsics.fx * p_C.x() / p_C.z() + camera.intrinsics.cx),
+        static_cast<int>(camera.intrinsics.fy * p_C.y() / p_C.z() + camera.intrinsics.cy));
+    std::vector<cv::Rect> regions;
+    for (int side : {8, 64, 128, 256}) {
+      const cv::Rect r =
+          cv::Rect(centre.x - side / 2, centre.y - side / 2, side, side) & cv::Rect(0, 0, w, h);
+      if (!r.empty()) regions.push_back(r);
+    }
+    const cam::RenderBenchmark b =
+        cam::BenchmarkRenderer(camera, scene, X_WC, options.frames, regions);
     fmt::print(
         "  {}x{}: RGB {:.0f} fps (median {:.2f} ms), RGB+depth+mask {:.0f} fps (median "
         "{:.2f} ms), {} triangles\n",
         w, h, b.rgb.fps, b.rgb.median_ms, b.rgb_depth_mask.fps, b.rgb_depth_mask.median_ms,
         b.triangles);
+    nlohmann::json region_results = nlohmann::json::array();
+    for (const auto& [r, rate] : b.regions) {
+      fmt::print("    region {}x{} at ({}, {}): RGB {:.0f} fps (median {:.2f} ms)\n", r.width,
+                 r.height, r.x, r.y, rate.fps, rate.median_ms);
+      region_results.push_back({{"region", {r.x, r.y, r.width, r.height}},
+                                {"rgb_fps", rate.fps},
+                                {"rgb_median_ms", rate.median_ms}});
+    }
     results.push_back({{"width", w},
                        {"height", h},
                        {"triangles", b.triangles},
@@ -122,6 +142,7 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
                        {"rgb_median_ms", b.rgb.median_ms},
                        {"rgb_depth_mask_fps", b.rgb_depth_mask.fps},
                        {"rgb_depth_mask_median_ms", b.rgb_depth_mask.median_ms},
+                       {"regions", region_results},
                        {"gl", b.gl}});
   }
   fmt::print("machine: {}\n", MachineDescription());
@@ -137,6 +158,29 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
   return 0;
 }
 
+namespace {
+
+// Physics and control alone for `duration_s` of a camera-less scenario (the bench sim figure).
+cosim::EpisodeSummary RunWithoutCamera(const std::filesystem::path& file, double duration_s) {
+  cosim::Scenario scenario = cosim::LoadScenario(file);
+  scenario.duration_s = duration_s;
+  cosim::Episode episode(scenario);
+  const cosim::EpisodeSummary s = episode.Run();
+  if (s.camera_frames > 0)
+    throw vfg::ConfigError(file.string(), 0, "camera",
+                           "the baseline must run without a camera (a controller that reads "
+                           "the true pose), but it captured frames");
+  return s;
+}
+
+nlohmann::json CaptureExtentsJson(const cosim::EpisodeSummary& s) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [extent, count] : s.capture_extents) j[EnumName(extent)] = count;
+  return j;
+}
+
+}  // namespace
+
 int BenchLoopCommand(const BenchLoopOptions& options) {
   CheckOut(options.out, kBenchLoop);
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
@@ -144,6 +188,9 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
   if (!scenario.camera)
     throw vfg::ConfigError(scenario.file.string(), 0, "camera",
                            "the loop benchmark needs a camera");
+  if (!options.roi.empty())
+    scenario.estimation.roi.mode =
+        options.roi == "off" ? cosim::RoiMode::kOff : cosim::RoiMode::kAuto;
   cosim::Episode episode(scenario);
   const cosim::EpisodeSummary s = episode.Run();
   const cosim::StageTimes& st = s.stage_times;
@@ -151,48 +198,65 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
                        st.pose - st.video;
   const cam::Intrinsics& k = scenario.camera->camera.intrinsics;
   fmt::print(
-      "bench loop: {} for {:.1f} s simulated, {}x{} at {:g} fps, dt {} s, control {} Hz ({})\n",
+      "bench loop: {} for {:.1f} s simulated, {}x{} at {:g} fps, dt {} s, control {} Hz, roi {} "
+      "({})\n",
       scenario.name, s.sim_time_s, k.width, k.height, scenario.camera->camera.timing.fps,
-      scenario.physics.dt_s, scenario.controller.rate_hz, EnumName(s.status));
-  fmt::print("  real-time factor {:.2f} ({:.1f} s wall, {} frames)\n", s.real_time_factor,
+      scenario.physics.dt_s, scenario.controller.rate_hz, EnumName(scenario.estimation.roi.mode),
+      EnumName(s.status));
+  fmt::print("  real-time factor {:.2f} ({:.2f} s wall, {} frames)\n", s.real_time_factor,
              s.wall_time_s, s.camera_frames);
-  const auto row = [&](const char* name, double t) {
+  const auto row = [&](const char* name, double t, std::int64_t count, const char* per) {
     fmt::print("  {:<9} {:7.2f} s  {:5.1f} %  {:7.3f} ms per {}\n", name, t,
                100 * t / s.wall_time_s,
-               1e3 * t /
-                   (std::string(name) == "physics"   ? s.physics_steps
-                    : std::string(name) == "control" ? s.control_steps
-                                                     : std::max<std::int64_t>(1, s.camera_frames)),
-               std::string(name) == "physics"   ? "step"
-               : std::string(name) == "control" ? "update"
-                                                : "frame");
+               1e3 * t / static_cast<double>(std::max<std::int64_t>(1, count)), per);
   };
-  row("physics", st.physics);
-  row("control", st.control);
-  row("scene", st.scene);
-  row("render", st.render);
-  row("detect", st.detect);
-  row("pose", st.pose);
+  row("physics", st.physics, s.physics_steps, "step");
+  row("control", st.control, s.control_steps, "update");
+  row("scene", st.scene, s.camera_frames, "frame");
+  row("render", st.render, s.camera_frames, "frame");
+  row("detect", st.detect, s.camera_frames, "frame");
+  row("pose", st.pose, s.camera_frames, "frame");
   fmt::print("  other     {:7.2f} s  {:5.1f} %\n", other, 100 * other / s.wall_time_s);
+  const std::int64_t regions = s.capture_extents.contains(cosim::CaptureExtent::kRegion)
+                                   ? s.capture_extents.at(cosim::CaptureExtent::kRegion)
+                                   : 0;
+  const double region_fraction =
+      regions > 0 ? static_cast<double>(s.region_pixels) / (regions * k.width * k.height) : 0.0;
+  fmt::print("  frames:  ");
+  for (const auto& [extent, count] : s.capture_extents)
+    fmt::print(" {} {}", EnumName(extent), count);
+  fmt::print("; regions {:.1f} % of the image on average\n", 100 * region_fraction);
+
+  const cosim::EpisodeSummary sim = RunWithoutCamera(options.sim_scenario, options.duration_s);
+  const double ratio = s.real_time_factor / sim.real_time_factor;
+  fmt::print("  without camera ({}): real-time factor {:.2f}; loop / without = {:.3f}\n",
+             options.sim_scenario.filename().string(), sim.real_time_factor, ratio);
   fmt::print("machine: {}\n", MachineDescription());
   if (options.out) {
     StagedOutputDir staging(*options.out, kBenchLoop);
-    const nlohmann::json j = {{"benchmark", "loop"},
-                              {"scenario", scenario.name},
-                              {"sim_time_s", s.sim_time_s},
-                              {"wall_time_s", s.wall_time_s},
-                              {"real_time_factor", s.real_time_factor},
-                              {"camera_frames", s.camera_frames},
-                              {"stage_wall_time_s",
-                               {{"physics", st.physics},
-                                {"control", st.control},
-                                {"scene", st.scene},
-                                {"render", st.render},
-                                {"detect", st.detect},
-                                {"pose", st.pose},
-                                {"other", other}}},
-                              {"machine", MachineDescription()},
-                              {"vfgrasp_version", VersionString()}};
+    const nlohmann::json j = {
+        {"benchmark", "loop"},
+        {"scenario", scenario.name},
+        {"roi", EnumName(scenario.estimation.roi.mode)},
+        {"sim_time_s", s.sim_time_s},
+        {"wall_time_s", s.wall_time_s},
+        {"real_time_factor", s.real_time_factor},
+        {"camera_frames", s.camera_frames},
+        {"capture_extents", CaptureExtentsJson(s)},
+        {"mean_region_fraction", region_fraction},
+        {"stage_wall_time_s",
+         {{"physics", st.physics},
+          {"control", st.control},
+          {"scene", st.scene},
+          {"render", st.render},
+          {"detect", st.detect},
+          {"pose", st.pose},
+          {"other", other}}},
+        {"without_camera",
+         {{"scenario", options.sim_scenario.string()}, {"real_time_factor", sim.real_time_factor}}},
+        {"loop_over_without_camera", ratio},
+        {"machine", MachineDescription()},
+        {"vfgrasp_version", VersionString()}};
     std::ofstream(staging.path() / "bench_loop.json") << j.dump(2) << '\n';
     staging.Commit();
   }

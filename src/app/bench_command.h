@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 
 namespace vfg::app {
 
@@ -29,12 +30,17 @@ int BenchRenderCommand(const BenchRenderOptions& options);
 
 struct BenchLoopOptions {
   std::filesystem::path scenario;  ///< default experiments/fig4.yaml
+  /// The camera-less baseline timed in the same run (default experiments/paper_ground_truth.yaml).
+  std::filesystem::path sim_scenario;
   double duration_s = 20.0;
+  std::string roi;  ///< "auto" | "off" replaces estimation.roi.mode; empty: the scenario's
   std::optional<std::filesystem::path> out;  ///< writes bench_loop.json there
 };
 
 /// Real-time factor of the whole closed loop (physics, camera render, detection, pose, control;
-/// no trace or video) and the wall time of each stage.
+/// no trace or video), the wall time of each stage and the frames captured as regions of
+/// interest; then the same duration of `sim_scenario` (physics and control only, the `bench sim`
+/// figure) and the ratio of the two, which the machine's speed of the hour cancels out of.
 int BenchLoopCommand(const BenchLoopOptions& options);
 
 struct BenchVisionOptions {

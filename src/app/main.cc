@@ -142,9 +142,19 @@ int main(int argc, char** argv) {
   bench_loop_cmd->add_option("--scenario", bench_loop.scenario, "Scenario with a camera")
       ->check(CLI::ExistingFile)
       ->capture_default_str();
+  bench_loop.sim_scenario = vfg::app::SourceRoot() / "experiments" / "paper_ground_truth.yaml";
+  bench_loop_cmd
+      ->add_option("--sim-scenario", bench_loop.sim_scenario,
+                   "Camera-less scenario timed in the same run as the baseline (bench sim)")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   bench_loop_cmd->add_option("--duration", bench_loop.duration_s, "Simulated seconds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  bench_loop_cmd
+      ->add_option("--roi", bench_loop.roi,
+                   "Region of interest: auto | off (default: the scenario's estimation.roi)")
+      ->check(CLI::IsMember({"auto", "off"}));
   bench_loop_cmd->add_option("--out", bench_loop_out, "Folder for bench_loop.json");
 
   vfg::app::BenchSweepOptions bench_sweep;

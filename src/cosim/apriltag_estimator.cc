@@ -12,12 +12,16 @@ class AprilTagEstimator final : public Estimator {
 
   Estimate Process(const CapturedFrame& frame) override {
     Estimate e;
-    e.result = pipeline_.Process(frame.image.rgb, frame.t_capture_us, frame.X_WC, &state_);
+    e.result = pipeline_.Process(frame.image.rgb, frame.t_capture_us, frame.X_WC, &state_,
+                                 frame.image.region.tl());
     e.detections = pipeline_.detections();
     e.detect_s = pipeline_.last_detect_seconds();
     e.pose_s = pipeline_.last_pose_seconds();
     return e;
   }
+
+  // Any region: the pipeline places it on a canvas of the whole image (vision_pipeline.h).
+  std::optional<int> RegionGridPx() const override { return 1; }
 
  private:
   cam::VisionPipeline pipeline_;

@@ -16,14 +16,17 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
 
 CameraRig::CameraRig(const CameraSetup& setup, std::unique_ptr<Estimator> estimator,
                      const SceneBuilder& scenes, const model::HandArmModel& hand, int mount_body,
-                     bool keep_depth_mask)
+                     bool keep_depth_mask, const RoiOptions& roi, bool whole_images)
     : setup_(setup),
       scenes_(scenes),
       mount_body_(mount_body),
       keep_depth_mask_(keep_depth_mask),
       renderer_(setup.camera),
       estimator_(std::move(estimator)),
-      kin_(hand) {
+      kin_(hand),
+      roi_(roi, setup.camera, setup.tags,
+           !keep_depth_mask && !whole_images && estimator_->RegionGridPx().has_value(),
+           estimator_->RegionGridPx().value_or(1)) {
   StartCapture();
 }
 
@@ -37,7 +40,9 @@ void CameraRig::StartCapture() {
   subframe_scenes_.resize(subframe_times_.size());
   subframe_X_WC_.resize(subframe_times_.size());
   subframe_X_WO_.resize(subframe_times_.size());
+  subframe_X_WT_.resize(subframe_times_.size());
   collected_ = 0;
+  roi_.BeginCapture(capture_index_);
 }
 
 bool CameraRig::Observe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WO,
@@ -51,6 +56,8 @@ bool CameraRig::Observe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isom
         BuildCameraView(scenes_, setup_, mount_body_, occluders, q, X_WO, UsToSeconds(t_us), &kin_,
                         &subframe_scenes_[collected_]);
     subframe_X_WO_[collected_] = X_WO;
+    subframe_X_WT_[collected_] = kin_.X_WT;
+    roi_.AddSubframe(subframe_X_WC_[collected_], kin_.X_WT);
     timings_.scene += SecondsSince(t0);
     if (++collected_ == subframe_times_.size()) {
       Finish();
@@ -64,15 +71,15 @@ void CameraRig::Finish() {
   const cam::RenderOutputs outputs =
       keep_depth_mask_ ? cam::RenderOutputs::kRgbDepthMask : cam::RenderOutputs::kRgb;
   auto t0 = std::chrono::steady_clock::now();
-  if (subframe_scenes_.size() == 1)
-    renderer_.Render(subframe_scenes_[0], subframe_X_WC_[0], outputs, &frame_.image);
-  else
-    renderer_.RenderExposure(subframe_scenes_, subframe_X_WC_, outputs, &frame_.image);
-  cam::AddCameraNoise(setup_.camera.realism, capture_index_, &frame_.image.rgb);
+  const CapturePlan plan = roi_.Plan();
+  renderer_.RenderExposure(subframe_scenes_, subframe_X_WC_, outputs, &frame_.image, plan.region);
+  cam::AddCameraNoise(setup_.camera.realism, capture_index_, frame_.image.region,
+                      setup_.camera.intrinsics.width, &frame_.image.rgb);
   timings_.render += SecondsSince(t0);
 
   const std::size_t mid = subframe_scenes_.size() / 2;
   frame_.index = capture_index_;
+  frame_.extent = plan.extent;
   frame_.t_capture_us = t_capture_us_;
   frame_.X_WC = subframe_X_WC_[mid];
   frame_.X_WO_true = subframe_X_WO_[mid];
@@ -93,7 +100,9 @@ void CameraRig::Finish() {
     m.X_WO = pose->X_WO ? *pose->X_WO : frame_.X_WC * pose->X_CO;
     m.tag_ids = pose->tag_ids;
     m.reprojection_rms_px = pose->reprojection_rms_px;
+    roi_.Remember(m.X_WO, subframe_X_WT_[mid]);
   } else {
+    roi_.Remember(std::nullopt, subframe_X_WT_[mid]);
     const cam::Unavailable& u = std::get<cam::Unavailable>(frame_.result);
     m.reason = u.reason;
     m.detail = u.detail;

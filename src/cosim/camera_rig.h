@@ -47,11 +47,13 @@ struct CameraTimings {
 
 class CameraRig {
  public:
-  /// `keep_depth_mask`: render depth and instance mask too (videos need only colour).
-  /// `estimator` turns each frame into a measurement.
+  /// `keep_depth_mask`: render depth and instance mask too (videos need only colour); they are
+  /// then whole images. `estimator` turns each frame into a measurement. `roi`: the region of
+  /// interest (roi_planner.h), used when the estimator accepts regions and `whole_images` is
+  /// false (videos, datasets and frame callbacks need whole images).
   CameraRig(const CameraSetup& setup, std::unique_ptr<Estimator> estimator,
             const SceneBuilder& scenes, const model::HandArmModel& hand, int mount_body,
-            bool keep_depth_mask);
+            bool keep_depth_mask, const RoiOptions& roi, bool whole_images);
   ~CameraRig();
 
   /// Offers the physics state at time t (q: joint angles, X_WO: true object pose; the occluders
@@ -79,6 +81,7 @@ class CameraRig {
   cam::Renderer renderer_;
   std::unique_ptr<Estimator> estimator_;
   model::KinematicsData kin_;
+  RoiPlanner roi_;
 
   std::int64_t capture_index_ = 0;
   TimeUs t_capture_us_ = 0;
@@ -86,6 +89,7 @@ class CameraRig {
   std::vector<cam::Scene> subframe_scenes_;
   std::vector<Eigen::Isometry3d> subframe_X_WC_;
   std::vector<Eigen::Isometry3d> subframe_X_WO_;
+  std::vector<std::vector<Eigen::Isometry3d>> subframe_X_WT_;  ///< fingertip frames
   std::size_t collected_ = 0;
 
   std::deque<CameraMeasurement> queue_;

@@ -37,7 +37,8 @@ RenderedView RenderEpisodeView(const Episode& episode, cam::Renderer& renderer) 
   r.X_CO = r.X_WC.inverse() * r.X_WO;
   renderer.Render(view.scene, r.X_WC, cam::RenderOutputs::kRgbDepthMask, &r.frame);
   const auto frame_index = static_cast<std::int64_t>(r.t_s * camera.camera.timing.fps);
-  cam::AddCameraNoise(camera.camera.realism, frame_index, &r.frame.rgb);
+  cam::AddCameraNoise(camera.camera.realism, frame_index, r.frame.region,
+                      camera.camera.intrinsics.width, &r.frame.rgb);
   r.tags = cam::ComputeTagVisibility(camera.camera, camera.tags, r.X_CO, r.frame.mask,
                                      instance::kObject);
   return r;

@@ -110,7 +110,8 @@ void Episode::Reset(const EpisodeOutputs& outputs) {
         *sc.camera,
         plugins_.estimator ? plugins_.estimator->make(context)
                            : MakeEstimator(sc.estimation.estimator, context),
-        *l.scenes, hand_, camera_mount_body_, outputs.depth_and_mask);
+        *l.scenes, hand_, camera_mount_body_, outputs.depth_and_mask, sc.estimation.roi,
+        !outputs.video_file.empty() || static_cast<bool>(outputs.on_frame));
     if (!outputs.video_file.empty())
       l.video = std::make_unique<CameraVideo>(outputs.video_file, sc.camera->camera);
   }
@@ -167,6 +168,8 @@ void Episode::CaptureStage(TimeUs t) {
   if (l.rig->Observe(t, sim_->q(), sim_->object().X_WO, scenario_.occluders)) {
     const CapturedFrame& f = l.rig->last_frame();
     ++l.s.camera_frames;
+    ++l.s.capture_extents[f.extent];
+    if (f.extent == CaptureExtent::kRegion) l.s.region_pixels += f.image.region.area();
     if (cam::Measurement(f.result))
       ++l.s.valid_frames;
     else

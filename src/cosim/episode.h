@@ -59,6 +59,10 @@ struct EpisodeSummary {
   OutageStats outage;
   int switch_count = 0;  ///< object <-> virtual-frame switches
   std::int64_t camera_frames = 0, valid_frames = 0;
+  /// Frames captured as regions of interest and as whole images by reason (estimation.roi), and
+  /// the regions' pixels all together.
+  std::map<CaptureExtent, std::int64_t> capture_extents;
+  std::int64_t region_pixels = 0;
   std::map<cam::UnavailableReason, int> unavailable_reasons;  ///< vision's reasons, per frame
   StageTimes stage_times;
 };

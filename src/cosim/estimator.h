@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "camera/render/renderer.h"
 #include "camera/vision/vision_pipeline.h"
 #include "cosim/camera_setup.h"
+#include "cosim/roi_planner.h"
 
 namespace vfg::cosim {
 
@@ -24,8 +26,11 @@ namespace vfg::cosim {
 struct CapturedFrame {
   std::int64_t index = -1;
   TimeUs t_capture_us = 0;
-  cam::RenderedFrame image;  ///< rgb as the detector saw it (noise, blur, distortion applied)
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();       ///< at mid-exposure
+  /// rgb as the detector saw it (noise, blur, distortion applied): the whole image, or only the
+  /// region of interest (image.region) when the estimator accepts regions (estimation.roi).
+  cam::RenderedFrame image;
+  CaptureExtent extent = CaptureExtent::kOff;              ///< a region, or why the whole image
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();  ///< at mid-exposure
   Eigen::Isometry3d X_WO_true = Eigen::Isometry3d::Identity();  ///< at mid-exposure
   cam::PoseResult result;
   std::vector<cam::TagDetection> detections;
@@ -45,6 +50,10 @@ class Estimator {
   /// simulation's true X_WO_true (for oracles and tests); `result` and `detections` still hold
   /// the previous frame's. May keep state between frames.
   virtual Estimate Process(const CapturedFrame& frame) = 0;
+  /// Whether Process accepts frames that hold only a region of the camera's image
+  /// (frame.image.region, the region of interest of estimation.roi), and the pixel grid such
+  /// regions must be aligned to; nullopt (the default): this estimator gets whole images only.
+  virtual std::optional<int> RegionGridPx() const { return std::nullopt; }
 };
 
 /// What an estimator is built from.

@@ -13,6 +13,7 @@
 #include "core/config_node.h"
 #include "core/field_list.h"
 #include "cosim/camera_setup.h"
+#include "cosim/roi_planner.h"
 #include "sim/physics_config.h"
 
 namespace vfg::cosim {
@@ -100,6 +101,8 @@ struct EstimationOptions {
   /// since (x + dx_c, dR_vir R). Not in the paper: it removes the camera's sample-and-hold delay
   /// that makes the printed gains ring at 30 fps (README, "Vision in the loop").
   bool propagate_with_fingertips = false;
+  /// Region of interest: render and detect only around the predicted tags (cosim/roi_planner.h).
+  RoiOptions roi;
 
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
@@ -108,6 +111,7 @@ struct EstimationOptions {
     v("max_measurement_age_s", s.max_measurement_age_s, Above(0, "s").Seconds());
     v("recovery_frames", s.recovery_frames, Between(1, 1000));
     v("propagate_with_fingertips", s.propagate_with_fingertips);
+    v.Section("roi", s.roi);
   }
   void Check(FieldChecker& c) const;
 };

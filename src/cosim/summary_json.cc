@@ -76,6 +76,10 @@ nlohmann::json SummaryToJson(const EpisodeSummary& s) {
   nlohmann::json reasons = nlohmann::json::object();
   for (const auto& [reason, count] : s.unavailable_reasons) reasons[EnumName(reason)] = count;
   j["unavailable_reasons"] = reasons;
+  nlohmann::json extents = nlohmann::json::object();
+  for (const auto& [extent, count] : s.capture_extents) extents[EnumName(extent)] = count;
+  j["capture_extents"] = extents;
+  j["region_pixels"] = s.region_pixels;
   j["trace_unavailable_reason_codes"] = Legend(AvailabilityCodeLegend());
   j["trace_mode_codes"] = Legend(EnumCodeLegend<control::ControlMode>());
   const StageTimes& st = s.stage_times;

@@ -34,6 +34,24 @@ TEST(ImageNoise, DoesNotDependOnTheThreadCount) {
   EXPECT_EQ(cv::norm(serial, parallel, cv::NORM_INF), 0.0);
 }
 
+// A region of the image gets exactly the whole image's noise there (regions of interest see
+// the same pixels), for regions at odd columns and rows, across stripes, and one pixel wide.
+TEST(ImageNoise, RegionGetsTheWholeImagesNoise) {
+  cv::Mat whole(240, 320, CV_8UC3);
+  cv::randu(whole, 0, 256);
+  const cv::Mat clean = whole.clone();
+  AddGaussianNoise(4.0, 5, 9, &whole);
+  for (const cv::Rect& region : {cv::Rect(0, 0, 320, 240), cv::Rect(13, 29, 101, 77),
+                                 cv::Rect(319, 239, 1, 1), cv::Rect(1, 64, 3, 40)}) {
+    cv::Mat part = clean(region).clone();
+    AddGaussianNoise(4.0, 5, 9, region, 320, &part);
+    EXPECT_EQ(cv::norm(part, whole(region), cv::NORM_INF), 0.0) << region;
+  }
+  cv::Mat wrong(10, 10, CV_8UC3);
+  EXPECT_THROW(AddGaussianNoise(4.0, 5, 9, cv::Rect(315, 0, 10, 10), 320, &wrong), vfg::Error);
+  EXPECT_THROW(AddGaussianNoise(4.0, 5, 9, cv::Rect(0, 0, 10, 11), 320, &wrong), vfg::Error);
+}
+
 TEST(ImageNoise, HasTheRequestedStatistics) {
   const double sigma = 4.0;
   cv::Mat image = Grey(128);
@@ -69,7 +87,7 @@ TEST(ImageNoise, SaturatesAndIsOffAtZeroSigma) {
   realism.noise_sigma = 2.0;
   realism.seed = 9;
   cv::Mat via_camera = Grey(100), direct = Grey(100);
-  AddCameraNoise(realism, 5, &via_camera);
+  AddCameraNoise(realism, 5, cv::Rect(0, 0, 320, 240), 320, &via_camera);
   AddGaussianNoise(2.0, 9, 5, &direct);
   EXPECT_EQ(cv::norm(via_camera, direct, cv::NORM_INF), 0.0);
 }

@@ -274,6 +274,89 @@ TEST(Renderer, ColourIsTheSameInBothModesAndRgbOnlyHasNoDepth) {
   EXPECT_TRUE(rgb_only.mask.empty());
 }
 
+// A region's images are the whole render's pixels there, byte for byte, in every output, also
+// for regions at the image's edges, one pixel, and the whole image; shapes outside the region's
+// view are not drawn.
+TEST(Renderer, RegionsAreExactlyTheWholeImagesPixels) {
+  const CameraConfig camera = TestCamera(320, 240, 300.0, 300.0, 159.5, 119.5);
+  Scene scene = AnalyticScene();
+  SceneTag tag;
+  tag.tag_id = 3;
+  tag.size_m = 0.08;
+  tag.X_WT = Pose({-0.05, -0.2, 1.25}, Rot(3.0, {1, 0.1, 0}));
+  scene.tags.push_back(tag);
+  const Eigen::Isometry3d X_WC = Pose({0.02, -0.01, 0.0}, Rot(0.05, {0, 1, 0}));
+  Renderer renderer(camera);
+  const RenderedFrame whole = renderer.Render(scene, X_WC, RenderOutputs::kRgbDepthMask);
+  const int whole_triangles = renderer.last_triangle_count();
+  EXPECT_EQ(whole.region, cv::Rect(0, 0, 320, 240));
+  EXPECT_TRUE(whole.IsWhole(camera.intrinsics));
+  RenderedFrame part;
+  for (const cv::Rect& region :
+       {cv::Rect(100, 60, 90, 70), cv::Rect(0, 0, 41, 33), cv::Rect(250, 190, 70, 50),
+        cv::Rect(17, 200, 1, 1), cv::Rect(0, 0, 320, 240), cv::Rect(150, 0, 12, 240)}) {
+    SCOPED_TRACE(::testing::Message() << region);
+    for (RenderOutputs outputs : {RenderOutputs::kRgb, RenderOutputs::kRgbDepthMask}) {
+      renderer.Render(scene, X_WC, outputs, &part, region);
+      EXPECT_EQ(part.region, region);
+      ASSERT_EQ(part.rgb.size(), region.size());
+      EXPECT_EQ(cv::norm(part.rgb, whole.rgb(region), cv::NORM_INF), 0.0);
+      if (outputs == RenderOutputs::kRgb) {
+        EXPECT_TRUE(part.depth.empty());
+        continue;
+      }
+      EXPECT_EQ(cv::norm(part.depth, whole.depth(region), cv::NORM_INF), 0.0);
+      EXPECT_EQ(cv::norm(part.mask, whole.mask(region), cv::NORM_INF), 0.0);
+    }
+  }
+  // A corner region that sees only the back plate draws fewer triangles than the whole view.
+  renderer.Render(scene, X_WC, RenderOutputs::kRgbDepthMask, &part, cv::Rect(290, 0, 30, 20));
+  EXPECT_LT(renderer.last_triangle_count(), whole_triangles);
+  EXPECT_EQ(cv::countNonZero(part.mask == 4), 600);
+  // Whole again after regions: the same image as the first render.
+  EXPECT_EQ(cv::norm(renderer.Render(scene, X_WC).rgb, whole.rgb, cv::NORM_INF), 0.0);
+  // Motion blur over a region is the region of the blurred image.
+  const std::vector<Scene> scenes(3, scene);
+  const std::vector<Eigen::Isometry3d> poses = {X_WC, Pose({0.03, 0.0, 0.0}) * X_WC,
+                                                Pose({0.06, 0.0, 0.0}) * X_WC};
+  RenderedFrame blurred, blurred_part;
+  renderer.RenderExposure(scenes, poses, RenderOutputs::kRgbDepthMask, &blurred);
+  const cv::Rect region(60, 40, 120, 100);
+  renderer.RenderExposure(scenes, poses, RenderOutputs::kRgbDepthMask, &blurred_part, region);
+  EXPECT_EQ(cv::norm(blurred_part.rgb, blurred.rgb(region), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(blurred_part.mask, blurred.mask(region), cv::NORM_INF), 0.0);
+}
+
+TEST(Renderer, ImpossibleRegionsFailClearly) {
+  const CameraConfig camera = TestCamera(160, 120, 150.0, 150.0, 79.5, 59.5);
+  Renderer renderer(camera);
+  RenderedFrame frame;
+  const Scene scene = AnalyticScene();
+  for (const cv::Rect& region : {cv::Rect(0, 0, 0, 10), cv::Rect(-1, 0, 10, 10),
+                                 cv::Rect(150, 100, 11, 10), cv::Rect(0, 0, 161, 120)}) {
+    try {
+      renderer.Render(scene, Eigen::Isometry3d::Identity(), RenderOutputs::kRgb, &frame, region);
+      ADD_FAILURE() << "no error for " << region;
+    } catch (const vfg::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("not inside the 160x120 image"), std::string::npos)
+          << e.what();
+    }
+  }
+  CameraConfig distorted = camera;
+  distorted.distortion.k1 = -0.1;
+  Renderer with_distortion(distorted);
+  try {
+    with_distortion.Render(scene, Eigen::Isometry3d::Identity(), RenderOutputs::kRgb, &frame,
+                           cv::Rect(10, 10, 20, 20));
+    ADD_FAILURE() << "no error for a region with distortion";
+  } catch (const vfg::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("lens distortion"), std::string::npos) << e.what();
+  }
+  // Without a region the distorted camera still renders the whole image.
+  with_distortion.Render(scene, Eigen::Isometry3d::Identity(), RenderOutputs::kRgb, &frame);
+  EXPECT_TRUE(frame.IsWhole(distorted.intrinsics));
+}
+
 TEST(Renderer, ShapesPartlyInViewAreDrawnAndHiddenOnesAreCulled) {
   const CameraConfig camera = TestCamera(320, 240, 300.0, 300.0, 159.5, 119.5);
   Scene scene;
