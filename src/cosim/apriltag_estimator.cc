@@ -32,7 +32,7 @@ class AprilTagEstimator final : public Estimator {
 
 EstimatorEntry AprilTagEstimatorEntry() {
   return {"apriltag", "AprilTag detection, edge verification and PnP on the rendered image",
-          [](const EstimatorContext& c) { return std::make_unique<AprilTagEstimator>(c); }};
+          [](const EstimatorContext& c) { return std::make_unique<AprilTagEstimator>(c); }, true};
 }
 
 }  // namespace vfg::cosim

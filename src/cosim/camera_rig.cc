@@ -16,7 +16,7 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
 
 CameraRig::CameraRig(const CameraSetup& setup, std::unique_ptr<Estimator> estimator,
                      const SceneBuilder& scenes, const model::HandArmModel& hand, int mount_body,
-                     bool keep_depth_mask, const RoiOptions& roi, bool whole_images)
+                     bool keep_depth_mask, const RoiOptions& roi, bool whole_images, bool overlap)
     : setup_(setup),
       scenes_(scenes),
       mount_body_(mount_body),
@@ -26,23 +26,28 @@ CameraRig::CameraRig(const CameraSetup& setup, std::unique_ptr<Estimator> estima
       kin_(hand),
       roi_(roi, setup.camera, setup.tags,
            !keep_depth_mask && !whole_images && estimator_->RegionGridPx().has_value(),
-           estimator_->RegionGridPx().value_or(1)) {
+           estimator_->RegionGridPx().value_or(1)),
+      overlap_(overlap && setup.camera.timing.latency_us > 0) {
   StartCapture();
 }
 
-CameraRig::~CameraRig() = default;
+CameraRig::~CameraRig() {
+  // A capture still developing uses the renderer and the estimator: let it finish first.
+  if (pending_.valid()) pending_.wait();
+}
 
 void CameraRig::StartCapture() {
   const cam::CameraTiming& timing = setup_.camera.timing;
-  t_capture_us_ = timing.CaptureTime(capture_index_);
-  subframe_times_ = cam::ExposureSubframeTimes(t_capture_us_, timing.exposure_us,
-                                               setup_.camera.realism.blur_subframes);
-  subframe_scenes_.resize(subframe_times_.size());
-  subframe_X_WC_.resize(subframe_times_.size());
-  subframe_X_WO_.resize(subframe_times_.size());
-  subframe_X_WT_.resize(subframe_times_.size());
-  collected_ = 0;
-  roi_.BeginCapture(capture_index_);
+  capture_.index = capture_index_;
+  capture_.t_capture_us = timing.CaptureTime(capture_index_);
+  capture_.times = cam::ExposureSubframeTimes(capture_.t_capture_us, timing.exposure_us,
+                                              setup_.camera.realism.blur_subframes);
+  const std::size_t n = capture_.times.size();
+  capture_.scenes.resize(n);
+  capture_.X_WC.resize(n);
+  capture_.X_WO.resize(n);
+  capture_.X_WT.resize(n);
+  capture_.taken = 0;
 }
 
 bool CameraRig::Observe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WO,
@@ -50,66 +55,116 @@ bool CameraRig::Observe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isom
   bool completed = false;
   // Several sub-frames (or even captures) may fall inside one physics step: take each at the
   // first physics time at or after it.
-  while (collected_ < subframe_times_.size() && t_us >= subframe_times_[collected_]) {
-    const auto t0 = std::chrono::steady_clock::now();
-    subframe_X_WC_[collected_] =
-        BuildCameraView(scenes_, setup_, mount_body_, occluders, q, X_WO, UsToSeconds(t_us), &kin_,
-                        &subframe_scenes_[collected_]);
-    subframe_X_WO_[collected_] = X_WO;
-    subframe_X_WT_[collected_] = kin_.X_WT;
-    roi_.AddSubframe(subframe_X_WC_[collected_], kin_.X_WT);
-    timings_.scene += SecondsSince(t0);
-    if (++collected_ == subframe_times_.size()) {
-      Finish();
+  while (capture_.taken < capture_.times.size() && t_us >= capture_.times[capture_.taken]) {
+    // A capture still developing is collected before the next begins: the next one's region of
+    // interest is planned from its result.
+    if (capture_.taken == 0 && pending_.valid()) {
+      Collect();
       completed = true;
     }
+    TakeSubframe(t_us, q, X_WO, occluders);
+    if (capture_.taken < capture_.times.size()) continue;
+    capture_.plan = roi_.Plan();
+    if (overlap_) {
+      std::swap(capture_, developing_);
+      pending_ = std::async(std::launch::async,
+                            [this] { return Develop(developing_, &developing_frame_); });
+    } else {
+      Complete(Develop(capture_, &frame_), capture_);
+      completed = true;
+    }
+    ++capture_index_;
+    StartCapture();
+  }
+  // And when its measurement is due.
+  if (pending_.valid() && t_us >= ReleaseTime(developing_)) {
+    Collect();
+    completed = true;
   }
   return completed;
 }
 
-void CameraRig::Finish() {
+TimeUs CameraRig::ReleaseTime(const Capture& c) const {
+  return c.t_capture_us + setup_.camera.timing.exposure_us + setup_.camera.timing.latency_us;
+}
+
+void CameraRig::TakeSubframe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WO,
+                             const std::vector<OccluderSpec>& occluders) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t k = capture_.taken;
+  if (k == 0) roi_.BeginCapture(capture_.index);
+  capture_.X_WC[k] = BuildCameraView(scenes_, setup_, mount_body_, occluders, q, X_WO,
+                                     UsToSeconds(t_us), &kin_, &capture_.scenes[k]);
+  capture_.X_WO[k] = X_WO;
+  capture_.X_WT[k] = kin_.X_WT;
+  roi_.AddSubframe(capture_.X_WC[k], kin_.X_WT);
+  ++capture_.taken;
+  timings_.scene += SecondsSince(t0);
+}
+
+bool CameraRig::Drain() {
+  if (!pending_.valid()) return false;
+  Collect();
+  return true;
+}
+
+void CameraRig::Collect() {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Developed d = pending_.get();  // rethrows what developing threw
+  timings_.wait += SecondsSince(t0);
+  ++timings_.overlapped_frames;
+  std::swap(frame_, developing_frame_);
+  Complete(d, developing_);
+}
+
+CameraRig::Developed CameraRig::Develop(const Capture& c, CapturedFrame* frame) {
   const cam::RenderOutputs outputs =
       keep_depth_mask_ ? cam::RenderOutputs::kRgbDepthMask : cam::RenderOutputs::kRgb;
-  auto t0 = std::chrono::steady_clock::now();
-  const CapturePlan plan = roi_.Plan();
-  renderer_.RenderExposure(subframe_scenes_, subframe_X_WC_, outputs, &frame_.image, plan.region);
-  cam::AddCameraNoise(setup_.camera.realism, capture_index_, frame_.image.region,
-                      setup_.camera.intrinsics.width, &frame_.image.rgb);
-  timings_.render += SecondsSince(t0);
+  Developed d;
+  const auto t0 = std::chrono::steady_clock::now();
+  renderer_.RenderExposure(c.scenes, c.X_WC, outputs, &frame->image, c.plan.region);
+  cam::AddCameraNoise(setup_.camera.realism, c.index, frame->image.region,
+                      setup_.camera.intrinsics.width, &frame->image.rgb);
+  d.render_s = SecondsSince(t0);
 
-  const std::size_t mid = subframe_scenes_.size() / 2;
-  frame_.index = capture_index_;
-  frame_.extent = plan.extent;
-  frame_.t_capture_us = t_capture_us_;
-  frame_.X_WC = subframe_X_WC_[mid];
-  frame_.X_WO_true = subframe_X_WO_[mid];
-  Estimate estimate = estimator_->Process(frame_);
-  frame_.result = std::move(estimate.result);
-  frame_.detections = std::move(estimate.detections);
-  timings_.detect += estimate.detect_s;
-  timings_.pose += estimate.pose_s;
-  ++timings_.frames;
+  const std::size_t mid = c.scenes.size() / 2;
+  frame->index = c.index;
+  frame->extent = c.plan.extent;
+  frame->t_capture_us = c.t_capture_us;
+  frame->X_WC = c.X_WC[mid];
+  frame->X_WO_true = c.X_WO[mid];
+  Estimate estimate = estimator_->Process(*frame);
+  frame->result = std::move(estimate.result);
+  frame->detections = std::move(estimate.detections);
+  d.detect_s = estimate.detect_s;
+  d.pose_s = estimate.pose_s;
 
-  CameraMeasurement m;
-  m.frame = capture_index_;
-  m.t_capture_us = t_capture_us_;
-  m.t_release_us =
-      t_capture_us_ + setup_.camera.timing.exposure_us + setup_.camera.timing.latency_us;
-  if (const cam::ObjectPoseMeasurement* pose = cam::Measurement(frame_.result)) {
+  CameraMeasurement& m = d.measurement;
+  m.frame = c.index;
+  m.t_capture_us = c.t_capture_us;
+  m.t_release_us = ReleaseTime(c);
+  if (const cam::ObjectPoseMeasurement* pose = cam::Measurement(frame->result)) {
     m.valid = true;
-    m.X_WO = pose->X_WO ? *pose->X_WO : frame_.X_WC * pose->X_CO;
+    m.X_WO = pose->X_WO ? *pose->X_WO : frame->X_WC * pose->X_CO;
     m.tag_ids = pose->tag_ids;
     m.reprojection_rms_px = pose->reprojection_rms_px;
-    roi_.Remember(m.X_WO, subframe_X_WT_[mid]);
   } else {
-    roi_.Remember(std::nullopt, subframe_X_WT_[mid]);
-    const cam::Unavailable& u = std::get<cam::Unavailable>(frame_.result);
+    const cam::Unavailable& u = std::get<cam::Unavailable>(frame->result);
     m.reason = u.reason;
     m.detail = u.detail;
   }
-  queue_.push_back(std::move(m));
-  ++capture_index_;
-  StartCapture();
+  return d;
+}
+
+void CameraRig::Complete(const Developed& d, const Capture& c) {
+  timings_.render += d.render_s;
+  timings_.detect += d.detect_s;
+  timings_.pose += d.pose_s;
+  ++timings_.frames;
+  const std::size_t mid = c.scenes.size() / 2;
+  roi_.Remember(d.measurement.valid ? std::optional(d.measurement.X_WO) : std::nullopt,
+                c.X_WT[mid]);
+  queue_.push_back(d.measurement);
 }
 
 std::optional<CameraMeasurement> CameraRig::TakeReleased(TimeUs t_us) {

@@ -7,10 +7,19 @@
 // Timeline of capture i: exposure [t_i, t_i + exposure]; sub-frame k renders the physics state at
 // the first physics time >= t_i + (k + 1/2) exposure / n; the measurement is stamped t_i and
 // released at t_i + exposure + latency.
+//
+// Overlap (estimation.overlap_camera): when the camera has latency, a completed capture is
+// rendered and estimated ("developed") on a second thread while the physics goes on, and
+// collected when its measurement is released or when the next capture begins (its region of
+// interest is planned from this one's result), whichever comes first. The same computations run
+// on the same inputs in the same order, so results are identical with and without overlap; with
+// zero latency the measurement is needed at once and captures are developed in the calling
+// thread as without it. last_frame() is then the last frame collected.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <deque>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,7 +51,10 @@ struct CameraMeasurement {
 /// Wall-clock time spent per stage [s].
 struct CameraTimings {
   double scene = 0.0, render = 0.0, detect = 0.0, pose = 0.0;
+  /// Time the calling thread waited for captures developed on the second thread (overlap).
+  double wait = 0.0;
   std::int64_t frames = 0;
+  std::int64_t overlapped_frames = 0;  ///< developed on the second thread
 };
 
 class CameraRig {
@@ -50,17 +62,23 @@ class CameraRig {
   /// `keep_depth_mask`: render depth and instance mask too (videos need only colour); they are
   /// then whole images. `estimator` turns each frame into a measurement. `roi`: the region of
   /// interest (roi_planner.h), used when the estimator accepts regions and `whole_images` is
-  /// false (videos, datasets and frame callbacks need whole images).
+  /// false (videos, datasets and frame callbacks need whole images). `overlap`: develop captures
+  /// on a second thread when the camera has latency (see above; the caller guarantees that the
+  /// estimator may run on another thread).
   CameraRig(const CameraSetup& setup, std::unique_ptr<Estimator> estimator,
             const SceneBuilder& scenes, const model::HandArmModel& hand, int mount_body,
-            bool keep_depth_mask, const RoiOptions& roi, bool whole_images);
+            bool keep_depth_mask, const RoiOptions& roi, bool whole_images, bool overlap);
   ~CameraRig();
 
   /// Offers the physics state at time t (q: joint angles, X_WO: true object pose; the occluders
   /// are placed along their paths only when a sub-frame is taken). Renders and estimates when
-  /// the exposure of the current capture is complete; returns true then (last_frame() holds it).
+  /// the exposure of the current capture is complete (or collects a capture developed on the
+  /// second thread); returns true when a frame was completed (last_frame() holds it).
   bool Observe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WO,
                const std::vector<OccluderSpec>& occluders);
+  /// Collects a capture still developing on the second thread (at the end of a run); true if
+  /// there was one (last_frame() holds it).
+  bool Drain();
 
   /// The newest measurement released at or before t, if a new one was released since the last
   /// call (older released ones are dropped).
@@ -69,10 +87,37 @@ class CameraRig {
   const CapturedFrame& last_frame() const { return frame_; }
   const CameraTimings& timings() const { return timings_; }
   const cam::CameraConfig& camera() const { return setup_.camera; }
+  /// True if captures are developed on the second thread.
+  bool overlaps() const { return overlap_; }
 
  private:
+  // One capture's inputs: its sub-frames' scenes and poses and its plan.
+  struct Capture {
+    std::int64_t index = 0;
+    TimeUs t_capture_us = 0;
+    std::vector<TimeUs> times;
+    std::vector<cam::Scene> scenes;
+    std::vector<Eigen::Isometry3d> X_WC, X_WO;
+    std::vector<std::vector<Eigen::Isometry3d>> X_WT;  ///< fingertip frames
+    std::size_t taken = 0;                             ///< sub-frames taken so far
+    CapturePlan plan;
+  };
+  // What developing a capture gives.
+  struct Developed {
+    CameraMeasurement measurement;
+    double render_s = 0.0, detect_s = 0.0, pose_s = 0.0;
+  };
+
   void StartCapture();
-  void Finish();
+  void TakeSubframe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WO,
+                    const std::vector<OccluderSpec>& occluders);
+  // Renders and estimates capture `c` into `frame` (either thread).
+  Developed Develop(const Capture& c, CapturedFrame* frame);
+  // Bookkeeping of a developed capture (calling thread): timings, the planner, the queue.
+  void Complete(const Developed& d, const Capture& c);
+  TimeUs ReleaseTime(const Capture& c) const;
+  // Waits for the capture developing on the second thread and completes it.
+  void Collect();
 
   const CameraSetup& setup_;
   const SceneBuilder& scenes_;
@@ -82,15 +127,13 @@ class CameraRig {
   std::unique_ptr<Estimator> estimator_;
   model::KinematicsData kin_;
   RoiPlanner roi_;
+  bool overlap_;
 
   std::int64_t capture_index_ = 0;
-  TimeUs t_capture_us_ = 0;
-  std::vector<TimeUs> subframe_times_;
-  std::vector<cam::Scene> subframe_scenes_;
-  std::vector<Eigen::Isometry3d> subframe_X_WC_;
-  std::vector<Eigen::Isometry3d> subframe_X_WO_;
-  std::vector<std::vector<Eigen::Isometry3d>> subframe_X_WT_;  ///< fingertip frames
-  std::size_t collected_ = 0;
+  Capture capture_;     // being taken
+  Capture developing_;  // on the second thread (overlap)
+  CapturedFrame developing_frame_;
+  std::future<Developed> pending_;
 
   std::deque<CameraMeasurement> queue_;
   CapturedFrame frame_;

@@ -106,12 +106,14 @@ void Episode::Reset(const EpisodeOutputs& outputs) {
   if (sc.camera && (!reads_truth || !outputs.video_file.empty() || outputs.on_frame)) {
     l.scenes = std::make_unique<SceneBuilder>(hand_, object_, sc.camera->tags, sc.look);
     const EstimatorContext context{*sc.camera, sc.estimation.vision};
+    const EstimatorEntry& estimator =
+        plugins_.estimator ? *plugins_.estimator : EstimatorNamed(sc.estimation.estimator);
+    // Videos and frame callbacks need whole images, each when its capture completes.
+    const bool whole_images = !outputs.video_file.empty() || static_cast<bool>(outputs.on_frame);
     l.rig = std::make_unique<CameraRig>(
-        *sc.camera,
-        plugins_.estimator ? plugins_.estimator->make(context)
-                           : MakeEstimator(sc.estimation.estimator, context),
-        *l.scenes, hand_, camera_mount_body_, outputs.depth_and_mask, sc.estimation.roi,
-        !outputs.video_file.empty() || static_cast<bool>(outputs.on_frame));
+        *sc.camera, estimator.make(context), *l.scenes, hand_, camera_mount_body_,
+        outputs.depth_and_mask, sc.estimation.roi, whole_images,
+        sc.estimation.overlap_camera && !whole_images && estimator.may_run_on_another_thread);
     if (!outputs.video_file.empty())
       l.video = std::make_unique<CameraVideo>(outputs.video_file, sc.camera->camera);
   }
@@ -164,8 +166,12 @@ EpisodeSummary Episode::Run(const EpisodeOutputs& outputs) {
 void Episode::CaptureStage(TimeUs t) {
   Loop& l = *loop_;
   if (!l.rig) return;
-  const auto t0 = Clock::now();
-  if (l.rig->Observe(t, sim_->q(), sim_->object().X_WO, scenario_.occluders)) {
+  if (l.rig->Observe(t, sim_->q(), sim_->object().X_WO, scenario_.occluders)) CountFrame();
+}
+
+void Episode::CountFrame() {
+  Loop& l = *loop_;
+  {
     const CapturedFrame& f = l.rig->last_frame();
     ++l.s.camera_frames;
     ++l.s.capture_extents[f.extent];
@@ -180,7 +186,6 @@ void Episode::CaptureStage(TimeUs t) {
     if (l.outputs.on_frame) l.outputs.on_frame(f, mode);
     l.s.stage_times.video += Since(tv);
   }
-  l.s.stage_times.scene += Since(t0);  // minus render and vision (in End)
 }
 
 // 2 The pose the controller gets at t, if available.
@@ -360,11 +365,14 @@ bool Episode::End() {
   s.outage = l.outages.Finish(s.sim_time_s);
   s.switch_count = l.state.switches;
   if (l.rig) {
+    if (l.rig->Drain()) CountFrame();  // a capture still developing on the second thread
     const CameraTimings& ct = l.rig->timings();
+    s.stage_times.scene = ct.scene;
     s.stage_times.render = ct.render;
     s.stage_times.detect = ct.detect;
     s.stage_times.pose = ct.pose;
-    s.stage_times.scene -= ct.render + ct.detect + ct.pose + s.stage_times.video;
+    s.stage_times.camera_wait = ct.wait;
+    s.overlapped_frames = ct.overlapped_frames;
   }
   if (l.outputs.progress) l.outputs.progress(s.sim_time_s);
   return false;

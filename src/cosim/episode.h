@@ -39,6 +39,9 @@ constexpr const auto& NamesOf(RunStatus) { return kRunStatusNames; }
 /// Wall-clock time per stage of the loop [s].
 struct StageTimes {
   double physics = 0, control = 0, scene = 0, render = 0, detect = 0, pose = 0, video = 0;
+  /// Waiting for captures developed on the second thread (render, detect and pose then ran
+  /// there, alongside physics and control).
+  double camera_wait = 0;
 };
 
 struct EpisodeSummary {
@@ -63,6 +66,7 @@ struct EpisodeSummary {
   /// the regions' pixels all together.
   std::map<CaptureExtent, std::int64_t> capture_extents;
   std::int64_t region_pixels = 0;
+  std::int64_t overlapped_frames = 0;                         ///< developed on the second thread
   std::map<cam::UnavailableReason, int> unavailable_reasons;  ///< vision's reasons, per frame
   StageTimes stage_times;
 };
@@ -159,6 +163,8 @@ class Episode {
   struct Loop;
   const Loop& loop() const;
   void CaptureStage(TimeUs t);
+  // Counts the rig's last completed frame and hands it to the video and the frame callback.
+  void CountFrame();
   std::optional<control::PoseMeasurement> EstimateStage(TimeUs t);
   bool ControlStage(TimeUs t);
   void ProbeSwitch(const control::ControllerState& before, const control::ControlOutput& out);

@@ -20,8 +20,10 @@ const EstimatorEntry* FindEstimator(std::string_view name) { return Registry().F
 
 std::vector<std::string> EstimatorNames() { return Registry().Names(); }
 
+const EstimatorEntry& EstimatorNamed(std::string_view name) { return Registry().Get(name); }
+
 std::unique_ptr<Estimator> MakeEstimator(std::string_view name, const EstimatorContext& context) {
-  return Registry().Get(name).make(context);
+  return EstimatorNamed(name).make(context);
 }
 
 }  // namespace vfg::cosim

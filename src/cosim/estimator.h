@@ -66,6 +66,9 @@ struct EstimatorEntry {
   std::string name;         ///< as `estimation.estimator` names it
   std::string description;  ///< one line
   std::function<std::unique_ptr<Estimator>(const EstimatorContext&)> make;
+  /// Its estimators may run on a thread other than the one that made them (one thread at a
+  /// time): the camera may then develop captures on a second thread (estimation.overlap_camera).
+  bool may_run_on_another_thread = false;
 };
 
 /// Adds an estimator, or replaces the one of the same name (throws vfg::Error without a name or
@@ -74,6 +77,8 @@ void RegisterEstimator(EstimatorEntry entry);
 const EstimatorEntry* FindEstimator(std::string_view name);
 /// Every registered name, sorted.
 std::vector<std::string> EstimatorNames();
+/// The entry named `name` (throws vfg::Error naming the registered ones if unknown).
+const EstimatorEntry& EstimatorNamed(std::string_view name);
 /// Builds the estimator named `name` (throws vfg::Error naming the registered ones if unknown).
 std::unique_ptr<Estimator> MakeEstimator(std::string_view name, const EstimatorContext& context);
 

@@ -21,7 +21,7 @@ class OracleEstimator final : public Estimator {
 
 EstimatorEntry OracleEstimatorEntry() {
   return {"oracle", "the true object pose at mid-exposure (camera timing, no vision errors)",
-          [](const EstimatorContext&) { return std::make_unique<OracleEstimator>(); }};
+          [](const EstimatorContext&) { return std::make_unique<OracleEstimator>(); }, true};
 }
 
 }  // namespace vfg::cosim

@@ -103,6 +103,9 @@ struct EstimationOptions {
   bool propagate_with_fingertips = false;
   /// Region of interest: render and detect only around the predicted tags (cosim/roi_planner.h).
   RoiOptions roi;
+  /// With camera latency, develop each capture on a second thread while physics goes on
+  /// (cosim/camera_rig.h); results are identical either way.
+  bool overlap_camera = true;
 
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
@@ -111,6 +114,7 @@ struct EstimationOptions {
     v("max_measurement_age_s", s.max_measurement_age_s, Above(0, "s").Seconds());
     v("recovery_frames", s.recovery_frames, Between(1, 1000));
     v("propagate_with_fingertips", s.propagate_with_fingertips);
+    v("overlap_camera", s.overlap_camera);
     v.Section("roi", s.roi);
   }
   void Check(FieldChecker& c) const;

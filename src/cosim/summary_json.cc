@@ -83,9 +83,11 @@ nlohmann::json SummaryToJson(const EpisodeSummary& s) {
   j["trace_unavailable_reason_codes"] = Legend(AvailabilityCodeLegend());
   j["trace_mode_codes"] = Legend(EnumCodeLegend<control::ControlMode>());
   const StageTimes& st = s.stage_times;
-  j["stage_wall_time_s"] = {{"physics", st.physics}, {"control", st.control}, {"scene", st.scene},
-                            {"render", st.render},   {"detect", st.detect},   {"pose", st.pose},
-                            {"video", st.video}};
+  j["stage_wall_time_s"] = {{"physics", st.physics}, {"control", st.control},
+                            {"scene", st.scene},     {"render", st.render},
+                            {"detect", st.detect},   {"pose", st.pose},
+                            {"video", st.video},     {"camera_wait", st.camera_wait}};
+  j["overlapped_frames"] = s.overlapped_frames;
   const EquilibriumCheck& e = s.equilibrium;
   j["equilibrium"] = {{"normal_force_N", Numbers(e.normal_force_N)},
                       {"k_dr2_N", Numbers(e.k_dr2_N)},
