@@ -44,9 +44,9 @@ PoseResult VisionPipeline::Process(const cv::Mat& image, TimeUs t_capture_us,
     cv::cvtColor(image, grey_, cv::COLOR_BGR2GRAY);
     grey = &grey_;
   }
-  // A region goes onto a canvas of the whole image's size at its place, its border pixels
-  // replicated outward: the detector then works in the whole image's coordinates, and computes
-  // exactly what it would on the whole image for tags well inside the region.
+  // A region goes onto a flat mid-grey canvas of the whole image's size at its place: the
+  // detector then works in the whole image's coordinates, and computes exactly what it would on
+  // the whole image for tags well inside the region (vision_pipeline.h).
   const cv::Size whole(camera_.width, camera_.height);
   if (origin != cv::Point() || grey->size() != whole) {
     const cv::Rect region(origin, grey->size());
@@ -55,7 +55,7 @@ PoseResult VisionPipeline::Process(const cv::Mat& image, TimeUs t_capture_us,
           fmt::format("vision: a {}x{} region at ({}, {}) is not inside the {}x{} image",
                       region.width, region.height, region.x, region.y, whole.width, whole.height));
     cv::copyMakeBorder(*grey, canvas_, region.y, whole.height - region.y - region.height, region.x,
-                       whole.width - region.x - region.width, cv::BORDER_REPLICATE);
+                       whole.width - region.x - region.width, cv::BORDER_CONSTANT, cv::Scalar(128));
     grey = &canvas_;
   }
   const DetectStatus status = detector_.Detect(*grey, &detections_);

@@ -48,10 +48,12 @@ class VisionPipeline {
   /// PoseEstimator::Estimate does.
   ///
   /// `image` may hold only a region of the camera's image, with its top-left pixel at `origin`
-  /// (a region of interest): it is placed on a canvas of the whole image's size with its border
-  /// pixels replicated outward, so that detection, verification, the gates and the pose work in
-  /// the whole image's coordinates and, for tags at least a few threshold tiles (8 px at
-  /// decimate 2) inside the region, compute exactly what they would on the whole image.
+  /// (a region of interest): it is placed on a mid-grey canvas of the whole image's size, so
+  /// that detection, verification, the gates and the pose work in the whole image's coordinates
+  /// and, for tags at least a few threshold tiles (8 px at decimate 2) inside the region,
+  /// compute exactly what they would on the whole image (the library's arithmetic depends on
+  /// absolute pixel coordinates: on the bare crop, corners differed in the 9th digit). The flat
+  /// canvas costs the detector little (its tiles have no contrast and are skipped).
   [[nodiscard]] PoseResult Process(const cv::Mat& image, TimeUs t_capture_us,
                                    const std::optional<Eigen::Isometry3d>& X_WC,
                                    PoseEstimatorState* state, cv::Point origin = {});

@@ -105,7 +105,7 @@ struct EstimationOptions {
   RoiOptions roi;
   /// With camera latency, develop each capture on a second thread while physics goes on
   /// (cosim/camera_rig.h); results are identical either way.
-  bool overlap_camera = true;
+  bool overlap_camera = false;
 
   template <class Self, class V>
   static void Fields(Self& s, V& v) {

@@ -9,6 +9,8 @@ Frame FrameHeader(const cosim::CapturedFrame& f) {
   frame.index = f.index;
   frame.t_capture_s = UsToSeconds(f.t_capture_us);
   frame.X_WC = f.X_WC;
+  frame.region = f.image.region;
+  frame.extent = EnumName(f.extent);
   return frame;
 }
 
@@ -67,6 +69,16 @@ void BindFrame(py::module_& m) {
       .def_property_readonly(
           "mask", [](py::object self) { return ImageOrNone(self.cast<Frame&>().mask, self); },
           "instance ids, H x W uint16, 0 = background (None unless rendered)")
+      .def_property_readonly(
+          "region",
+          [](const Frame& f) {
+            return py::make_tuple(f.region.x, f.region.y, f.region.width, f.region.height);
+          },
+          "(x, y, width, height) of the camera image the images hold: the whole image, or a "
+          "region of interest (estimation.roi; image pixel (u, v) is at [v - y, u - x])")
+      .def_readonly("extent", &Frame::extent,
+                    "'region', or why the whole image: 'off', 'no_measurement', "
+                    "'periodic_check', 'no_tag_predicted', 'region_too_large'")
       .def_readonly("index", &Frame::index)
       .def_readonly("t_capture", &Frame::t_capture_s, "capture time [s]")
       .def_property_readonly(

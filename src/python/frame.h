@@ -10,9 +10,12 @@
 namespace vfg::python {
 
 /// One capture: images (B G R colour, depth [m], instance mask; depth and mask empty unless
-/// rendered), its index and capture time, and the camera pose at mid-exposure.
+/// rendered), the part of the camera image they hold (a region of interest, or the whole
+/// image), its index and capture time, and the camera pose at mid-exposure.
 struct Frame {
   cv::Mat bgr, depth, mask;
+  cv::Rect region;
+  std::string extent;  ///< cosim::CaptureExtent's name
   std::int64_t index = -1;
   double t_capture_s = 0.0;
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();

@@ -109,6 +109,7 @@ TEST(CameraOverlap, LatencyRunIsTheSameDevelopedOnASecondThread) {
   Scenario base = Shipped("fig4.yaml", 8.0);
   base.camera->camera.timing.latency_us = 50000;
   base.estimation.max_measurement_age_s = 0.3;
+  base.estimation.overlap_camera = true;
   Scenario serial = base;
   serial.estimation.overlap_camera = false;
   Trace a(Episode::TraceColumns()), b(Episode::TraceColumns());
@@ -122,6 +123,7 @@ TEST(CameraOverlap, LatencyRunIsTheSameDevelopedOnASecondThread) {
   ExpectSameSummary(overlapped, plain);
   // Without latency nothing is overlapped.
   Scenario zero = Shipped("fig4.yaml", 1.0);
+  zero.estimation.overlap_camera = true;
   EXPECT_EQ(Episode(zero).Run().overlapped_frames, 0);
 }
 

@@ -1,4 +1,5 @@
-"""What Python sees of the camera: ep.frame equals `vfgrasp render`'s rgb.png byte for byte."""
+"""What Python sees of the camera: ep.frame equals `vfgrasp render`'s rgb.png byte for byte (its
+region of interest, or the whole image)."""
 import subprocess
 
 import cv2
@@ -17,9 +18,18 @@ def test_episode_frame_equals_the_render_commands_png(experiment, vfgrasp_bin, t
     subprocess.run([vfgrasp_bin, "render", experiment("fig4"), "--at", repr(frame.t_capture),
                     "--out", str(out), "--quiet"], check=True)
     png = cv2.imread(str(out / "rgb.png"), cv2.IMREAD_UNCHANGED)  # B G R
-    assert png.shape == frame.bgr.shape
-    assert np.array_equal(png, frame.bgr)
-    assert np.array_equal(png[..., ::-1], frame.rgb)
+    # The loop rendered only its region of interest: exactly that part of the whole image.
+    x, y, w, h = frame.region
+    assert frame.extent == "region" and w * h < 640 * 480 / 2
+    assert frame.bgr.shape == (h, w, 3)
+    assert np.array_equal(png[y:y + h, x:x + w], frame.bgr)
+    assert np.array_equal(png[y:y + h, x:x + w, ::-1], frame.rgb)
+    # Without regions the loop's frame is the whole image.
+    whole = vfgrasp.Episode(vfgrasp.load_scenario(experiment("fig4"),
+                                                  overrides={"estimation.roi.mode": "off"}))
+    whole.step_until(1.0)
+    assert whole.frame.extent == "off" and whole.frame.region == (0, 0, 640, 480)
+    assert np.array_equal(png, whole.frame.bgr)
     # vfgrasp.render gives the same image and the tags' ground truth.
     view = vfgrasp.render(sc, frame.t_capture)
     assert np.array_equal(view["bgr"], png)
