@@ -37,6 +37,13 @@ void DetectorConfig::Check(FieldChecker& c) const {
 
 void DetectorConfig::Validate() const { ValidateFields(*this, "detector"); }
 
+int DetectorConfig::ThresholdTilePx() const {
+  constexpr int kTileSide = 4;  // the library's tile side in the decimated image
+  // 1.5 maps blocks of 3 pixels onto 2: 4 decimated pixels span 6.
+  if (decimate == 1.5) return kTileSide * 3 / 2;
+  return kTileSide * std::max(1, static_cast<int>(decimate));
+}
+
 DetectorConfig ParseDetectorConfig(const vfg::ConfigNode& node) {
   DetectorConfig c;
   ReadFields(node, c);

@@ -48,6 +48,9 @@ struct DetectorConfig {
   void Check(FieldChecker& c) const;
   /// Throws vfg::Error naming the first invalid field.
   void Validate() const;
+  /// The pixel grid of the library's threshold tiles (4 x 4 pixels of the decimated image): a
+  /// region of interest aligned to it changes the thresholds of only the tiles along its edge.
+  int ThresholdTilePx() const;
 };
 
 /// Reads `detector` settings; unknown keys and out-of-range values are ConfigErrors.

@@ -8,7 +8,8 @@ namespace {
 class AprilTagEstimator final : public Estimator {
  public:
   explicit AprilTagEstimator(const EstimatorContext& c)
-      : pipeline_(c.vision, c.setup.camera, c.setup.tags) {}
+      : pipeline_(c.vision, c.setup.camera, c.setup.tags),
+        tile_px_(c.vision.detector.ThresholdTilePx()) {}
 
   Estimate Process(const CapturedFrame& frame) override {
     Estimate e;
@@ -20,12 +21,14 @@ class AprilTagEstimator final : public Estimator {
     return e;
   }
 
-  // Any region: the pipeline places it on a canvas of the whole image (vision_pipeline.h).
-  std::optional<int> RegionGridPx() const override { return 1; }
+  // Any region (the pipeline places it on a canvas of the whole image, vision_pipeline.h),
+  // aligned to the threshold tiles so that only the tiles along its edge see the canvas.
+  std::optional<int> RegionGridPx() const override { return tile_px_; }
 
  private:
   cam::VisionPipeline pipeline_;
   cam::PoseEstimatorState state_;
+  int tile_px_;
 };
 
 }  // namespace

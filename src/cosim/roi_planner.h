@@ -7,8 +7,9 @@
 // the new capture by the fingertips' rigid motion since then (the motion of the frame through
 // the three fingertip centres: the object moves with a stable grasp). Each tag of the layout
 // that faces the camera is projected at the predicted pose, its white border included; the
-// region is the bounding box of those corners plus a margin, grown to the detector's grid (so
-// that its decimation and threshold tiles fall on the same pixels as in the whole image).
+// region is the bounding box of those corners plus a margin, grown to the estimator's grid (for
+// AprilTag its threshold tiles, so that only the tiles along the region's edge differ from the
+// whole image's).
 //
 // The whole image is captured instead whenever the prediction is not trusted or not worth it:
 // no valid measurement yet, the previous frame not valid (a loss: search everywhere), every
@@ -42,8 +43,11 @@ constexpr const auto& NamesOf(RoiMode) { return kRoiModeNames; }
 struct RoiOptions {
   RoiMode mode = RoiMode::kAuto;
   /// Pixels added around the predicted tags (white border included) on every side [px]: room for
-  /// the prediction's error and for the detector's threshold tiles at the region's edge.
-  int margin_px = 32;
+  /// the detector's threshold tiles along the region's edge (8 px at decimate 2; they see the
+  /// canvas around the region) and for the prediction's error. Measured on self_occlusion,
+  /// whose gates make it the most sensitive: 16 and more give traces identical to whole images,
+  /// 4 does not.
+  int margin_px = 24;
   /// Every this many frames the whole image is captured whatever the prediction [frames].
   int full_frame_every = 30;
   /// A region larger than this fraction of the image is not worth it: the whole image instead.
