@@ -171,21 +171,19 @@ void Episode::CaptureStage(TimeUs t) {
 
 void Episode::CountFrame() {
   Loop& l = *loop_;
-  {
-    const CapturedFrame& f = l.rig->last_frame();
-    ++l.s.camera_frames;
-    ++l.s.capture_extents[f.extent];
-    if (f.extent == CaptureExtent::kRegion) l.s.region_pixels += f.image.region.area();
-    if (cam::Measurement(f.result))
-      ++l.s.valid_frames;
-    else
-      ++l.s.unavailable_reasons[std::get<cam::Unavailable>(f.result).reason];
-    const auto tv = Clock::now();
-    const std::string mode = EnumName(l.state.mode);
-    if (l.video) l.video->Add(f, mode);
-    if (l.outputs.on_frame) l.outputs.on_frame(f, mode);
-    l.s.stage_times.video += Since(tv);
-  }
+  const CapturedFrame& f = l.rig->last_frame();
+  ++l.s.camera_frames;
+  ++l.s.capture_extents[f.extent];
+  if (f.extent == CaptureExtent::kRegion) l.s.region_pixels += f.image.region.area();
+  if (cam::Measurement(f.result))
+    ++l.s.valid_frames;
+  else
+    ++l.s.unavailable_reasons[std::get<cam::Unavailable>(f.result).reason];
+  const auto tv = Clock::now();
+  const std::string mode = EnumName(l.state.mode);
+  if (l.video) l.video->Add(f, mode);
+  if (l.outputs.on_frame) l.outputs.on_frame(f, mode);
+  l.s.stage_times.video += Since(tv);
 }
 
 // 2 The pose the controller gets at t, if available.

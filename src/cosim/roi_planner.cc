@@ -32,11 +32,9 @@ RoiPlanner::RoiPlanner(const RoiOptions& options, const cam::CameraConfig& camer
       grid_px_(std::max(1, grid_px)) {
   for (const cam::TagPlacement& t : tags.tags) {
     // The white border's corners: the detector needs the white ring around the black square.
-    const double half = 0.5 * t.size_m * cam::TagTotalWidthCells() / cam::TagBlackWidthCells();
-    std::array<Eigen::Vector3d, 4> corners;
-    int i = 0;
-    for (const double x : {-half, half})
-      for (const double y : {-half, half}) corners[i++] = t.X_OT * Eigen::Vector3d(x, y, 0.0);
+    std::array<Eigen::Vector3d, 4> corners =
+        cam::TagCornersInTag(t.size_m * cam::TagTotalWidthCells() / cam::TagBlackWidthCells());
+    for (Eigen::Vector3d& c : corners) c = t.X_OT * c;
     tag_corners_O_.push_back(corners);
     // Printed on the tag frame's -z side (the renderer's tag quad faces -z_T).
     tag_front_O_.push_back(-t.X_OT.linear().col(2));
@@ -44,7 +42,6 @@ RoiPlanner::RoiPlanner(const RoiOptions& options, const cam::CameraConfig& camer
 }
 
 void RoiPlanner::BeginCapture(std::int64_t frame) {
-  frame_ = frame;
   box_ = cv::Rect2d();
   if (!enabled_)
     verdict_ = CaptureExtent::kOff;

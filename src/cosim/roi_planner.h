@@ -118,7 +118,6 @@ class RoiPlanner {
   bool enabled_;
   int grid_px_;
 
-  std::int64_t frame_ = 0;
   CaptureExtent verdict_ = CaptureExtent::kNoMeasurement;  // before the union, if not kRegion
   cv::Rect2d box_;                                         // union over the sub-frames
   std::optional<Eigen::Isometry3d> X_WO_;                  // last valid measurement
