@@ -13,7 +13,7 @@ function(vfgrasp_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir core model sim control cosim app camera sweep dataset)
+foreach(dir core model sim control cosim app camera sweep dataset cluster)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

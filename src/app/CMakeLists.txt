@@ -9,6 +9,7 @@ if(GIT_FOUND)
 endif()
 
 add_library(vfgrasp_app version.cc output_dir.cc progress.cc plot.cc machine.cc image_io.cc
+  subprocess.cc slurm_submit.cc status_command.cc
   run_command.cc render_command.cc bench_command.cc sweep_command.cc
   dataset_command.cc)
 target_link_libraries(vfgrasp_app PUBLIC vfgrasp_cosim vfgrasp_sweep vfgrasp_dataset PRIVATE spdlog::spdlog fmt::fmt

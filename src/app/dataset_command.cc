@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -14,7 +16,10 @@
 #include "app/progress.h"
 #include "app/version.h"
 #include "core/error.h"
+#include "core/files.h"
+#include "core/shard.h"
 #include "dataset/dataset_config.h"
+#include "dataset/dataset_folder.h"
 #include "dataset/dataset_generator.h"
 
 namespace vfg::app {
@@ -29,6 +34,8 @@ using dataset::LoadDatasetConfig;
 namespace fs = std::filesystem;
 
 namespace {
+
+const OutputKind kDatasetOutput{"dataset", dataset::kManifestFile};
 
 void PrintTimes(const GenerationSummary& s) {
   const GenerationTimes& t = s.times;
@@ -53,15 +60,107 @@ std::map<std::string, std::string> ReadTree(const fs::path& root) {
   return files;
 }
 
+void PrintStatuses(const GenerationSummary& s) {
+  std::map<std::string, int> statuses;
+  for (const EpisodeResult& r : s.episodes) ++statuses[r.status];
+  std::string text;
+  for (const auto& [name, count] : statuses)
+    text += fmt::format("{}{} {}", text.empty() ? "" : ", ", count, name);
+  fmt::print("{} episodes ({}), {} images in {:.1f} s ({:.1f} images/s)", s.episodes.size(),
+             text.empty() ? "none run" : text, s.frames, s.wall_time_s,
+             static_cast<double>(s.frames) / std::max(s.wall_time_s, 1e-9));
+}
+
+// A folder the shards of one dataset share: new, empty, or a dataset folder already.
+void PrepareSharedDatasetFolder(const fs::path& out) {
+  CheckOutputTarget(out, kDatasetOutput, false);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw vfg::Error(fmt::format("cannot create '{}': {}", out.string(), ec.message()));
+  if (!fs::exists(out / kResultMarker))
+    WriteFileAtomically(out / kResultMarker, kDatasetOutput.command + "\n");
+}
+
+// Runs the shard's unfinished episodes into the shared folder `out`.
+int RunDatasetShard(const DatasetOptions& options, const DatasetConfig& config, const Shard& shard,
+                    const fs::path& out) {
+  PrepareSharedDatasetFolder(out);
+  std::unique_ptr<ProgressLine> progress;
+  GenerateOptions generate;
+  generate.workers = options.workers;
+  generate.version = VersionString();
+  generate.shard = shard;
+  generate.on_start = [&](int episodes) {
+    progress = std::make_unique<ProgressLine>(
+        fmt::format("dataset {} shard {}", config.name, shard.Text()),
+        episodes * config.EpisodeDuration(), !options.quiet);
+  };
+  generate.progress = [&](double done_s, std::int64_t frames) {
+    progress->Update(done_s, fmt::format("{} images", frames));
+  };
+  const GenerationSummary s = GenerateDataset(config, out, generate);
+  if (progress) progress->Finish();
+  if (!options.quiet) {
+    fmt::print("dataset {} shard {}: ", config.name, shard.Text());
+    PrintStatuses(s);
+    fmt::print(", {} already in {}\n", s.already_there, out.string());
+    const dataset::DatasetFolderState state = dataset::ReadDatasetFolder(out);
+    if (s.complete)
+      fmt::print("every episode is in: {} is a complete dataset\n", out.string());
+    else
+      fmt::print("{} of {} episodes in {}; {} appears with the last one (vfgrasp status {})\n",
+                 state.committed.size(), state.plan.episodes, out.string(), dataset::kManifestFile,
+                 out.string());
+  }
+  return 0;
+}
+
+int SubmitDataset(const DatasetOptions& options, const DatasetConfig& config, const fs::path& out) {
+  ValidateSlurmOptions(options.slurm, config.episodes, out);
+  PrepareSharedDatasetFolder(out);
+  // The shared files and the plan now, so that `vfgrasp status` and the tasks find them.
+  const dataset::DatasetPlan plan = dataset::PrepareDataset(config, out, VersionString());
+  ArrayJob job;
+  job.kind = "dataset";
+  job.name = config.name;
+  job.dir = out;
+  const std::string exe = fs::read_symlink("/proc/self/exe").string();
+  job.task_command = {exe,
+                      "dataset",
+                      fs::absolute(options.config).lexically_normal().string(),
+                      "--out",
+                      out.string(),
+                      "--shard",
+                      kShardArgument,
+                      "--workers",
+                      std::to_string(options.slurm.cpus_per_task),
+                      "--quiet"};
+  job.merge_command = {exe, "merge", out.string()};
+  job.episodes = config.episodes;
+  job.finished = [&](int e) { return dataset::SceneCommitted(out, plan, e); };
+  return SubmitArray(job, options.slurm);
+}
+
 }  // namespace
 
 int DatasetCommand(const DatasetOptions& options) {
   const DatasetConfig config = LoadDatasetConfig(options.config);
   if (options.workers < 1 || options.workers > 64)
     throw vfg::Error(fmt::format("--workers {} must be in [1, 64]", options.workers));
-  const fs::path out = options.out ? *options.out : fs::path("results") / config.name;
+  const fs::path out =
+      NormalizeOutputPath(options.out ? *options.out : fs::path("results") / config.name);
+  const Shard shard = ParseShard(options.shard);
+  if ((options.slurm.enabled || !options.shard.empty()) && options.force)
+    throw vfg::Error("--force replaces a whole dataset; shards and --slurm add to a shared folder");
+  if (options.slurm.enabled) {
+    if (!options.shard.empty())
+      throw vfg::Error("--slurm with --shard: the array's tasks are the shards; give one of them");
+    return SubmitDataset(options, config, out);
+  }
+  if (!options.shard.empty()) return RunDatasetShard(options, config, shard, out);
+
   const double total_s = config.episodes * config.EpisodeDuration();
-  StagedOutputDir staging(out, {"dataset", "vfgrasp_dataset.json"}, options.force);
+  StagedOutputDir staging(out, kDatasetOutput, options.force);
   ProgressLine progress(fmt::format("dataset {}", config.name), total_s, !options.quiet);
   GenerateOptions generate;
   generate.workers = options.workers;
@@ -73,20 +172,29 @@ int DatasetCommand(const DatasetOptions& options) {
   progress.Finish();
   staging.Commit();
   if (!options.quiet) {
-    std::map<std::string, int> statuses;
-    for (const EpisodeResult& r : s.episodes) ++statuses[r.status];
-    std::string status_text;
-    for (const auto& [name, count] : statuses)
-      status_text += fmt::format("{}{} {}", status_text.empty() ? "" : ", ", count, name);
-    fmt::print(
-        "dataset {}: {} episodes ({}), {} images in {:.1f} s ({:.1f} images/s, {} "
-        "worker{}) -> {}\n",
-        config.name, s.episodes.size(), status_text, s.frames, s.wall_time_s,
-        static_cast<double>(s.frames) / s.wall_time_s, options.workers,
-        options.workers == 1 ? "" : "s", staging.target().string());
+    fmt::print("dataset {}: ", config.name);
+    PrintStatuses(s);
+    fmt::print(", {} worker{} -> {}\n", options.workers, options.workers == 1 ? "" : "s",
+               staging.target().string());
     PrintTimes(s);
   }
   return 0;
+}
+
+int MergeDatasetCommand(const std::vector<fs::path>& shards, const std::optional<fs::path>& out_arg,
+                        bool quiet) {
+  const fs::path out = NormalizeOutputPath(out_arg ? *out_arg : shards.front());
+  PrepareSharedDatasetFolder(out);
+  const dataset::DatasetFolderState state = dataset::MergeDatasetFolders(shards, out);
+  if (!quiet) {
+    if (state.complete)
+      fmt::print("{}: complete dataset, {} episodes\n", out.string(), state.plan.episodes);
+    else
+      fmt::print("{}: {} of {} episodes in; {} waits for the rest (vfgrasp status {})\n",
+                 out.string(), state.committed.size(), state.plan.episodes, dataset::kManifestFile,
+                 out.string());
+  }
+  return state.complete ? 0 : 1;
 }
 
 int BenchDatasetCommand(const BenchDatasetOptions& options) {

@@ -1,5 +1,6 @@
 #pragma once
-// `vfgrasp dataset DATASET.yaml [--out DIR] [--workers N] [--quiet]`
+// `vfgrasp dataset DATASET.yaml [--out DIR] [--workers N] [--shard i/N] [--quiet]
+//                                [--slurm [--tasks N] ...]`
 // `vfgrasp bench dataset [--config FILE] [--episodes N] [--duration S] [--every K]
 //                        [--workers 1,2] [--out DIR]`
 //
@@ -8,7 +9,10 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
+
+#include "app/slurm_submit.h"
 
 namespace vfg::app {
 
@@ -18,11 +22,21 @@ struct DatasetOptions {
   int workers = 1;                           ///< episodes run in parallel (threads)
   bool quiet = false;                        ///< no progress line or final report
   bool force = false;  ///< replace an --out folder that is not a previous result of this command
+  std::string shard;   ///< "i/N": run the episodes with index i mod N into a shared folder
+  SlurmOptions slurm;  ///< submit as a Slurm array instead of running here
 };
 
 /// Generates the dataset into a staging folder that replaces `out` when complete (an
-/// interrupted run leaves nothing that looks like a dataset). Returns 0.
+/// interrupted run leaves nothing that looks like a dataset). With --shard, writes the shard's
+/// episodes into `out` shared with the other shards (dataset/dataset_folder.h; resumes; the
+/// manifest appears with the last scene). With --slurm, submits the unfinished shards as a job
+/// array. Returns 0.
 int DatasetCommand(const DatasetOptions& options);
+
+/// `vfgrasp merge` of dataset folders: copies the shards' scenes into `out` (default: the first
+/// folder) and writes the manifest once every scene is in. Returns 0 when complete, else 1.
+int MergeDatasetCommand(const std::vector<std::filesystem::path>& shards,
+                        const std::optional<std::filesystem::path>& out, bool quiet);
 
 struct BenchDatasetOptions {
   std::filesystem::path config;              ///< default experiments/dataset.yaml

@@ -12,9 +12,40 @@
 #include "app/plot.h"
 #include "app/render_command.h"
 #include "app/run_command.h"
+#include "app/status_command.h"
 #include "app/sweep_command.h"
 #include "app/version.h"
 #include "core/error.h"
+
+namespace {
+
+// --slurm and the options of its submission, shared by `sweep` and `dataset`.
+void AddSlurmOptions(CLI::App* cmd, vfg::app::SlurmOptions* slurm) {
+  CLI::Option* enabled = cmd->add_flag(
+      "--slurm", slurm->enabled,
+      "Submit as a Slurm job array (task i runs shard i/N into --out, a folder every node sees) "
+      "and a merge job after it; again to resubmit the unfinished tasks");
+  const auto needs_slurm = [&](CLI::Option* o) { o->needs(enabled); };
+  needs_slurm(cmd->add_option("--tasks", slurm->tasks,
+                              "Array tasks N (default: one per episode, at most 64)")
+                  ->check(CLI::Range(1, 100000)));
+  needs_slurm(cmd->add_option("--partition", slurm->partition, "Slurm partition"));
+  needs_slurm(cmd->add_option("--time", slurm->time_limit,
+                              "Time limit per task (HH:MM:SS or sbatch's other formats)"));
+  needs_slurm(cmd->add_option("--cpus-per-task", slurm->cpus_per_task,
+                              "CPUs per task; also each task's --workers")
+                  ->check(CLI::Range(1, 64))
+                  ->capture_default_str());
+  needs_slurm(cmd->add_option("--sbatch-arg", slurm->sbatch_args,
+                              "Extra sbatch option for both jobs, e.g. --sbatch-arg=--mem=4G "
+                              "(repeatable)")
+                  ->allow_extra_args(false));
+  needs_slurm(cmd->add_flag("--dry-run", slurm->dry_run,
+                            "Write the job scripts into --out/slurm/ and print the sbatch "
+                            "commands, submit nothing"));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // Keep freed heap memory mapped: otherwise glibc returns the renderer's buffers to the kernel
@@ -68,9 +99,10 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   sweep_cmd->add_option("--out", sweep_out, "Output folder (default results/<sweep name>/)");
-  sweep_cmd->add_option("--workers", sweep.workers, "Episodes run at once")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  CLI::Option* sweep_workers =
+      sweep_cmd->add_option("--workers", sweep.workers, "Episodes run at once")
+          ->check(CLI::Range(1, 64))
+          ->capture_default_str();
   sweep_cmd->add_option("--shard", sweep.shard, "Run every N-th episode: i/N with 0 <= i < N");
   sweep_cmd->add_flag("--smoke", sweep.smoke,
                       "A few short episodes, to check the sweep end to end");
@@ -78,6 +110,8 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag(
       "--no-retry", sweep.no_retry,
       "On resume, keep episodes that ended in 'error' instead of running them again");
+  AddSlurmOptions(sweep_cmd, &sweep.slurm);
+  sweep_workers->excludes("--slurm");
 
   vfg::app::DatasetOptions dataset;
   std::string dataset_out;
@@ -87,21 +121,38 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   dataset_cmd->add_option("--out", dataset_out, "Output folder (default results/<dataset name>/)");
-  dataset_cmd->add_option("--workers", dataset.workers, "Episodes generated at once (threads)")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  CLI::Option* dataset_workers =
+      dataset_cmd->add_option("--workers", dataset.workers, "Episodes generated at once (threads)")
+          ->check(CLI::Range(1, 64))
+          ->capture_default_str();
+  dataset_cmd->add_option("--shard", dataset.shard,
+                          "Generate the episodes with index i mod N into --out, shared with the "
+                          "other shards: i/N with 0 <= i < N");
   dataset_cmd->add_flag("--quiet,-q", dataset.quiet, "No progress display or final report");
   dataset_cmd->add_flag("--force", dataset.force,
                         "Replace an --out folder even if it does not hold a previous dataset");
+  AddSlurmOptions(dataset_cmd, &dataset.slurm);
+  dataset_workers->excludes("--slurm");
 
   vfg::app::MergeOptions merge;
   std::string merge_out;
-  CLI::App* merge_cmd = app.add_subcommand("merge", "Join the shard folders of one sweep");
+  CLI::App* merge_cmd = app.add_subcommand(
+      "merge",
+      "Join the shard folders of one sweep or one dataset (exit 1 while some are missing)");
   merge_cmd->add_option("shards", merge.shards, "Shard folders")
       ->required()
       ->check(CLI::ExistingDirectory);
   merge_cmd->add_option("--out", merge_out, "Merged folder (default: the first shard folder)");
   merge_cmd->add_flag("--quiet,-q", merge.quiet, "No summary line");
+
+  vfg::app::StatusOptions status;
+  CLI::App* status_cmd = app.add_subcommand(
+      "status",
+      "Episodes done, failed and missing in a sweep or dataset folder, its Slurm jobs, and what "
+      "to resubmit (exit 1 while some are not done)");
+  status_cmd->add_option("dir", status.dir, "Sweep or dataset folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
 
   CLI::App* bench_cmd = app.add_subcommand("bench", "Benchmarks that print their figures");
   bench_cmd->require_subcommand(1);
@@ -251,6 +302,7 @@ int main(int argc, char** argv) {
       if (merge_cmd->count("--out") > 0) merge.out = merge_out;
       return vfg::app::MergeCommand(merge);
     }
+    if (*status_cmd) return vfg::app::StatusCommand(status);
     if (*dataset_cmd) {
       if (dataset_cmd->count("--out") > 0) dataset.out = dataset_out;
       return vfg::app::DatasetCommand(dataset);

@@ -8,12 +8,14 @@
 #include <memory>
 #include <sstream>
 
+#include "app/dataset_command.h"
 #include "app/machine.h"
 #include "app/output_dir.h"
 #include "app/plot.h"
 #include "app/progress.h"
 #include "app/version.h"
 #include "core/error.h"
+#include "dataset/dataset_folder.h"
 #include "sweep/sweep_config.h"
 #include "sweep/sweep_results.h"
 #include "sweep/sweep_runner.h"
@@ -26,20 +28,10 @@ namespace {
 
 const OutputKind kSweepOutput{"sweep", "sweep.json"};
 
-// "i/N" -> (i, N).
-std::pair<int, int> ParseShard(const std::string& text) {
-  if (text.empty()) return {0, 1};
-  int i = -1, n = 0;
-  char slash = 0;
-  std::istringstream s(text);
-  if (!(s >> i >> slash >> n) || slash != '/' || !s.eof() || n < 1 || i < 0 || i >= n)
-    throw vfg::Error(fmt::format("--shard '{}': expected i/N with 0 <= i < N", text));
-  return {i, n};
-}
-
 // results.csv from every finished episode, and the report once all of them are finished.
-int WriteResults(const fs::path& out, const sweep::SweepConfig& config,
-                 const std::vector<sweep::EpisodeSpec>& episodes, bool quiet) {
+// Returns whether all of them are.
+bool WriteResults(const fs::path& out, const sweep::SweepConfig& config,
+                  const std::vector<sweep::EpisodeSpec>& episodes, bool quiet) {
   const std::vector<sweep::EpisodeResult> results = sweep::CollectResults(out, episodes);
   sweep::WriteResultsCsv(out / "results.csv", sweep::ParameterNames(episodes), results);
   int failed = 0;
@@ -54,7 +46,7 @@ int WriteResults(const fs::path& out, const sweep::SweepConfig& config,
   if (!quiet)
     fmt::print("{}: {} episodes in results.csv ({} failed); results in {}\n", config.name,
                results.size(), failed, out.string());
-  return 0;
+  return results.size() == episodes.size();
 }
 
 // A sweep folder is shared by shards and resumed in place, so it is never replaced: it may be
@@ -67,6 +59,39 @@ void PrepareSweepFolder(const fs::path& out) {
   std::ofstream(out / kResultMarker) << kSweepOutput.command << '\n';
 }
 
+// Episode `e` is done for a resubmission: finished, and not an error that a rerun retries.
+bool DoneForResubmission(const fs::path& out, const sweep::EpisodeSpec& e, bool retry_errors) {
+  return sweep::IsFinished(out, e) && !(retry_errors && sweep::FinishedWithError(out, e));
+}
+
+int SubmitSweep(const SweepOptions& options, const sweep::SweepConfig& config,
+                const std::vector<sweep::EpisodeSpec>& episodes, const fs::path& out) {
+  ArrayJob job;
+  job.kind = "sweep";
+  job.name = config.name;
+  job.dir = out;
+  const std::string exe = fs::read_symlink("/proc/self/exe").string();
+  job.task_command = {exe,
+                      "sweep",
+                      fs::absolute(options.sweep).lexically_normal().string(),
+                      "--out",
+                      out.string(),
+                      "--shard",
+                      kShardArgument,
+                      "--workers",
+                      std::to_string(options.slurm.cpus_per_task),
+                      "--quiet"};
+  if (options.smoke) job.task_command.push_back("--smoke");
+  if (options.no_retry) job.task_command.push_back("--no-retry");
+  job.merge_command = {exe, "merge", out.string()};
+  job.episodes = static_cast<int>(episodes.size());
+  job.finished = [&](int position) {
+    return DoneForResubmission(out, episodes[static_cast<std::size_t>(position)],
+                               !options.no_retry);
+  };
+  return SubmitArray(job, options.slurm);
+}
+
 }  // namespace
 
 int SweepCommand(const SweepOptions& options) {
@@ -76,17 +101,22 @@ int SweepCommand(const SweepOptions& options) {
   const fs::path out = NormalizeOutputPath(
       options.out ? *options.out
                   : fs::path("results") / (config.name + (options.smoke ? "_smoke" : "")));
-  const auto [shard_index, shard_count] = ParseShard(options.shard);
+  const Shard shard = ParseShard(options.shard);
   if (options.workers < 1 || options.workers > 64) throw vfg::Error("--workers must be in [1, 64]");
+  if (options.slurm.enabled) {
+    if (!options.shard.empty())
+      throw vfg::Error("--slurm with --shard: the array's tasks are the shards; give one of them");
+    ValidateSlurmOptions(options.slurm, static_cast<int>(episodes.size()), out);
+  }
   PrepareSweepFolder(out);
   sweep::WriteSweepManifest(out, config, episodes, VersionString());
+  if (options.slurm.enabled) return SubmitSweep(options, config, episodes, out);
 
   sweep::RunnerOptions runner;
   runner.executable = fs::read_symlink("/proc/self/exe");
   runner.out = out;
   runner.workers = options.workers;
-  runner.shard_index = shard_index;
-  runner.shard_count = shard_count;
+  runner.shard = shard;
   runner.retry_errors = !options.no_retry;
   std::unique_ptr<ProgressLine> progress;
   int skipped = -1;
@@ -148,6 +178,13 @@ int BenchSweepCommand(const BenchSweepOptions& options) {
 
 int MergeCommand(const MergeOptions& options) {
   if (options.shards.empty()) throw vfg::Error("merge: give the shard folders");
+  if (dataset::IsDatasetFolder(options.shards.front()))
+    return MergeDatasetCommand(options.shards, options.out, options.quiet);
+  if (!fs::is_regular_file(options.shards.front() / "sweep.json"))
+    throw vfg::Error(
+        fmt::format("merge: {} is neither a sweep folder (sweep.json) nor a dataset "
+                    "folder ({} or {})",
+                    options.shards.front().string(), dataset::kManifestFile, dataset::kPlanFile));
   const fs::path out = NormalizeOutputPath(options.out ? *options.out : options.shards.front());
   PrepareSweepFolder(out);
   const fs::path sweep_file = sweep::MergeShards(options.shards, out);
@@ -158,7 +195,7 @@ int MergeCommand(const MergeOptions& options) {
     const std::vector<sweep::EpisodeSpec> smoke = sweep::SmokeEpisodes(config);
     if (!smoke.empty() && sweep::IsFinished(out, smoke.front())) episodes = smoke;
   }
-  return WriteResults(out, config, episodes, options.quiet);
+  return WriteResults(out, config, episodes, options.quiet) ? 0 : 1;
 }
 
 }  // namespace vfg::app

@@ -1,11 +1,13 @@
 #pragma once
-// `vfgrasp sweep SWEEP.yaml [--out DIR] [--workers N] [--shard i/N] [--smoke]` and
-// `vfgrasp merge DIR... [--out DIR]`.
+// `vfgrasp sweep SWEEP.yaml [--out DIR] [--workers N] [--shard i/N] [--smoke]
+//                            [--slurm [--tasks N] ...]` and `vfgrasp merge DIR... [--out DIR]`.
 
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "app/slurm_submit.h"
 
 namespace vfg::app {
 
@@ -17,10 +19,12 @@ struct SweepOptions {
   bool smoke = false;
   bool quiet = false;
   bool no_retry = false;  ///< on resume, keep episodes that ended in "error"
+  SlurmOptions slurm;     ///< submit as a Slurm array instead of running here
 };
 
 /// Runs (resumes) a sweep; writes results.csv, and report.md with plots once every episode of
-/// the sweep is finished. Returns 0, 130 when interrupted, 2 for bad input.
+/// the sweep is finished. With --slurm, submits the unfinished shards as a job array instead.
+/// Returns 0, 130 when interrupted, 2 for bad input.
 int SweepCommand(const SweepOptions& options);
 
 struct MergeOptions {
@@ -29,7 +33,8 @@ struct MergeOptions {
   bool quiet = false;
 };
 
-/// Joins shard folders of one sweep and writes results.csv and the report.
+/// Joins shard folders of one sweep (results.csv and the report) or of one dataset (the
+/// manifest once every scene is in).
 int MergeCommand(const MergeOptions& options);
 
 struct BenchSweepOptions {

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "cosim/episode.h"
 #include "dataset/bop_format.h"
+#include "dataset/dataset_folder.h"
 #include "dataset/frame_labeler.h"
 #include "dataset/image_writer.h"
 #include "dataset/randomization.h"
@@ -41,19 +42,22 @@ bool SameIntrinsics(const cam::Intrinsics& a, const cam::Intrinsics& b) {
 // Shared between the workers.
 struct Shared {
   Shared(const DatasetConfig& c, const fs::path& d, const GenerateOptions& o,
-         const model::RigidObjectModel& m, const BopModel& b)
-      : config(c), dir(d), options(o), object(m), bop(b) {}
+         const model::RigidObjectModel& m, const BopModel& b, const DatasetPlan& p,
+         std::vector<int> t)
+      : config(c), dir(d), options(o), object(m), bop(b), plan(p), todo(std::move(t)) {}
   const DatasetConfig& config;
   const fs::path& dir;
   const GenerateOptions& options;
   const model::RigidObjectModel& object;
   const BopModel& bop;
-  std::atomic<int> next{0};
+  const DatasetPlan& plan;
+  const std::vector<int> todo;  // episode indices to run
+  std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::mutex mutex;  // guards everything below
   std::exception_ptr error;
-  std::vector<EpisodeResult> results;
-  std::vector<double> sim_done;  // per episode
+  std::vector<EpisodeResult> results;  // per entry of todo
+  std::vector<double> sim_done;        // per episode
   std::int64_t frames = 0, truncated = 0;
   GenerationTimes times;
 };
@@ -81,8 +85,9 @@ EpisodeResult RunEpisode(Shared* s, FrameLabeler* labeler, ImageWriter* images, 
         "pinhole camera (camera.json)",
         config.file.string(), e));
   cosim::Episode episode(scenario);
-  SceneWriter writer(s->dir / config.split / fmt::format("{:06d}", plan.scene_id),
-                     camera.intrinsics, config.depth_scale, images, scenario.model.fingertip_links);
+  SceneWriter writer(SceneStagingDir(s->dir, s->plan, e), camera.intrinsics, config.depth_scale,
+                     images, scenario.model.fingertip_links);
+  const std::int64_t truncated_before = labeler->truncated_frames();
 
   // Every k-th frame from skip_first_s on is labelled and written as it completes.
   double label_s = 0.0, write_s = 0.0;
@@ -131,9 +136,11 @@ EpisodeResult RunEpisode(Shared* s, FrameLabeler* labeler, ImageWriter* images, 
                                {"unavailable_reasons", summary.unavailable_reasons},
                                {"switch_count", summary.switch_count},
                                {"images", r.frames},
+                               {"truncated_images", labeler->truncated_frames() - truncated_before},
                                {"save_every_k_frames", config.save_every_k_frames}};
   const auto t_finish = Clock::now();
   writer.Finish(info);
+  CommitScene(s->dir, s->plan, e);
   write_s += Since(t_finish);
   Report(s, e, summary.sim_time_s, pending_frames);
   times->label += label_s;
@@ -149,11 +156,11 @@ void Worker(Shared* s) {
     GenerationTimes times;
     std::int64_t truncated_before = 0;
     while (!s->failed) {
-      const int e = s->next++;
-      if (e >= s->config.episodes) break;
-      EpisodeResult r = RunEpisode(s, &labeler, &images, e, &times);
+      const std::size_t k = s->next++;
+      if (k >= s->todo.size()) break;
+      EpisodeResult r = RunEpisode(s, &labeler, &images, s->todo[k], &times);
       const std::lock_guard<std::mutex> lock(s->mutex);
-      s->results[static_cast<std::size_t>(e)] = std::move(r);
+      s->results[k] = std::move(r);
       s->truncated += labeler.truncated_frames() - truncated_before;
       truncated_before = labeler.truncated_frames();
     }
@@ -168,95 +175,110 @@ void Worker(Shared* s) {
   }
 }
 
+// The manifest's fields that do not depend on the episodes (dataset_folder.h adds those).
+nlohmann::json ManifestHead(const DatasetConfig& config, const model::RigidObjectModel& object,
+                            const BopModel& bop, const std::string& version) {
+  const OutcomeThresholds& o = config.outcome;
+  return {{"format",
+           "BOP scenewise (bop_toolkit docs/bop_datasets_format.md) plus vfgrasp labels "
+           "(scene_tags.json, scene_pose.json, scene_robot.json, scene_episode.json)"},
+          {"name", config.name},
+          {"dataset_file", config.file.filename().generic_string()},
+          {"base_scenario", config.base_scenario_text},
+          {"seed", config.seed},
+          {"split", config.split},
+          {"first_scene_id", config.first_scene_id},
+          {"episode_duration_s", config.EpisodeDuration()},
+          {"save_every_k_frames", config.save_every_k_frames},
+          {"skip_first_s", config.skip_first_s},
+          {"depth_scale", config.depth_scale},
+          {"png_compression", config.png_compression},
+          {"objects",
+           nlohmann::json::array(
+               {{{"obj_id", kPrismObjectId},
+                 {"name", object.name},
+                 {"model", fmt::format("models/obj_{:06d}.ply", kPrismObjectId)},
+                 {"model_frame_origin_in_body_frame_mm", Vector(1e3 * bop.X_OM.translation())}}})},
+          {"outcome_thresholds",
+           {{"tag_max_translation_error_mm", o.tag_max_translation_error_mm},
+            {"tag_max_rotation_error_deg", o.tag_max_rotation_error_deg},
+            {"pose_max_translation_error_mm", o.pose_max_translation_error_mm},
+            {"pose_max_rotation_error_deg", o.pose_max_rotation_error_deg},
+            {"min_visible_fraction", o.min_visible_fraction}}},
+          {"vfgrasp_version", version}};
+}
+
+// The BOP model and camera files and the dataset file itself, shared by every scene.
+void WriteSharedFiles(const DatasetConfig& config, const BopModel& bop, const fs::path& dir) {
+  fs::create_directories(dir / "models");
+  WritePly(dir / "models" / fmt::format("obj_{:06d}.ply", kPrismObjectId), bop);
+  WriteModelsInfo(dir / "models" / "models_info.json", bop);
+  WriteCameraJson(dir / "camera.json", config.base.camera->camera.intrinsics, config.depth_scale);
+  std::ifstream in(config.file, std::ios::binary);
+  WriteTextFile(dir / "dataset.yaml",
+                std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
+}
+
 }  // namespace
+
+DatasetPlan PrepareDataset(const DatasetConfig& config, const fs::path& dir,
+                           const std::string& version) {
+  config.Validate();
+  const model::RigidObjectModel object = model::LoadObjectUrdf(config.base.model.object_urdf);
+  const BopModel bop = MakeBopModel(object);
+  DatasetPlan plan;
+  plan.episodes = config.episodes;
+  plan.split = config.split;
+  plan.first_scene_id = config.first_scene_id;
+  plan.manifest_head = ManifestHead(config, object, bop, version);
+  PrepareDatasetFolder(dir, plan, [&](const fs::path& d) { WriteSharedFiles(config, bop, d); });
+  return plan;
+}
 
 GenerationSummary GenerateDataset(const DatasetConfig& config, const fs::path& dir,
                                   const GenerateOptions& options) {
   const auto t0 = Clock::now();
-  config.Validate();
   if (options.workers < 1) throw vfg::Error("dataset: --workers must be >= 1");
-  const int workers = std::min(options.workers, config.episodes);
   const cam::CameraConfig& camera = config.base.camera->camera;
-
-  // The object model and the camera, shared by every scene.
+  const DatasetPlan plan = PrepareDataset(config, dir, options.version);
   const model::RigidObjectModel object = model::LoadObjectUrdf(config.base.model.object_urdf);
   const BopModel bop = MakeBopModel(object);
-  std::error_code ec;
-  fs::create_directories(dir / "models", ec);
-  if (ec) throw vfg::Error(fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
-  WritePly(dir / "models" / fmt::format("obj_{:06d}.ply", kPrismObjectId), bop);
-  WriteModelsInfo(dir / "models" / "models_info.json", bop);
-  WriteCameraJson(dir / "camera.json", camera.intrinsics, config.depth_scale);
-  {
-    std::ifstream in(config.file, std::ios::binary);
-    WriteTextFile(dir / "dataset.yaml", std::string(std::istreambuf_iterator<char>(in),
-                                                    std::istreambuf_iterator<char>()));
-  }
 
-  // Mesa reads LP_NUM_THREADS once per process: let this thread's first renderer set it before
-  // the workers create theirs.
-  { const cam::Renderer first(camera); }
-
-  Shared shared(config, dir, options, object, bop);
-  shared.results.resize(static_cast<std::size_t>(config.episodes));
-  shared.sim_done.assign(static_cast<std::size_t>(config.episodes), 0.0);
-  if (workers == 1) {
-    Worker(&shared);
-  } else {
-    std::vector<std::thread> threads;
-    for (int w = 0; w < workers; ++w) threads.emplace_back(Worker, &shared);
-    for (std::thread& t : threads) t.join();
-  }
-  if (shared.error) std::rethrow_exception(shared.error);
-
+  // The shard's episodes not yet in the folder (all of them in a fresh one).
   GenerationSummary summary;
-  summary.episodes = shared.results;
-  summary.frames = shared.frames;
-  summary.truncated_frames = shared.truncated;
-  summary.times = shared.times;
+  std::vector<int> todo;
+  for (int e = 0; e < config.episodes; ++e) {
+    if (!options.shard.Owns(e)) continue;
+    if (SceneCommitted(dir, plan, e))
+      ++summary.already_there;
+    else
+      todo.push_back(e);
+  }
+  RemoveSceneLeftovers(dir, plan, options.shard);
+  if (options.on_start) options.on_start(static_cast<int>(todo.size()));
 
-  // The dataset's own description (deterministic: no times, no absolute paths).
-  nlohmann::json episodes = nlohmann::json::array();
-  for (const EpisodeResult& r : summary.episodes)
-    episodes.push_back({{"episode", r.episode},
-                        {"scene_id", r.scene_id},
-                        {"status", r.status},
-                        {"images", r.frames},
-                        {"camera_frames", r.camera_frames},
-                        {"sim_time_s", r.sim_time_s}});
-  const OutcomeThresholds& o = config.outcome;
-  const nlohmann::json manifest = {
-      {"format",
-       "BOP scenewise (bop_toolkit docs/bop_datasets_format.md) plus vfgrasp labels "
-       "(scene_tags.json, scene_pose.json, scene_robot.json, scene_episode.json)"},
-      {"name", config.name},
-      {"dataset_file", config.file.filename().generic_string()},
-      {"base_scenario", config.base_scenario_text},
-      {"seed", config.seed},
-      {"split", config.split},
-      {"first_scene_id", config.first_scene_id},
-      {"episode_duration_s", config.EpisodeDuration()},
-      {"save_every_k_frames", config.save_every_k_frames},
-      {"skip_first_s", config.skip_first_s},
-      {"depth_scale", config.depth_scale},
-      {"png_compression", config.png_compression},
-      {"images", summary.frames},
-      {"truncated_images", summary.truncated_frames},
-      {"objects",
-       nlohmann::json::array(
-           {{{"obj_id", kPrismObjectId},
-             {"name", object.name},
-             {"model", fmt::format("models/obj_{:06d}.ply", kPrismObjectId)},
-             {"model_frame_origin_in_body_frame_mm", Vector(1e3 * bop.X_OM.translation())}}})},
-      {"outcome_thresholds",
-       {{"tag_max_translation_error_mm", o.tag_max_translation_error_mm},
-        {"tag_max_rotation_error_deg", o.tag_max_rotation_error_deg},
-        {"pose_max_translation_error_mm", o.pose_max_translation_error_mm},
-        {"pose_max_rotation_error_deg", o.pose_max_rotation_error_deg},
-        {"min_visible_fraction", o.min_visible_fraction}}},
-      {"episodes", episodes},
-      {"vfgrasp_version", options.version}};
-  WriteTextFile(dir / "vfgrasp_dataset.json", manifest.dump(2) + "\n");
+  if (!todo.empty()) {
+    // Mesa reads LP_NUM_THREADS once per process: let this thread's first renderer set it before
+    // the workers create theirs.
+    { const cam::Renderer first(camera); }
+    Shared shared(config, dir, options, object, bop, plan, todo);
+    shared.results.resize(todo.size());
+    shared.sim_done.assign(static_cast<std::size_t>(config.episodes), 0.0);
+    const int workers = std::min(options.workers, static_cast<int>(todo.size()));
+    if (workers == 1) {
+      Worker(&shared);
+    } else {
+      std::vector<std::thread> threads;
+      for (int w = 0; w < workers; ++w) threads.emplace_back(Worker, &shared);
+      for (std::thread& t : threads) t.join();
+    }
+    if (shared.error) std::rethrow_exception(shared.error);
+    summary.episodes = shared.results;
+    summary.frames = shared.frames;
+    summary.truncated_frames = shared.truncated;
+    summary.times = shared.times;
+  }
+  summary.complete = FinalizeDataset(dir);
   summary.wall_time_s = Since(t0);
   return summary;
 }

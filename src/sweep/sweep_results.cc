@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "sweep/sweep_runner.h"
 
 namespace vfg::sweep {
@@ -86,13 +87,7 @@ void WriteResultsCsv(const fs::path& file, const std::vector<std::string>& param
         << fmt::format("{:.9g}", s.sim_time_s) << ',' << fmt::format("{:.4f}", s.wall_time_s)
         << '\n';
   }
-  const fs::path tmp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());
-  {
-    std::ofstream f(tmp);
-    f << out.str();
-    if (!f) throw vfg::Error(fmt::format("{}: cannot be written", tmp.string()));
-  }
-  fs::rename(tmp, file);
+  WriteFileAtomically(file, out.str());
 }
 
 void WriteSweepManifest(const fs::path& out, const SweepConfig& config,
@@ -105,9 +100,7 @@ void WriteSweepManifest(const fs::path& out, const SweepConfig& config,
                             {"episodes", ids},
                             {"vfgrasp_version", version}};
   fs::create_directories(out);
-  const fs::path tmp = out / ".sweep.json.tmp";
-  std::ofstream(tmp) << j.dump(2) << '\n';
-  fs::rename(tmp, out / "sweep.json");
+  WriteFileAtomically(out / "sweep.json", j.dump(2) + "\n");
 }
 
 fs::path MergeShards(const std::vector<fs::path>& shards, const fs::path& out) {
@@ -138,7 +131,7 @@ fs::path MergeShards(const std::vector<fs::path>& shards, const fs::path& out) {
       fs::rename(out / "episodes" / fmt::format(".{}.merge", name), target);
     }
   }
-  std::ofstream(out / "sweep.json") << first.dump(2) << '\n';
+  WriteFileAtomically(out / "sweep.json", first.dump(2) + "\n");
   return first["sweep_file"].get<std::string>();
 }
 

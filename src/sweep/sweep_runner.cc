@@ -12,10 +12,12 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "core/error.h"
+#include "core/files.h"
 #include "cosim/summary_json.h"
 
 namespace vfg::sweep {
@@ -43,17 +45,6 @@ nlohmann::json ParamsJson(const EpisodeSpec& e) {
           {"block", e.block},
           {"parameters", params},
           {"overrides", e.overrides}};
-}
-
-// Writes `text` to `file` atomically (a temporary file renamed over it).
-void WriteAtomically(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.parent_path() / fmt::format(".{}.tmp", file.filename().string());
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw vfg::Error(fmt::format("{}: cannot be written", tmp.string()));
-  }
-  fs::rename(tmp, file);
 }
 
 std::string ReadText(const fs::path& file) {
@@ -111,8 +102,8 @@ void RecordError(const fs::path& out, const EpisodeSpec& e, const std::string& d
   fs::rename(staging, dir);
 }
 
-// Hidden leftovers of interrupted runs of this shard's episodes (staging folders, logs).
-void RemoveLeftovers(const RunnerOptions& o) {
+// Hidden leftovers of interrupted runs of the episodes `owned` (staging folders, logs).
+void RemoveLeftovers(const RunnerOptions& o, const std::set<int>& owned) {
   for (const auto& entry : fs::directory_iterator(o.out / "episodes")) {
     const std::string name = entry.path().filename().string();
     if (name.size() < 8 || name[0] != '.') continue;
@@ -122,7 +113,7 @@ void RemoveLeftovers(const RunnerOptions& o) {
     } catch (const std::exception&) {
       continue;
     }
-    if (index % o.shard_count == o.shard_index) fs::remove_all(entry.path());
+    if (owned.count(index)) fs::remove_all(entry.path());
   }
 }
 
@@ -153,16 +144,19 @@ bool IsFinished(const fs::path& out, const EpisodeSpec& e) {
 RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>& episodes,
                       const RunnerOptions& options,
                       const std::function<void(const RunProgress&)>& on_progress) {
-  if (options.shard_count < 1 || options.shard_index < 0 ||
-      options.shard_index >= options.shard_count)
-    throw vfg::Error(fmt::format("bad shard {}/{}", options.shard_index, options.shard_count));
+  if (options.shard.count < 1 || options.shard.index < 0 ||
+      options.shard.index >= options.shard.count)
+    throw vfg::Error(fmt::format("bad shard {}", options.shard.Text()));
   fs::create_directories(options.out / "episodes");
 
   // A folder holding another episode under this index means the sweep file changed.
   std::vector<const EpisodeSpec*> todo;
+  std::set<int> owned;
   RunReport report;
-  for (const EpisodeSpec& e : episodes) {
-    if (e.index % options.shard_count != options.shard_index) continue;
+  for (std::size_t position = 0; position < episodes.size(); ++position) {
+    const EpisodeSpec& e = episodes[position];
+    if (!options.shard.Owns(static_cast<int>(position))) continue;
+    owned.insert(e.index);
     ++report.progress.total;
     const fs::path params = EpisodeDir(options.out, e.index) / "params.json";
     if (fs::exists(params) && !IsFinished(options.out, e))
@@ -180,7 +174,7 @@ RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>&
     }
   }
   if (on_progress) on_progress(report.progress);
-  RemoveLeftovers(options);
+  RemoveLeftovers(options, owned);
 
   InterruptFlag() = false;
   struct sigaction action = {}, old_int = {}, old_term = {};
@@ -210,8 +204,8 @@ RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>&
         const bool has_summary = fs::exists(EpisodeDir(options.out, e.index) / "summary.json");
         bool failed = false;
         if (exited && (code == 0 || code == 1) && has_summary) {
-          WriteAtomically(EpisodeDir(options.out, e.index) / "params.json",
-                          ParamsJson(e).dump(2) + "\n");
+          WriteFileAtomically(EpisodeDir(options.out, e.index) / "params.json",
+                              ParamsJson(e).dump(2) + "\n");
         } else {
           std::string detail = exited
                                    ? fmt::format("vfgrasp run exited with {}", code)

@@ -14,6 +14,7 @@
 #include <functional>
 #include <vector>
 
+#include "core/shard.h"
 #include "sweep/sweep_config.h"
 
 namespace vfg::sweep {
@@ -22,8 +23,7 @@ struct RunnerOptions {
   std::filesystem::path executable;  ///< the vfgrasp binary
   std::filesystem::path out;
   int workers = 1;
-  int shard_index = 0;  ///< run episodes with index % shard_count == shard_index
-  int shard_count = 1;
+  Shard shard;  ///< run only the episodes this shard owns (by position in the list)
   /// Run episodes recorded as "error" by an earlier run again (their folders are replaced).
   bool retry_errors = true;
   /// Extra overrides for every episode (e.g. a lower trace rate).

@@ -1,0 +1,17 @@
+#pragma once
+// `vfgrasp status DIR`: what a sweep or dataset folder holds — episodes done, failed (a sweep
+// episode that ended in "error") and missing — and, for a folder submitted with --slurm, its
+// jobs still queued or running and which array tasks a resubmission would run.
+
+#include <filesystem>
+
+namespace vfg::app {
+
+struct StatusOptions {
+  std::filesystem::path dir;
+};
+
+/// Prints the folder's state. Returns 0 when every episode is done, 1 otherwise.
+int StatusCommand(const StatusOptions& options);
+
+}  // namespace vfg::app
