@@ -94,7 +94,8 @@ void PrintSlurm(const fs::path& dir, const ListState& s) {
     fmt::print("  queued or running: {}\n",
                active.empty() ? "none" : fmt::format("jobs {}", fmt::join(active, ", ")));
   } catch (const Error& e) {
-    fmt::print("  queued or running: unknown ({})\n", e.what());
+    const std::string why = e.what();
+    fmt::print("  queued or running: unknown ({})\n", why.substr(0, why.find('\n')));
   }
   std::set<int> tasks;
   for (int p : s.failed) tasks.insert(p % last.task_count);

@@ -50,10 +50,12 @@ int FreePort() {
   return ntohs(addr.sin_port);
 }
 
+// The short host name: slurmd looks itself up in slurm.conf under it.
 std::string HostName() {
   char name[256] = {};
   ::gethostname(name, sizeof(name) - 1);
-  return name;
+  const std::string host(name);
+  return host.substr(0, host.find('.'));
 }
 
 std::string SlurmConf(const fs::path& root, const std::string& host) {
