@@ -135,5 +135,22 @@ TEST(SlurmSubmit, DryRunWritesScriptsThatDoTheSweepWhenRunAsTheirTasks) {
   fs::remove_all(dir);
 }
 
+TEST(SlurmSubmit, WithoutSbatchTheSubmissionFailsClearlyAndSubmitsNothing) {
+  const fs::path dir = testing::FreshDir("slurm_no_sbatch");
+  const fs::path sweep = testing::WriteSweep(dir, R"(
+  - name: noise
+    grid: {seed: [1, 2]}
+)");
+  const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", (dir / "empty").c_str(), 1);
+  const ProcessResult r = RunProcess({VFGRASP_EXECUTABLE, "sweep", sweep.string(), "--out",
+                                      (dir / "out").string(), "--slurm", "--tasks", "2"});
+  ::setenv("PATH", path.c_str(), 1);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("sbatch not found on PATH"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "slurm" / "jobs.json"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace vfg::app

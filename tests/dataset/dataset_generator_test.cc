@@ -44,23 +44,12 @@ class GeneratedDataset : public ::testing::Test {
     GenerateDataset(config, one_, options);
     options.workers = 2;
     GenerateDataset(config, two_, options);
-    // Two shards into one folder, the second first; a killed writer's half scene of shard 0
-    // is waiting there.
-    shards_ = dir / "shards";
-    options.workers = 1;
-    options.shard = {1, 2};
-    const GenerationSummary second = GenerateDataset(config, shards_, options);
-    EXPECT_FALSE(second.complete);
-    fs::create_directories(shards_ / "train" / ".000000.partial" / "rgb");
-    options.shard = {0, 2};
-    const GenerationSummary first = GenerateDataset(config, shards_, options);
-    EXPECT_TRUE(first.complete);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
-  static fs::path dir_, config_file_, one_, two_, shards_;
+  static fs::path dir_, config_file_, one_, two_;
 };
 fs::path GeneratedDataset::dir_, GeneratedDataset::config_file_, GeneratedDataset::one_,
-    GeneratedDataset::two_, GeneratedDataset::shards_;
+    GeneratedDataset::two_;
 
 TEST_F(GeneratedDataset, HasTheBopLayout) { testing::ExpectBopLayout(one_); }
 
@@ -72,31 +61,6 @@ TEST_F(GeneratedDataset, SameSeedIsByteIdenticalWithOneAndTwoWorkers) {
     ASSERT_TRUE(b.count(path)) << path;
     EXPECT_TRUE(b.at(path) == bytes) << path << " differs";
   }
-}
-
-TEST_F(GeneratedDataset, ShardsWrittenIntoOneFolderAreByteIdenticalToOneProcess) {
-  const auto a = testing::ReadTree(one_), b = testing::ReadTree(shards_);
-  ASSERT_EQ(a.size(), b.size());  // the half scene and the plan are gone
-  for (const auto& [path, bytes] : a) {
-    ASSERT_TRUE(b.count(path)) << path;
-    EXPECT_TRUE(b.at(path) == bytes) << path << " differs";
-  }
-}
-
-TEST_F(GeneratedDataset, AShardOfAnotherDatasetFileIsRefusedAndChangesNothing) {
-  const fs::path other_file = testing::WriteDatasetFile(
-      dir_, "other", testing::SmallRandomisedBody(1.0) + "first_scene_id: 5\n");
-  const auto before = testing::ReadTree(shards_);
-  GenerateOptions options;
-  options.version = "test";
-  options.shard = {0, 2};
-  try {
-    GenerateDataset(LoadDatasetConfig(other_file), shards_, options);
-    FAIL() << "a folder of another dataset file was accepted";
-  } catch (const vfg::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("dataset.yaml differs"), std::string::npos) << e.what();
-  }
-  EXPECT_TRUE(testing::ReadTree(shards_) == before);
 }
 
 TEST_F(GeneratedDataset, ModelReprojectedWithSceneGtCoversMaskAndMatchesDepth) {
@@ -142,6 +106,54 @@ TEST_F(GeneratedDataset, DetectorOutcomeLabelsAreConsistent) {
     }
   }
   EXPECT_GT(correct_poses, 0);
+}
+
+// The same randomised dataset by one process, by two shards into one folder (the second shard
+// first, a killed writer's half scene waiting), and by two shards into two folders merged.
+TEST(ShardedDataset, ShardsInOneFolderOrMergedAreByteIdenticalAndAnotherFileIsRefused) {
+  const fs::path dir = testing::FreshDir(fmt::format("dataset_sharded_{}", ::getpid()));
+  const DatasetConfig config = LoadDatasetConfig(
+      testing::WriteDatasetFile(dir, "randomised", testing::SmallRandomisedBody(1.0)));
+  GenerateOptions options;
+  options.version = "test";
+  GenerateDataset(config, dir / "whole", options);
+  options.shard = {1, 2};
+  EXPECT_FALSE(GenerateDataset(config, dir / "shared", options).complete);
+  EXPECT_TRUE(fs::exists(dir / "shared" / kPlanFile));
+  EXPECT_FALSE(fs::exists(dir / "shared" / kManifestFile));
+  fs::create_directories(dir / "shared" / "train" / ".000000.partial" / "rgb");
+  options.shard = {0, 2};
+  const GenerationSummary last = GenerateDataset(config, dir / "shared", options);
+  EXPECT_TRUE(last.complete);
+  EXPECT_EQ(last.episodes.size(), 1u);
+  GenerateDataset(config, dir / "s0", options);
+  options.shard = {1, 2};
+  GenerateDataset(config, dir / "s1", options);
+  EXPECT_TRUE(MergeDatasetFolders({dir / "s0", dir / "s1"}, dir / "merged").complete);
+
+  const auto whole = testing::ReadTree(dir / "whole");
+  for (const char* other : {"shared", "merged"}) {
+    const auto tree = testing::ReadTree(dir / other);
+    ASSERT_EQ(whole.size(), tree.size()) << other;  // the half scene and the plan are gone
+    for (const auto& [path, bytes] : whole) {
+      ASSERT_TRUE(tree.count(path)) << other << "/" << path;
+      EXPECT_TRUE(tree.at(path) == bytes) << other << "/" << path << " differs";
+    }
+  }
+
+  // A shard of another dataset file is refused and changes nothing.
+  const DatasetConfig other = LoadDatasetConfig(testing::WriteDatasetFile(
+      dir, "other", testing::SmallRandomisedBody(1.0) + "first_scene_id: 5\n"));
+  options.shard = {0, 2};
+  const auto before = testing::ReadTree(dir / "s0");
+  try {
+    GenerateDataset(other, dir / "s0", options);
+    ADD_FAILURE() << "a folder of another dataset file was accepted";
+  } catch (const vfg::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("dataset.yaml differs"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(testing::ReadTree(dir / "s0") == before);
+  fs::remove_all(dir);
 }
 
 // One frame computed by hand: a camera 1 m in front of the prism's start position on the world's
