@@ -120,22 +120,7 @@ int SubmitDataset(const DatasetOptions& options, const DatasetConfig& config, co
   PrepareSharedDatasetFolder(out);
   // The shared files and the plan now, so that `vfgrasp status` and the tasks find them.
   const dataset::DatasetPlan plan = dataset::PrepareDataset(config, out, VersionString());
-  ArrayJob job;
-  job.kind = "dataset";
-  job.name = config.name;
-  job.dir = out;
-  const std::string exe = fs::read_symlink("/proc/self/exe").string();
-  job.task_command = {exe,
-                      "dataset",
-                      fs::absolute(options.config).lexically_normal().string(),
-                      "--out",
-                      out.string(),
-                      "--shard",
-                      kShardArgument,
-                      "--workers",
-                      std::to_string(options.slurm.cpus_per_task),
-                      "--quiet"};
-  job.merge_command = {exe, "merge", out.string()};
+  ArrayJob job = ShardedArrayJob("dataset", config.name, options.config, out, options.slurm);
   job.episodes = config.episodes;
   job.finished = [&](int e) { return dataset::SceneCommitted(out, plan, e); };
   return SubmitArray(job, options.slurm);

@@ -157,6 +157,27 @@ std::vector<std::string> ActiveJobs(const std::vector<SlurmSubmission>& submissi
   return {active.begin(), active.end()};
 }
 
+ArrayJob ShardedArrayJob(const std::string& kind, const std::string& name, const fs::path& file,
+                         const fs::path& dir, const SlurmOptions& options) {
+  ArrayJob job;
+  job.kind = kind;
+  job.name = name;
+  job.dir = dir;
+  const std::string exe = fs::read_symlink("/proc/self/exe").string();
+  job.task_command = {exe,
+                      kind,
+                      fs::absolute(file).lexically_normal().string(),
+                      "--out",
+                      dir.string(),
+                      "--shard",
+                      kShardArgument,
+                      "--workers",
+                      std::to_string(options.cpus_per_task),
+                      "--quiet"};
+  job.merge_command = {exe, "merge", dir.string()};
+  return job;
+}
+
 int ValidateSlurmOptions(const SlurmOptions& o, int episodes, const fs::path& dir) {
   if (episodes < 1) throw Error("--slurm: the list has no episodes");
   const int tasks = o.tasks.value_or(std::min(episodes, kDefaultMaxTasks));

@@ -41,6 +41,13 @@ struct ArrayJob {
   std::function<bool(int episode)> finished;
 };
 
+/// The job of `vfgrasp KIND FILE --out DIR` as an array: each task runs `vfgrasp KIND FILE --out
+/// DIR --shard {shard} --workers C --quiet` (C = --cpus-per-task), the merge `vfgrasp merge DIR`.
+/// The caller adds its own task arguments, `episodes` and `finished`.
+ArrayJob ShardedArrayJob(const std::string& kind, const std::string& name,
+                         const std::filesystem::path& file, const std::filesystem::path& dir,
+                         const SlurmOptions& options);
+
 struct SlurmScripts {
   std::string array_spec;  ///< sbatch --array, e.g. "0-3" or "1,5"
   std::string array_script, merge_script;

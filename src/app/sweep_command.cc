@@ -66,24 +66,9 @@ bool DoneForResubmission(const fs::path& out, const sweep::EpisodeSpec& e, bool 
 
 int SubmitSweep(const SweepOptions& options, const sweep::SweepConfig& config,
                 const std::vector<sweep::EpisodeSpec>& episodes, const fs::path& out) {
-  ArrayJob job;
-  job.kind = "sweep";
-  job.name = config.name;
-  job.dir = out;
-  const std::string exe = fs::read_symlink("/proc/self/exe").string();
-  job.task_command = {exe,
-                      "sweep",
-                      fs::absolute(options.sweep).lexically_normal().string(),
-                      "--out",
-                      out.string(),
-                      "--shard",
-                      kShardArgument,
-                      "--workers",
-                      std::to_string(options.slurm.cpus_per_task),
-                      "--quiet"};
+  ArrayJob job = ShardedArrayJob("sweep", config.name, options.sweep, out, options.slurm);
   if (options.smoke) job.task_command.push_back("--smoke");
   if (options.no_retry) job.task_command.push_back("--no-retry");
-  job.merge_command = {exe, "merge", out.string()};
   job.episodes = static_cast<int>(episodes.size());
   job.finished = [&](int position) {
     return DoneForResubmission(out, episodes[static_cast<std::size_t>(position)],

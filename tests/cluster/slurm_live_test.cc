@@ -123,6 +123,10 @@ TEST_F(LiveSlurmTest, ACancelledTaskIsResubmittedWithoutLostOrDuplicatedEpisodes
   const std::vector<std::string> submit = {
       "sweep", SmokeSweep().string(), "--smoke", "--out", out.string(), "--slurm", "--tasks", "4"};
   const nlohmann::json first = Submit(submit, out);
+  // While its jobs are queued, a second submission into the folder is refused.
+  const CommandRun early = Vfgrasp(submit);
+  EXPECT_EQ(early.exit_code, 2);
+  EXPECT_NE(early.err.find("still queued or running"), std::string::npos) << early.err;
   // Task 1 runs the list's second episode; cancel it once that episode's `vfgrasp run` started.
   const std::vector<std::string> ids = ReadJson(out / "sweep.json").at("episodes");
   const nlohmann::json rows = ReadJson(work_ / "local" / "sweep.json").at("episodes");
