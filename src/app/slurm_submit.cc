@@ -246,7 +246,7 @@ SlurmScripts BuildSlurmScripts(const ArrayJob& job, const SlurmOptions& o, int t
   s.merge_script = fmt::format(
       "#!/bin/bash\n"
       "# Joins what the array tasks of vfgrasp {kind} '{title}' left in {dir}; submitted to run\n"
-      "# after the array whatever its tasks' ends (--dependency=afterany).\n"
+      "# after the array however its tasks end (--dependency=afterany).\n"
       "#SBATCH --job-name={name}-merge\n"
       "#SBATCH --output={logs}/%x_%j.out\n"
       "#SBATCH --cpus-per-task=1\n"
