@@ -173,6 +173,7 @@ void RendererOptions::Validate() const {
         "max_facet_error_m must be > 0");
   check(tag_texels_per_cell >= 1 && tag_texels_per_cell <= 64,
         "tag_texels_per_cell must be in [1, 64]");
+  check(shadow_map_px >= 64 && shadow_map_px <= 8192, "shadow_map_px must be in [64, 8192]");
   check(std::isfinite(tag_max_anisotropy) && tag_max_anisotropy >= 1.0f &&
             tag_max_anisotropy <= 16.0f,
         "tag_max_anisotropy must be in [1, 16]");
@@ -200,7 +201,12 @@ struct Renderer::Impl {
   bool RayCastable(const SceneShape& shape, const Eigen::Vector3d& centre_C) const;
   void DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full);
   void SetLight(const gl::ShadedProgram& p, const Scene& scene, const Eigen::Isometry3d& X_CW);
-  static void SetMaterial(const gl::ShadedProgram& p, const Material& m);
+  // Draws the key light's shadow map of `scene` and sets shadow_from_world; false (and no map)
+  // unless the scene asks for shadows and the key light is on.
+  bool RenderShadowMap(const Scene& scene, const Eigen::Isometry3d& X_WC);
+  // `shape`'s geometry regardless of the view (for the shadow map), and its bounding radius.
+  const GpuGeometry& ShadowGeometryOf(const SceneShape& shape, double* radius);
+  static void SetMaterial(const gl::ShadedProgram& p, const Material& m, float ambient_scale);
   static void SetPose(const gl::ShadedProgram& p, const Eigen::Isometry3d& X_CS,
                       const Eigen::Vector3d& scale);
   // Geometry to draw for `shape` at X_CS and its triangle count; nullptr if it is out of view.
@@ -238,8 +244,11 @@ struct Renderer::Impl {
   bool anisotropy_supported = false;
 
   gl::Object framebuffer, color_buffer, depth_value_buffer, instance_buffer, z_buffer;
-  // programs[Surface][full_outputs]
-  std::array<std::array<gl::ShadedProgram, 2>, 3> programs;
+  // programs[Surface][full_outputs][Lighting::Index()], each built on first use.
+  std::array<std::array<std::array<gl::ShadedProgram, gl::kLightingVariants>, 2>, 3> programs;
+  Eigen::Matrix4f clip_from_camera;
+  // The variant drawing `surface` for `scene`'s lights (built and set up on first use).
+  const gl::ShadedProgram& Program(gl::Surface surface, bool full, const Scene& scene);
   GpuGeometry box, tag_quad;
   std::vector<DetailLevel> sphere_levels, cylinder_levels;
   struct CachedMesh {
@@ -248,7 +257,15 @@ struct Renderer::Impl {
     double bounding_radius = 0.0;  // of the unscaled mesh about the shape origin [m]
   };
   std::unordered_map<const Mesh*, CachedMesh> meshes;
+  // `shape`'s mesh in the cache (uploaded on first use).
+  CachedMesh& MeshEntry(const SceneShape& shape);
   std::vector<gl::Object> tag_textures;  // by tag id, created on first use
+  // The key light's shadow map (created on first use) and the map of the frame being drawn.
+  gl::DepthProgram depth_program;
+  gl::Object shadow_framebuffer, shadow_texture;
+  Eigen::Matrix4d shadow_from_world = Eigen::Matrix4d::Identity();
+  double shadow_texel_m = 0.0;  // a shadow-map texel's side in the world
+  bool shadows_on = false;
 
   // The part of the render drawn and read back (whole unless a call asks for a region), and its
   // view frustum as unit inward normals of the four side planes (camera frame).
@@ -305,20 +322,11 @@ Renderer::Impl::Impl(const CameraConfig& camera_config, const RendererOptions& r
                                  camera.name, render_k.width, render_k.height, status));
   gl::CheckGlError("creating the framebuffer");
 
-  // Programs, with the projection that never changes.
-  const Eigen::Matrix4f clip_from_camera =
-      GlClipFromCamera(render_k, camera.near_m, camera.far_m).cast<float>();
-  for (gl::Surface surface :
-       {gl::Surface::kPlain, gl::Surface::kTagTextured, gl::Surface::kSphere}) {
-    for (int full = 0; full < 2; ++full) {
-      gl::ShadedProgram& p = programs[static_cast<int>(surface)][full];
-      p = gl::BuildShadedProgram(surface, full != 0);
-      glUseProgram(p.program.get());
-      glUniformMatrix4fv(p.clip_from_camera, 1, GL_FALSE, clip_from_camera.data());
-      glUniform1i(p.tag_texture, 0);
-      glUniform2f(p.ndc_depth, clip_from_camera(2, 2), clip_from_camera(2, 3));
-    }
-  }
+  // The projection every program uses (they are built on first use, Program()); the variants
+  // without fill light and shadows now, so that shader errors show at construction.
+  clip_from_camera = GlClipFromCamera(render_k, camera.near_m, camera.far_m).cast<float>();
+  for (gl::Surface surface : {gl::Surface::kPlain, gl::Surface::kTagTextured, gl::Surface::kSphere})
+    for (bool full : {false, true}) Program(surface, full, Scene());
 
   // Unit primitives, tessellated once.
   box = Upload(UnitBoxMesh(), nullptr);
@@ -333,6 +341,7 @@ Renderer::Impl::Impl(const CameraConfig& camera_config, const RendererOptions& r
         {Upload(mesh, nullptr), UnitCylinderFacetError(slices), mesh.TriangleCount()});
   }
   tag_quad = UploadTagQuad();
+  depth_program = gl::BuildDepthProgram();
 
   SetRegion(std::nullopt);
   tag_textures.resize(static_cast<std::size_t>(TagFamily36h11Size()));
@@ -372,6 +381,20 @@ Renderer::Impl::~Impl() {
   } catch (const vfg::Error&) {
     // Nothing better to do while destroying: the context and its objects are destroyed next.
   }
+}
+
+const gl::ShadedProgram& Renderer::Impl::Program(gl::Surface surface, bool full,
+                                                 const Scene& scene) {
+  const gl::Lighting lighting{scene.fill.intensity > 0.0f, shadows_on};
+  gl::ShadedProgram& p = programs[static_cast<int>(surface)][full ? 1 : 0][lighting.Index()];
+  if (p.program.get() != 0) return p;
+  p = gl::BuildShadedProgram(surface, full, lighting);
+  glUseProgram(p.program.get());
+  glUniformMatrix4fv(p.clip_from_camera, 1, GL_FALSE, clip_from_camera.data());
+  glUniform1i(p.tag_texture, 0);
+  glUniform1i(p.shadow_map, gl::kShadowMapUnit);
+  glUniform2f(p.ndc_depth, clip_from_camera(2, 2), clip_from_camera(2, 3));
+  return p;
 }
 
 void Renderer::Impl::CheckInputs(const Scene& scene, const Eigen::Isometry3d& X_WC) const {
@@ -432,15 +455,9 @@ const GpuGeometry* Renderer::Impl::GeometryOf(const SceneShape& shape,
     const GpuGeometry* geometry = &box;
     double radius = shape.half_extents_m.norm();
     if (shape.kind == ShapeKind::kMesh) {
-      auto it = meshes.find(shape.mesh.get());
-      if (it == meshes.end()) {
-        CachedMesh entry{shape.mesh, Upload(*shape.mesh, nullptr), 0.0};
-        for (const Eigen::Vector3f& p : shape.mesh->positions)
-          entry.bounding_radius = std::max(entry.bounding_radius, static_cast<double>(p.norm()));
-        it = meshes.emplace(shape.mesh.get(), std::move(entry)).first;
-      }
-      geometry = &it->second.geometry;
-      radius = it->second.bounding_radius * shape.mesh_scale.maxCoeff();
+      const CachedMesh& entry = MeshEntry(shape);
+      geometry = &entry.geometry;
+      radius = entry.bounding_radius * shape.mesh_scale.maxCoeff();
       if (!InView(centre_C, radius)) return nullptr;
     } else {
       // A box's extent along n: the sum of its half-extents projected on n.
@@ -480,6 +497,124 @@ const GpuGeometry* Renderer::Impl::GeometryOf(const SceneShape& shape,
   return &level.geometry;
 }
 
+Renderer::Impl::CachedMesh& Renderer::Impl::MeshEntry(const SceneShape& shape) {
+  auto it = meshes.find(shape.mesh.get());
+  if (it == meshes.end()) {
+    CachedMesh entry{shape.mesh, Upload(*shape.mesh, nullptr), 0.0};
+    for (const Eigen::Vector3f& p : shape.mesh->positions)
+      entry.bounding_radius = std::max(entry.bounding_radius, static_cast<double>(p.norm()));
+    it = meshes.emplace(shape.mesh.get(), std::move(entry)).first;
+  }
+  return it->second;
+}
+
+const GpuGeometry& Renderer::Impl::ShadowGeometryOf(const SceneShape& shape, double* radius) {
+  switch (shape.kind) {
+    case ShapeKind::kBox:
+      *radius = shape.half_extents_m.norm();
+      return box;
+    case ShapeKind::kMesh: {
+      const CachedMesh& entry = MeshEntry(shape);
+      *radius = entry.bounding_radius * shape.mesh_scale.maxCoeff();
+      return entry.geometry;
+    }
+    case ShapeKind::kSphere:
+      *radius = shape.radius_m;
+      return ChooseLevel(sphere_levels, shape.radius_m, options.max_facet_error_m).geometry;
+    case ShapeKind::kCylinder:
+      *radius = std::hypot(shape.radius_m, 0.5 * shape.length_m);
+      return ChooseLevel(cylinder_levels, shape.radius_m, options.max_facet_error_m).geometry;
+  }
+  return box;
+}
+
+bool Renderer::Impl::RenderShadowMap(const Scene& scene, const Eigen::Isometry3d& X_WC) {
+  shadows_on = scene.shadows && scene.light.intensity > 0.0f && !scene.shapes.empty();
+  if (!shadows_on) return false;
+  const int side = options.shadow_map_px;
+  if (shadow_texture.get() == 0) {
+    shadow_texture = gl::Object::NewTexture();
+    glActiveTexture(GL_TEXTURE0 + gl::kShadowMapUnit);
+    glBindTexture(GL_TEXTURE_2D, shadow_texture.get());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, side, side, 0, GL_DEPTH_COMPONENT,
+                 GL_FLOAT, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_BORDER);
+    const std::array<float, 4> lit = {1.0f, 1.0f, 1.0f, 1.0f};  // outside the map: no shadow
+    glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, lit.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    shadow_framebuffer = gl::Object::NewFramebuffer();
+    glBindFramebuffer(GL_FRAMEBUFFER, shadow_framebuffer.get());
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_texture.get(),
+                           0);
+    glDrawBuffer(GL_NONE);
+    glReadBuffer(GL_NONE);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw vfg::Error(
+          fmt::format("camera '{}': the {}x{} shadow map is incomplete", camera.name, side, side));
+    gl::CheckGlError("creating the shadow map");
+  }
+
+  // The light's frame L: z along the direction it travels; an orthographic box around every
+  // shape's bounding sphere.
+  const Eigen::Vector3d travel_W = (scene.light.frame == DirectionalLight::Frame::kWorld
+                                        ? scene.light.direction
+                                        : Eigen::Vector3d(X_WC.linear() * scene.light.direction))
+                                       .normalized();
+  const Eigen::Vector3d e1 = travel_W.unitOrthogonal(), e2 = travel_W.cross(e1);
+  Eigen::Matrix4d L_from_W = Eigen::Matrix4d::Identity();
+  L_from_W.block<1, 3>(0, 0) = e1.transpose();
+  L_from_W.block<1, 3>(1, 0) = e2.transpose();
+  L_from_W.block<1, 3>(2, 0) = travel_W.transpose();
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const SceneShape& shape : scene.shapes) {
+    double radius = 0.0;
+    ShadowGeometryOf(shape, &radius);
+    const Eigen::Vector3d c = (L_from_W * shape.X_WS.translation().homogeneous()).head<3>();
+    lo = lo.cwiseMin(c - Eigen::Vector3d::Constant(radius));
+    hi = hi.cwiseMax(c + Eigen::Vector3d::Constant(radius));
+  }
+  const Eigen::Vector3d span = (hi - lo).cwiseMax(1e-6);
+  // [lo, hi] -> [-1, 1] (clip space), and then [0, 1] for the lookup.
+  Eigen::Matrix4d clip_from_L = Eigen::Matrix4d::Identity();
+  clip_from_L.diagonal().head<3>() = 2.0 * span.cwiseInverse();
+  clip_from_L.block<3, 1>(0, 3) = -(hi + lo).cwiseQuotient(span);
+  Eigen::Matrix4d lookup_from_clip = 0.5 * Eigen::Matrix4d::Identity();
+  lookup_from_clip.block<3, 1>(0, 3) = Eigen::Vector3d::Constant(0.5);
+  lookup_from_clip(3, 3) = 1.0;
+  const Eigen::Matrix4d clip_from_W = clip_from_L * L_from_W;
+  shadow_from_world = lookup_from_clip * clip_from_W;
+  shadow_texel_m = std::max(span.x(), span.y()) / side;
+
+  glBindFramebuffer(GL_FRAMEBUFFER, shadow_framebuffer.get());
+  glViewport(0, 0, side, side);
+  glDisable(GL_SCISSOR_TEST);
+  const float far_depth = 1.0f;
+  glClearBufferfv(GL_DEPTH, 0, &far_depth);
+  glUseProgram(depth_program.program.get());
+  glDisable(GL_CULL_FACE);  // the light sees shapes from any side
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(2.0f, 4.0f);  // lit surfaces do not shadow themselves
+  for (const SceneShape& shape : scene.shapes) {
+    double radius = 0.0;
+    const GpuGeometry& geometry = ShadowGeometryOf(shape, &radius);
+    const Eigen::Matrix4f clip_from_shape =
+        (clip_from_W * shape.X_WS.matrix() * shape.Scale().homogeneous().asDiagonal())
+            .cast<float>();
+    glUniformMatrix4fv(depth_program.clip_from_shape, 1, GL_FALSE, clip_from_shape.data());
+    glBindVertexArray(geometry.vertex_array.get());
+    glDrawElements(GL_TRIANGLES, geometry.index_count, GL_UNSIGNED_INT, nullptr);
+  }
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glEnable(GL_CULL_FACE);
+  gl::CheckGlError("drawing the shadow map");
+  return true;
+}
+
 GLuint Renderer::Impl::TagTexture(int tag_id) {
   gl::Object& texture = tag_textures[static_cast<std::size_t>(tag_id)];
   if (texture.get() != 0) return texture.get();
@@ -503,20 +638,41 @@ GLuint Renderer::Impl::TagTexture(int tag_id) {
   return texture.get();
 }
 
-void Renderer::Impl::SetLight(const gl::ShadedProgram& p, const Scene& scene,
-                              const Eigen::Isometry3d& X_CW) {
-  const DirectionalLight& light = scene.light;
+namespace {
+
+// Unit direction toward `light` in the camera frame.
+Eigen::Vector3f ToLightInCamera(const DirectionalLight& light, const Eigen::Isometry3d& X_CW) {
   const Eigen::Vector3d travel_C = light.frame == DirectionalLight::Frame::kWorld
                                        ? Eigen::Vector3d(X_CW.linear() * light.direction)
                                        : light.direction;
-  const Eigen::Vector3f to_light_C = (-travel_C.normalized()).cast<float>();
-  glUniform3f(p.to_light_camera, to_light_C.x(), to_light_C.y(), to_light_C.z());
-  glUniform1f(p.light_intensity, light.intensity);
+  return (-travel_C.normalized()).cast<float>();
 }
 
-void Renderer::Impl::SetMaterial(const gl::ShadedProgram& p, const Material& m) {
+}  // namespace
+
+void Renderer::Impl::SetLight(const gl::ShadedProgram& p, const Scene& scene,
+                              const Eigen::Isometry3d& X_CW) {
+  const Eigen::Vector3f to_light_C = ToLightInCamera(scene.light, X_CW);
+  glUniform3f(p.to_light_camera, to_light_C.x(), to_light_C.y(), to_light_C.z());
+  glUniform1f(p.light_intensity, scene.light.intensity);
+  const Eigen::Vector3f to_fill_C = ToLightInCamera(scene.fill, X_CW);
+  glUniform3f(p.to_fill_camera, to_fill_C.x(), to_fill_C.y(), to_fill_C.z());
+  glUniform1f(p.fill_intensity, scene.fill.intensity);
+  if (shadows_on) {
+    const Eigen::Matrix4f shadow_from_camera =
+        (shadow_from_world * X_CW.inverse().matrix()).cast<float>();
+    glUniformMatrix4fv(p.shadow_from_camera, 1, GL_FALSE, shadow_from_camera.data());
+    glUniform1f(p.shadow_normal_offset, static_cast<float>(1.5 * shadow_texel_m));
+    glActiveTexture(GL_TEXTURE0 + gl::kShadowMapUnit);
+    glBindTexture(GL_TEXTURE_2D, shadow_texture.get());
+    glActiveTexture(GL_TEXTURE0);
+  }
+}
+
+void Renderer::Impl::SetMaterial(const gl::ShadedProgram& p, const Material& m,
+                                 float ambient_scale) {
   glUniform3f(p.albedo, m.rgb.x(), m.rgb.y(), m.rgb.z());
-  glUniform4f(p.shading, m.ambient, m.diffuse, m.specular, m.shininess);
+  glUniform4f(p.shading, m.ambient * ambient_scale, m.diffuse, m.specular, m.shininess);
 }
 
 void Renderer::Impl::SetPose(const gl::ShadedProgram& p, const Eigen::Isometry3d& X_CS,
@@ -531,6 +687,7 @@ void Renderer::Impl::SetPose(const gl::ShadedProgram& p, const Eigen::Isometry3d
 }
 
 void Renderer::Impl::Draw(const Scene& scene, const Eigen::Isometry3d& X_WC, bool full) {
+  RenderShadowMap(scene, X_WC);
   // Clear the attachments this pass writes.
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.get());
   glViewport(0, 0, render_k.width, render_k.height);
@@ -564,7 +721,7 @@ void Renderer::Impl::Draw(const Scene& scene, const Eigen::Isometry3d& X_WC, boo
 
 void Renderer::Impl::DrawShapes(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full) {
   if (scene.shapes.empty()) return;
-  const gl::ShadedProgram& p = programs[static_cast<int>(gl::Surface::kPlain)][full ? 1 : 0];
+  const gl::ShadedProgram& p = Program(gl::Surface::kPlain, full, scene);
   glUseProgram(p.program.get());
   SetLight(p, scene, X_CW);
   // Front to back by the shapes' origins, so that hidden fragments fail the early depth test.
@@ -591,7 +748,7 @@ void Renderer::Impl::DrawShapes(const Scene& scene, const Eigen::Isometry3d& X_C
       glBindVertexArray(bound);
     }
     SetPose(p, X_CS, shape.Scale());
-    SetMaterial(p, shape.material);
+    SetMaterial(p, shape.material, scene.ambient_scale);
     if (full) glUniform1ui(p.instance_id, shape.instance_id);
     glDrawElements(GL_TRIANGLES, geometry->index_count, GL_UNSIGNED_INT, nullptr);
     last_triangles += triangles;
@@ -600,7 +757,7 @@ void Renderer::Impl::DrawShapes(const Scene& scene, const Eigen::Isometry3d& X_C
 
 void Renderer::Impl::DrawSpheres(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full) {
   if (ray_cast_spheres.empty()) return;
-  const gl::ShadedProgram& p = programs[static_cast<int>(gl::Surface::kSphere)][full ? 1 : 0];
+  const gl::ShadedProgram& p = Program(gl::Surface::kSphere, full, scene);
   glUseProgram(p.program.get());
   SetLight(p, scene, X_CW);
   glBindVertexArray(tag_quad.vertex_array.get());
@@ -625,7 +782,7 @@ void Renderer::Impl::DrawSpheres(const Scene& scene, const Eigen::Isometry3d& X_
     glUniform3f(p.sphere_centre, static_cast<float>(centre_C.x()), static_cast<float>(centre_C.y()),
                 static_cast<float>(centre_C.z()));
     glUniform1f(p.sphere_radius, static_cast<float>(r));
-    SetMaterial(p, shape.material);
+    SetMaterial(p, shape.material, scene.ambient_scale);
     if (full) glUniform1ui(p.instance_id, shape.instance_id);
     glDrawElements(GL_TRIANGLES, tag_quad.index_count, GL_UNSIGNED_INT, nullptr);
     last_triangles += tag_quad.index_count / 3;
@@ -635,7 +792,7 @@ void Renderer::Impl::DrawSpheres(const Scene& scene, const Eigen::Isometry3d& X_
 
 void Renderer::Impl::DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full) {
   if (scene.tags.empty()) return;
-  const gl::ShadedProgram& p = programs[static_cast<int>(gl::Surface::kTagTextured)][full ? 1 : 0];
+  const gl::ShadedProgram& p = Program(gl::Surface::kTagTextured, full, scene);
   glUseProgram(p.program.get());
   SetLight(p, scene, X_CW);
   glBindVertexArray(tag_quad.vertex_array.get());
@@ -655,7 +812,7 @@ void Renderer::Impl::DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW,
       continue;
     glBindTexture(GL_TEXTURE_2D, TagTexture(tag.tag_id));
     SetPose(p, X_CT, Eigen::Vector3d(edge, edge, 1.0));
-    SetMaterial(p, tag.material);
+    SetMaterial(p, tag.material, scene.ambient_scale);
     glUniform1f(p.ink, tag.ink);
     if (full) glUniform1ui(p.instance_id, tag.instance_id);
     glDrawElements(GL_TRIANGLES, tag_quad.index_count, GL_UNSIGNED_INT, nullptr);

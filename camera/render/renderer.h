@@ -90,6 +90,10 @@ struct RendererOptions {
   int tag_texels_per_cell = 32;
   /// Anisotropic filtering of tag textures for oblique tags (1 = off).
   float tag_max_anisotropy = 8.0f;
+  /// Side of the key light's shadow map [texels] when a scene asks for shadows (Scene::shadows):
+  /// the map spans the shapes' bounding spheres across the light, so a shadow's edge is placed to
+  /// within that span / shadow_map_px.
+  int shadow_map_px = 1024;
   /// OpenGL core-profile version requested from OSMesa (the shaders need 3.3).
   int gl_major = 3;
   int gl_minor = 3;

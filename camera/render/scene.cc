@@ -132,10 +132,14 @@ void Scene::Validate() const {
   // Background and light.
   if (!InUnit(background_rgb.x()) || !InUnit(background_rgb.y()) || !InUnit(background_rgb.z()))
     throw vfg::Error("scene background_rgb must be in [0, 1]");
-  if (!light.direction.allFinite() || light.direction.norm() < 1e-9)
-    throw vfg::Error("scene light direction must be a finite non-zero vector");
-  if (!std::isfinite(light.intensity) || light.intensity < 0.0f)
-    throw vfg::Error("scene light intensity must be >= 0");
+  for (const auto& [l, name] : {std::pair{&light, "light"}, std::pair{&fill, "fill light"}}) {
+    if (!l->direction.allFinite() || l->direction.norm() < 1e-9)
+      throw vfg::Error(fmt::format("scene {} direction must be a finite non-zero vector", name));
+    if (!std::isfinite(l->intensity) || l->intensity < 0.0f)
+      throw vfg::Error(fmt::format("scene {} intensity must be >= 0", name));
+  }
+  if (!std::isfinite(ambient_scale) || ambient_scale < 0.0f)
+    throw vfg::Error("scene ambient_scale must be >= 0");
 }
 
 }  // namespace vfg::cam

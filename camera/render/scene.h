@@ -1,6 +1,7 @@
 #pragma once
 // The plain scene description the renderer draws: shapes with poses, materials and instance ids,
-// AprilTags printed on them, a background colour and one directional light. The caller (the
+// AprilTags printed on them, a background colour, a key and a fill light (directional) and the
+// ambient level. The caller (the
 // co-simulation) rebuilds it from the physics state for every frame; the renderer keeps the GPU
 // geometry between frames, so rebuilding a scene with the same meshes only updates poses.
 //
@@ -86,7 +87,7 @@ struct SceneTag {
   float ink = 0.06f;
 };
 
-/// One directional light plus the materials' ambient term.
+/// A directional light (the materials' ambient term, scaled by Scene::ambient_scale, is apart).
 struct DirectionalLight {
   /// Frame `direction` is given in: the world, or the camera (a light that moves with it).
   enum class Frame { kWorld, kCamera };
@@ -103,7 +104,16 @@ struct Scene {
   std::vector<SceneTag> tags;
   /// Colour of pixels without a surface (R, G, B in [0, 1]).
   Eigen::Vector3f background_rgb = Eigen::Vector3f(0.12f, 0.12f, 0.14f);
+  /// The key light.
   DirectionalLight light;
+  /// A second light, off (intensity 0) unless set: lights the faces the key light leaves in its
+  /// shadow side, as a lab's fill light does.
+  DirectionalLight fill{DirectionalLight::Frame::kWorld, Eigen::Vector3d(0.0, 0.0, 1.0), 0.0f};
+  /// Scales every material's ambient term (1: the materials' own).
+  float ambient_scale = 1.0f;
+  /// The key light casts shadows (shapes on shapes and on tags; a shadow map along the light,
+  /// RendererOptions::shadow_map_px square, fitted to the shapes' bounding spheres).
+  bool shadows = false;
 
   /// Throws vfg::Error naming the first bad shape or tag (non-positive size, missing mesh,
   /// non-finite pose, tag id outside tag36h11, bad material or light).

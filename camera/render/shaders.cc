@@ -34,7 +34,7 @@ void main() {
 }
 )";
 
-// Blinn-Phong with one directional light; depth is the camera-frame z, interpolated
+// Blinn-Phong with a key and a fill light (directional); depth is the camera-frame z, interpolated
 // perspective-correctly, so it is exact for the drawn triangle. Spheres replace the interpolated
 // point by the ray's hit on the true sphere.
 constexpr const char* kFragmentBody = R"(
@@ -44,6 +44,11 @@ uniform vec3 u_albedo;
 uniform vec4 u_shading;
 uniform vec3 u_to_light_C;
 uniform float u_light_intensity;
+uniform vec3 u_to_fill_C;
+uniform float u_fill_intensity;
+uniform mat4 u_shadow_from_camera;
+uniform float u_shadow_normal_offset;
+uniform sampler2DShadow u_shadow_map;
 layout(location = 0) out vec4 o_color;
 #ifdef TEXTURED
 in vec2 v_uv;
@@ -83,14 +88,42 @@ void main() {
   float lambert = max(dot(n, u_to_light_C), 0.0);
   vec3 halfway = normalize(u_to_light_C + to_eye);
   float highlight = pow(max(dot(n, halfway), 0.0), u_shading.w) * step(1e-6, lambert);
-  vec3 lit = albedo * (u_shading.x + u_shading.y * u_light_intensity * lambert) +
-             vec3(u_shading.z * u_light_intensity * highlight);
+  float key = u_light_intensity;
+#ifdef SHADOWS
+  {  // times 1 where the key light reaches p_C, 0 in its shadow
+    // Looked up a little off the surface, along its normal: a surface the light grazes does not
+    // shadow itself where it meets the texels of a neighbouring face.
+    vec4 s = u_shadow_from_camera * vec4(p_C + u_shadow_normal_offset * n, 1.0);
+    key *= texture(u_shadow_map, s.xyz);
+  }
+#endif
+  vec3 lit = albedo * (u_shading.x + u_shading.y * key * lambert) +
+             vec3(u_shading.z * key * highlight);
+#ifdef FILL_LIGHT
+  {
+    float fill_lambert = max(dot(n, u_to_fill_C), 0.0);
+    vec3 fill_halfway = normalize(u_to_fill_C + to_eye);
+    float fill_highlight =
+        pow(max(dot(n, fill_halfway), 0.0), u_shading.w) * step(1e-6, fill_lambert);
+    lit += albedo * (u_shading.y * u_fill_intensity * fill_lambert) +
+           vec3(u_shading.z * u_fill_intensity * fill_highlight);
+  }
+#endif
   o_color = vec4(lit, 1.0);
 #ifdef FULL_OUTPUTS
   o_depth = p_C.z;
   o_instance = u_instance_id;
 #endif
 }
+)";
+
+constexpr const char* kDepthVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_position_S;
+uniform mat4 u_clip_from_shape;
+void main() { gl_Position = u_clip_from_shape * vec4(a_position_S, 1.0); }
+)";
+constexpr const char* kDepthFragment = R"(#version 330 core
+void main() {}
 )";
 
 Object Compile(GLenum stage, const std::string& source, const char* what) {
@@ -110,20 +143,9 @@ Object Compile(GLenum stage, const std::string& source, const char* what) {
   return shader;
 }
 
-}  // namespace
-
-ShadedProgram BuildShadedProgram(Surface surface, bool full_outputs) {
-  const char* surface_define = surface == Surface::kTagTextured ? "#define TEXTURED\n"
-                               : surface == Surface::kSphere    ? "#define SPHERE\n"
-                                                                : "";
-  const std::string header = fmt::format("#version 330 core\n{}{}", surface_define,
-                                         full_outputs ? "#define FULL_OUTPUTS\n" : "");
-  const Object vertex = Compile(GL_VERTEX_SHADER, header + kVertexBody, "vertex");
-  const Object fragment = Compile(GL_FRAGMENT_SHADER, header + kFragmentBody, "fragment");
-
-  ShadedProgram p;
-  p.program = Object(ObjectKind::kProgram, glCreateProgram());
-  const GLuint id = p.program.get();
+Object Link(const Object& vertex, const Object& fragment) {
+  Object program(ObjectKind::kProgram, glCreateProgram());
+  const GLuint id = program.get();
   glAttachShader(id, vertex.get());
   glAttachShader(id, fragment.get());
   glLinkProgram(id);
@@ -138,6 +160,34 @@ ShadedProgram BuildShadedProgram(Surface surface, bool full_outputs) {
   }
   glDetachShader(id, vertex.get());
   glDetachShader(id, fragment.get());
+  return program;
+}
+
+}  // namespace
+
+DepthProgram BuildDepthProgram() {
+  const Object vertex = Compile(GL_VERTEX_SHADER, kDepthVertex, "shadow-map vertex");
+  const Object fragment = Compile(GL_FRAGMENT_SHADER, kDepthFragment, "shadow-map fragment");
+  DepthProgram p;
+  p.program = Link(vertex, fragment);
+  p.clip_from_shape = glGetUniformLocation(p.program.get(), "u_clip_from_shape");
+  CheckGlError("building the shadow-map program");
+  return p;
+}
+
+ShadedProgram BuildShadedProgram(Surface surface, bool full_outputs, Lighting lighting) {
+  const char* surface_define = surface == Surface::kTagTextured ? "#define TEXTURED\n"
+                               : surface == Surface::kSphere    ? "#define SPHERE\n"
+                                                                : "";
+  const std::string header = fmt::format(
+      "#version 330 core\n{}{}{}{}", surface_define, full_outputs ? "#define FULL_OUTPUTS\n" : "",
+      lighting.fill ? "#define FILL_LIGHT\n" : "", lighting.shadows ? "#define SHADOWS\n" : "");
+  const Object vertex = Compile(GL_VERTEX_SHADER, header + kVertexBody, "vertex");
+  const Object fragment = Compile(GL_FRAGMENT_SHADER, header + kFragmentBody, "fragment");
+
+  ShadedProgram p;
+  p.program = Link(vertex, fragment);
+  const GLuint id = p.program.get();
 
   p.camera_from_shape = glGetUniformLocation(id, "u_camera_from_shape");
   p.normal_camera_from_shape = glGetUniformLocation(id, "u_normal_camera_from_shape");
@@ -146,6 +196,11 @@ ShadedProgram BuildShadedProgram(Surface surface, bool full_outputs) {
   p.shading = glGetUniformLocation(id, "u_shading");
   p.to_light_camera = glGetUniformLocation(id, "u_to_light_C");
   p.light_intensity = glGetUniformLocation(id, "u_light_intensity");
+  p.to_fill_camera = glGetUniformLocation(id, "u_to_fill_C");
+  p.fill_intensity = glGetUniformLocation(id, "u_fill_intensity");
+  p.shadow_from_camera = glGetUniformLocation(id, "u_shadow_from_camera");
+  p.shadow_map = glGetUniformLocation(id, "u_shadow_map");
+  p.shadow_normal_offset = glGetUniformLocation(id, "u_shadow_normal_offset");
   p.instance_id = glGetUniformLocation(id, "u_instance_id");
   p.tag_texture = glGetUniformLocation(id, "u_tag");
   p.ink = glGetUniformLocation(id, "u_ink");

@@ -1,8 +1,9 @@
 #pragma once
-// Private to camera/render: the GLSL programs. There are six variants, compiled from one source
-// with preprocessor switches rather than uniform branches (a uniform branch around the texture
-// fetch made llvmpipe 3x slower): plain surfaces, tag-textured surfaces and ray-cast spheres,
-// each writing colour only or colour + depth + instance id.
+// Private to camera/render: the GLSL programs. The variants are compiled from one source with
+// preprocessor switches rather than uniform branches (a uniform branch around the texture fetch
+// made llvmpipe 3x slower, and one around the fill light 10-40 % slower): plain surfaces,
+// tag-textured surfaces and ray-cast spheres, each writing colour only or colour + depth +
+// instance id, each with or without the fill light and the key light's shadows.
 
 #include "camera/render/gl_resources.h"
 
@@ -26,6 +27,11 @@ struct ShadedProgram {
   GLint shading = -1;                   // vec4: ambient, diffuse, specular, shininess
   GLint to_light_camera = -1;           // vec3: unit direction toward the light, camera frame
   GLint light_intensity = -1;           // float
+  GLint to_fill_camera = -1;            // vec3: unit direction toward the fill light, camera frame
+  GLint fill_intensity = -1;            // float (0: no fill light)
+  GLint shadow_from_camera = -1;        // mat4: camera frame -> shadow map [0, 1]^3
+  GLint shadow_map = -1;                // sampler2DShadow (texture unit 1)
+  GLint shadow_normal_offset = -1;      // float: lookup offset along the normal [m]
   GLint instance_id = -1;               // uint (full outputs only)
   GLint tag_texture = -1;               // sampler2D (textured only)
   GLint ink = -1;                       // float (textured only)
@@ -34,7 +40,25 @@ struct ShadedProgram {
   GLint ndc_depth = -1;                 // vec2 (A, B): NDC depth = A + B / z (sphere only)
 };
 
+/// The lighting a variant computes beyond the key light and the ambient term.
+struct Lighting {
+  bool fill = false;     ///< a fill light
+  bool shadows = false;  ///< the key light's shadow map
+  int Index() const { return (fill ? 1 : 0) + (shadows ? 2 : 0); }
+};
+inline constexpr int kLightingVariants = 4;
+
 /// Compiles and links one variant; throws vfg::Error with the GLSL log on failure.
-ShadedProgram BuildShadedProgram(Surface surface, bool full_outputs);
+ShadedProgram BuildShadedProgram(Surface surface, bool full_outputs, Lighting lighting);
+
+/// The depth-only program of the shadow map: positions through one matrix, no colour.
+struct DepthProgram {
+  Object program;
+  GLint clip_from_shape = -1;  // mat4: shape frame (with scale) -> the light's clip space
+};
+DepthProgram BuildDepthProgram();
+
+/// Texture unit of the shadow map (the tag texture uses unit 0).
+inline constexpr int kShadowMapUnit = 1;
 
 }  // namespace vfg::cam::gl

@@ -87,7 +87,7 @@ int BenchSimCommand(const BenchSimOptions& options) {
 
 int BenchRenderCommand(const BenchRenderOptions& options) {
   CheckOut(options.out, kBenchRender);
-  cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
+  cosim::Scenario scenario = cosim::LoadScenario(options.scenario, options.overrides);
   if (!scenario.camera)
     throw vfg::ConfigError(scenario.file.string(), 0, "camera", "the scenario has no camera");
   // The scene at t = 0 (the initial state).

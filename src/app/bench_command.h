@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace vfg::app {
 
@@ -20,6 +21,7 @@ int BenchSimCommand(const BenchSimOptions& options);
 
 struct BenchRenderOptions {
   std::filesystem::path scenario;  ///< default experiments/paper_ground_truth.yaml (needs a camera)
+  std::vector<std::string> overrides;  ///< --set KEY=VALUE on the scenario (e.g. its lights)
   int frames = 300;
   std::optional<std::filesystem::path> out;  ///< writes bench_render.json there
 };

@@ -183,6 +183,9 @@ int main(int argc, char** argv) {
   bench_render_cmd->add_option("--frames", bench_render.frames, "Frames timed per mode")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  bench_render_cmd->add_option("--set", bench_render.overrides,
+                               "Override a scenario field, e.g. --set scene.shadows=true "
+                               "(repeatable)");
   bench_render_cmd->add_option("--out", bench_render_out, "Folder for bench_render.json");
 
   vfg::app::BenchLoopOptions bench_loop;

@@ -38,6 +38,7 @@ void OccluderSpec::Check(FieldChecker& c) const {
 
 void SceneLook::Check(FieldChecker& c) const {
   c.Require(light_direction.norm() > 1e-9, "light_direction", "must not be zero");
+  c.Require(fill_light_direction.norm() > 1e-9, "fill_light_direction", "must not be zero");
 }
 
 void Backdrop::Check(FieldChecker& c) const {

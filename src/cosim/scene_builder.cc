@@ -142,6 +142,11 @@ void SceneBuilder::Build(const model::KinematicsData& kin, const Eigen::Isometry
   scene->light.frame = cam::DirectionalLight::Frame::kWorld;
   scene->light.direction = look_.light_direction;
   scene->light.intensity = look_.light_intensity;
+  scene->fill.frame = cam::DirectionalLight::Frame::kWorld;
+  scene->fill.direction = look_.fill_light_direction;
+  scene->fill.intensity = look_.fill_light_intensity;
+  scene->ambient_scale = look_.ambient;
+  scene->shadows = look_.shadows;
   for (const BodyShape& bs : body_shapes_) {
     cam::SceneShape s = bs.shape;
     s.X_WS = kin.X_WB[bs.body] * bs.shape.X_WS;

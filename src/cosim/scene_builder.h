@@ -72,8 +72,13 @@ struct Backdrop {
 /// Looks of the scene that the physics does not define.
 struct SceneLook {
   Eigen::Vector3f background_rgb = Eigen::Vector3f(0.55f, 0.6f, 0.65f);
-  Eigen::Vector3d light_direction = Eigen::Vector3d(-0.4, 0.3, -1.0);
+  Eigen::Vector3d light_direction = Eigen::Vector3d(-0.4, 0.3, -1.0);  ///< the key light's travel
   float light_intensity = 1.0f;
+  /// A fill light (world frame, the direction it travels); off at intensity 0.
+  Eigen::Vector3d fill_light_direction = Eigen::Vector3d(0.0, 0.0, 1.0);
+  float fill_light_intensity = 0.0f;
+  float ambient = 1.0f;  ///< scales every material's ambient term
+  bool shadows = false;  ///< the key light casts shadows
   bool table = false;
   double table_top_z_m = 0.3;  ///< height of the table top
   Eigen::Vector3f table_rgb = Eigen::Vector3f(0.45f, 0.42f, 0.38f);
@@ -85,6 +90,10 @@ struct SceneLook {
     v("background", s.background_rgb, Between(0, 1));
     v("light_direction", s.light_direction);
     v("light_intensity", s.light_intensity, Between(0, 4));
+    v("fill_light_direction", s.fill_light_direction);
+    v("fill_light_intensity", s.fill_light_intensity, Between(0, 4));
+    v("ambient", s.ambient, Between(0, 4));
+    v("shadows", s.shadows);
     v("table_top_z_m", s.table_top_z_m);
     v("table_color", s.table_rgb, Between(0, 1));
   }

@@ -638,6 +638,12 @@ void CommandLineCases(std::vector<Case>* cases) {
       {"key 'controller.K_p'", "nested too deeply"});
   set("empty_key_part", "controller..K_p=1", {"'controller..K_p'", "has an empty key"});
   set("into_scalar", "duration_s.x=1", {"'duration_s' is not a mapping"});
+  set("fill_light_zero", "scene.fill_light_direction=[0, 0, 0]",
+      {"key 'scene.fill_light_direction'", "must not be zero"});
+  set("fill_light_negative", "scene.fill_light_intensity=-0.5",
+      {"key 'scene.fill_light_intensity'", "must be in [0, 4]"});
+  set("ambient_too_high", "scene.ambient=9", {"key 'scene.ambient'", "must be in [0, 4]"});
+  set("shadows_not_bool", "scene.shadows=maybe", {"key 'scene.shadows'"});
   set("huge_latency", "camera.timing.latency_s=1e300",
       {"key 'camera.timing.latency_s'", by + "camera.timing.latency_s=1e300'", "outside"});
   set("vision_directory", "estimation.vision=/tmp", {"key 'estimation.vision'", "is a directory"});

@@ -135,6 +135,110 @@ TEST(Renderer, RowsAreNotFlippedAndChannelsAreBgr) {
   EXPECT_EQ(at_red, cv::Vec3b(0, 0, 255));
 }
 
+// A grey plate facing the camera, lit edge-on by the key light (no Lambert term): its colour is
+// albedo * (ambient_scale * ambient + diffuse * fill_intensity * cos) by hand, and a fill light
+// of intensity 0 changes no byte.
+TEST(Renderer, FillLightAndAmbientAddExactlyTheirTerms) {
+  const CameraConfig camera = TestCamera(160, 120, 150.0, 150.0, 79.5, 59.5);
+  Scene scene;
+  scene.background_rgb.setZero();
+  const Material grey{Eigen::Vector3f(0.5f, 0.5f, 0.5f), 0.2f, 0.6f, 0.0f, 32.0f};
+  scene.shapes.push_back(SceneShape::Box({0.5, 0.5, 0.001}, Pose({0.0, 0.0, 2.0}), grey, 1));
+  scene.light.direction = Eigen::Vector3d(1.0, 0.0, 0.0);  // along the plate: cos = 0
+  Renderer renderer(camera);
+  const auto centre = [&](const Scene& sc) {
+    return renderer.Render(sc, Eigen::Isometry3d::Identity(), RenderOutputs::kRgb)
+        .rgb.at<cv::Vec3b>(59, 79)[1];
+  };
+  const cv::Mat unlit =
+      renderer.Render(scene, Eigen::Isometry3d::Identity(), RenderOutputs::kRgb).rgb.clone();
+  EXPECT_NEAR(centre(scene), 255.0 * 0.5 * 0.2, 1.0);
+
+  Scene filled = scene;
+  filled.fill.direction = Eigen::Vector3d(0.0, 0.0, 1.0);  // from the camera into the scene
+  filled.fill.intensity = 0.0f;
+  EXPECT_EQ(
+      cv::norm(renderer.Render(filled, Eigen::Isometry3d::Identity(), RenderOutputs::kRgb).rgb,
+               unlit, cv::NORM_INF),
+      0.0);
+  filled.fill.intensity = 0.5f;
+  EXPECT_NEAR(centre(filled), 255.0 * 0.5 * (0.2 + 0.6 * 0.5), 1.0);
+  filled.fill.direction = Eigen::Vector3d(0.0, 1.0, 1.0);  // 45 degrees off the normal
+  EXPECT_NEAR(centre(filled), 255.0 * 0.5 * (0.2 + 0.6 * 0.5 * std::sqrt(0.5)), 1.0);
+  filled.fill.direction = Eigen::Vector3d(0.0, 0.0, -1.0);  // from behind the plate: no light
+  EXPECT_NEAR(centre(filled), 255.0 * 0.5 * 0.2, 1.0);
+  filled.ambient_scale = 2.0f;
+  EXPECT_NEAR(centre(filled), 255.0 * 0.5 * 0.4, 1.0);
+
+  Scene bad = scene;
+  bad.fill.intensity = -1.0f;
+  EXPECT_THROW(bad.Validate(), vfg::Error);
+  bad = scene;
+  bad.ambient_scale = std::nanf("");
+  EXPECT_THROW(bad.Validate(), vfg::Error);
+}
+
+// A square plate 0.3 m above a floor, the key light slanting down: the floor pixels that the
+// shadow darkens are exactly those whose floor point sees the plate on its way to the light
+// (analytic), away from a 2-pixel band along the shadow's edge; without shadows none is dark.
+TEST(Renderer, ShadowsDarkenExactlyTheShadowedPixelsOfAPlateOverAFloor) {
+  const CameraConfig camera = TestCamera(320, 240, 260.0, 260.0, 159.5, 119.5);
+  const Eigen::Isometry3d X_WC = LookAt({0.9, -1.1, 1.4}, {0.0, 0.0, 0.0}, {0, 0, 1});
+  const Material floor{Eigen::Vector3f(0.8f, 0.8f, 0.8f), 0.25f, 0.75f, 0.0f, 32.0f};
+  const double a = 0.15, h = 0.3;  // plate half-side and height
+  Scene scene;
+  scene.background_rgb.setZero();
+  scene.shapes.push_back(SceneShape::Box({1.5, 1.5, 0.005}, Pose({0.0, 0.0, -0.005}), floor, 1));
+  scene.shapes.push_back(SceneShape::Box({a, a, 0.005}, Pose({0.0, 0.0, h}), floor, 2));
+  scene.light.direction = Eigen::Vector3d(0.3, 0.2, -1.0);
+  const Eigen::Vector3d d = scene.light.direction.normalized();
+
+  Renderer renderer(camera);
+  const RenderedFrame plain = renderer.Render(scene, X_WC, RenderOutputs::kRgbDepthMask);
+  scene.shadows = true;
+  const RenderedFrame shaded = renderer.Render(scene, X_WC, RenderOutputs::kRgbDepthMask);
+  const Intrinsics& k = camera.intrinsics;
+  // The analytic shadow on the floor (z = 0), in the image.
+  cv::Mat expected(k.height, k.width, CV_8U, cv::Scalar(0)), floor_px = expected.clone();
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      if (shaded.mask.at<std::uint16_t>(v, u) != 1) continue;
+      const Eigen::Vector3d ray = test::PixelRay(k, X_WC, u, v);
+      const Eigen::Vector3d o = X_WC.translation();
+      const Eigen::Vector3d p = o + ray * (-o.z() / ray.z());   // on the floor
+      const Eigen::Vector3d q = p + d * ((h - p.z()) / d.z());  // toward the light, at h
+      floor_px.at<std::uint8_t>(v, u) = 255;
+      if (std::abs(q.x()) < a && std::abs(q.y()) < a) expected.at<std::uint8_t>(v, u) = 255;
+    }
+  ASSERT_GT(cv::countNonZero(expected), 500) << "the shadow must be in view";
+  // Shadowed: the colour of the ambient term alone (0.8 * 0.25); lit: far brighter.
+  cv::Mat grey_shaded, grey_plain;
+  cv::cvtColor(shaded.rgb, grey_shaded, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(plain.rgb, grey_plain, cv::COLOR_BGR2GRAY);
+  const double dark = 255.0 * 0.8 * 0.25;
+  const cv::Mat got = (grey_shaded < dark + 3.0) & floor_px;
+  EXPECT_EQ(cv::countNonZero((grey_plain < dark + 3.0) & floor_px), 0);
+  // Pixels within 2 px of the analytic edge may go either way.
+  cv::Mat inside, outside;
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {5, 5});
+  cv::erode(expected, inside, kernel);
+  cv::dilate(expected, outside, kernel);
+  const int missed = cv::countNonZero(inside & ~got & floor_px);
+  const int extra = cv::countNonZero(got & ~outside);
+  EXPECT_EQ(missed, 0) << "shadowed floor pixels left lit";
+  EXPECT_EQ(extra, 0) << "lit floor pixels darkened";
+  // Lit pixels keep their colour exactly; the plate itself (facing the light) stays lit.
+  EXPECT_EQ(cv::norm(shaded.rgb, plain.rgb, cv::NORM_INF, ~outside & floor_px), 0.0);
+  EXPECT_EQ(cv::norm(shaded.rgb, plain.rgb, cv::NORM_INF, shaded.mask == 2), 0.0);
+  // A region across the shadow's edge holds the whole render's pixels there.
+  const cv::Rect box = cv::boundingRect(expected);
+  const cv::Rect part_rect(box.x + box.width / 2, box.y, box.width / 2 + 8, box.height / 2);
+  RenderedFrame part;
+  renderer.Render(scene, X_WC, RenderOutputs::kRgb, &part, part_rect);
+  EXPECT_EQ(cv::norm(part.rgb, shaded.rgb(part_rect), cv::NORM_INF), 0.0);
+  ::testing::Test::RecordProperty("shadow_pixels", std::to_string(cv::countNonZero(got)));
+}
+
 // A box (seen on three faces), a sphere and a cylinder in front of a back wall.
 Scene AnalyticScene() {
   Scene scene;
