@@ -63,6 +63,7 @@ std::string CommonDirectives(const SlurmOptions& o) {
 
 fs::path SlurmDir(const ArrayJob& job) { return job.dir / "slurm"; }
 
+// This process's command line, runnable from anywhere: "cd DIR && /abs/vfgrasp ARGS...".
 std::string ThisCommandLine() {
   std::string cmdline;
   try {
@@ -80,9 +81,13 @@ std::string ThisCommandLine() {
       arg += c;
     }
   }
-  std::string line;
+  if (argv.empty()) return "";
+  argv.front() = fs::read_symlink("/proc/self/exe").string();
+  std::string line = "cd ";
+  line += ShellQuote(fs::current_path().string());
+  line += " &&";
   for (const std::string& a : argv) {
-    if (!line.empty()) line += ' ';
+    line += ' ';
     line += ShellQuote(a);
   }
   return line;
