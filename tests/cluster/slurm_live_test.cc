@@ -160,6 +160,7 @@ TEST_F(LiveSlurmTest, ACancelledTaskIsResubmittedWithoutLostOrDuplicatedEpisodes
     }
   }
   const CommandRun status = Vfgrasp({"status", out.string()});
+  std::printf("[ slurm    ] vfgrasp status after the cancel:\n%s", status.out.c_str());
   EXPECT_EQ(status.exit_code, 1);
   EXPECT_NE(status.out.find("3 done, 0 failed, 1 missing"), std::string::npos) << status.out;
   EXPECT_NE(status.out.find("to resubmit (tasks 1 of 4)"), std::string::npos) << status.out;
