@@ -12,7 +12,7 @@
 //   randomize:
 //     target: {position_offset_m: [x, y, z], rotation_deg, seed}
 //     camera: {position_offset_m: [x, y, z], rotation_deg, seed}
-//     light: {direction_deg, intensity: [lo, hi], seed}
+//     light: {direction_deg, intensity: [lo, hi], fill_intensity: [lo, hi], seed}
 //     background: {color_min: [r, g, b], color_max: [r, g, b], seed}
 //     backdrop: {probability, distance_m: [lo, hi], tiles: [nu, nv], colors, color_min,
 //                color_max, margin, seed}
@@ -59,14 +59,16 @@ struct PoseRandomization {
   }
 };
 struct LightRandomization {
-  double direction_deg = 0.0;  ///< the light direction turned by U(0, a) about a normal axis
-  std::optional<Interval> intensity;
+  double direction_deg = 0.0;  ///< the key light's direction turned by U(0, a) about a normal axis
+  std::optional<Interval> intensity;       ///< the key light's
+  std::optional<Interval> fill_intensity;  ///< the fill light's (its direction: the scenario's)
   BlockSeed seed;
 
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("direction_deg", s.direction_deg, Between(0, 180, "deg"));
     v("intensity", s.intensity, Between(0, 4));
+    v("fill_intensity", s.fill_intensity, Between(0, 4));
     v("seed", s.seed);
   }
 };

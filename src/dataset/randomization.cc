@@ -132,6 +132,9 @@ EpisodePlan PlanEpisode(const DatasetConfig& config, int episode) {
                 YamlVector(Eigen::AngleAxisd(angle, axis).toRotationMatrix() * d));
     if (rz.light->intensity)
       o.push_back("scene.light_intensity=" + YamlNumber(r.Uniform(*rz.light->intensity)));
+    // Drawn last, so that adding it leaves the key light's draws as they were.
+    if (rz.light->fill_intensity)
+      o.push_back("scene.fill_light_intensity=" + YamlNumber(r.Uniform(*rz.light->fill_intensity)));
   }
   if (rz.background) {
     BlockRandom r(rz.background->seed.value_or(config.seed), episode, kBackground);

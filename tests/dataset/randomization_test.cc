@@ -147,5 +147,20 @@ TEST(BlockRandom, UniformNumbersAndRotations) {
   EXPECT_EQ(std::stod(YamlNumber(0.1 + 0.2)), 0.1 + 0.2);
 }
 
+TEST_F(Randomisation, AFillLightIntensityIsDrawnAfterTheKeyLightsDraws) {
+  const DatasetConfig with_fill = LoadDatasetConfig(
+      dir / "r.yaml", {"episodes=20", "randomize.light.fill_intensity=[0.2, 0.6]"});
+  for (int e = 0; e < 20; ++e) {
+    const std::vector<std::string> before = PlanEpisode(config, e).overrides;
+    const std::vector<std::string> after = PlanEpisode(with_fill, e).overrides;
+    for (const std::string& o : before)
+      EXPECT_NE(std::find(after.begin(), after.end(), o), after.end()) << o << " changed";
+    EXPECT_EQ(after.size(), before.size() + 1);
+    const cosim::Scenario s = cosim::LoadScenario(with_fill.base_scenario, after);
+    EXPECT_GE(s.look.fill_light_intensity, 0.2f - 1e-6f);
+    EXPECT_LE(s.look.fill_light_intensity, 0.6f + 1e-6f);
+  }
+}
+
 }  // namespace
 }  // namespace vfg::dataset
