@@ -198,6 +198,12 @@ RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>&
       try {
         const int status = RunChild(options, config, e, log, &running[slot]);
         running[slot] = 0;
+        // A child ended by SIGTERM, SIGINT or SIGHUP was stopped from outside (Slurm's scancel
+        // or time limit, Ctrl-C: they signal the children too, maybe before the sweep itself):
+        // it stops the sweep, like the sweep's own signal, and its episode stays unfinished.
+        if (WIFSIGNALED(status) && (WTERMSIG(status) == SIGTERM || WTERMSIG(status) == SIGINT ||
+                                    WTERMSIG(status) == SIGHUP))
+          InterruptFlag() = true;
         if (InterruptFlag()) return;  // stopped with the sweep: leave it unfinished
         const bool exited = WIFEXITED(status);
         const int code = exited ? WEXITSTATUS(status) : -1;

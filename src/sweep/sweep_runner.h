@@ -4,7 +4,9 @@
 // its params.json is written (atomically, after the child committed its results); re-running
 // skips finished episodes; a child that fails or crashes is recorded with status "error" and run
 // again on resume (unless retry_errors is off); on SIGINT/SIGTERM no new episode starts, the
-// running ones are stopped and left unfinished. Children die with the sweep: each is started
+// running ones are stopped and left unfinished — also when a child is the first to get the
+// signal (a child ended by SIGTERM, SIGINT or SIGHUP stops the sweep the same way). Children
+// die with the sweep: each is started
 // with PR_SET_PDEATHSIG = SIGKILL (and exits at once if the sweep died before that took effect),
 // so a sweep killed with SIGKILL leaves no `vfgrasp run` behind to commit an episode folder.
 // Each episode is its own process, so its result depends only on its parameters and seed.

@@ -1,6 +1,8 @@
 #pragma once
 // Shared test fixtures: the paper's models, Table 3 posture and file helpers.
 
+#include <unistd.h>
+
 #include <Eigen/Core>
 #include <filesystem>
 #include <fstream>
@@ -41,10 +43,11 @@ inline Eigen::VectorXd Table3Q() {
 /// Table 3 object position.
 inline Eigen::Vector3d Table3X() { return Eigen::Vector3d(0.158, 0.501, 0.681); }
 
-/// A fresh empty folder under the system temp dir.
+/// A fresh empty folder under the system temp dir, private to this process (ctest runs test cases
+/// of one fixture in processes of their own, two at a time: a shared name raced).
 inline std::filesystem::path FreshDir(const std::string& name) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("vfgrasp_test_" + name);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("vfgrasp_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -209,6 +209,22 @@ TEST_F(SweepRun, SweepKilledWithSigkillLeavesNoChildAndResumes) {
   EXPECT_EQ(Results(out).find(",error,"), std::string::npos);
 }
 
+// Slurm's scancel and Ctrl-C signal the children too, maybe before the sweep: a child ended by
+// SIGTERM is a stop, not a crash.
+TEST_F(SweepRun, AChildEndedBySigtermStopsTheSweepAndItsEpisodeStaysUnfinished) {
+  const fs::path out = dir / "out";
+  const pid_t pid = Spawn({"sweep", file.string(), "--quiet", "--out", out.string()});
+  const pid_t child = WaitForChild(pid);
+  ASSERT_NE(child, 0);
+  ::kill(child, SIGTERM);
+  EXPECT_EQ(Wait(pid), 130);
+  EXPECT_LT(Rows(out), 6);
+  EXPECT_EQ(Results(out).find(",error,"), std::string::npos);
+  EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--out", out.string()}), 0);
+  EXPECT_EQ(Rows(out), 6);
+  EXPECT_EQ(Results(out).find(",error,"), std::string::npos);
+}
+
 TEST_F(SweepRun, ACrashedEpisodeIsRetriedOnResumeUnlessNoRetry) {
   const fs::path out = dir / "out";
   const pid_t pid = Spawn({"sweep", file.string(), "--quiet", "--out", out.string()});
