@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -80,9 +81,22 @@ int RunChild(const RunnerOptions& o, const SweepConfig& c, const EpisodeSpec& e,
   argv.push_back(nullptr);
   const std::string log_path = log.string();
   const pid_t parent = getpid();
+  // Stop signals wait until the child has its default handlers (a signal between fork and exec
+  // would otherwise run the sweep's handler in the child's copy and be lost).
+  sigset_t stops, old_mask;
+  sigemptyset(&stops);
+  for (int sig : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&stops, sig);
+  pthread_sigmask(SIG_BLOCK, &stops, &old_mask);
   const pid_t pid = fork();
+  if (pid == 0) {
+    struct sigaction default_action = {};
+    default_action.sa_handler = SIG_DFL;
+    for (int sig : {SIGTERM, SIGINT, SIGHUP}) sigaction(sig, &default_action, nullptr);
+    pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
+    ExecChild(parent, argv.data(), log_path.c_str());
+  }
+  pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
   if (pid < 0) throw vfg::Error(fmt::format("cannot start {}: {}", argv[0], std::strerror(errno)));
-  if (pid == 0) ExecChild(parent, argv.data(), log_path.c_str());
   *pid_out = pid;
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {

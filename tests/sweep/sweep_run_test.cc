@@ -216,6 +216,13 @@ TEST_F(SweepRun, AChildEndedBySigtermStopsTheSweepAndItsEpisodeStaysUnfinished) 
   const pid_t pid = Spawn({"sweep", file.string(), "--quiet", "--out", out.string()});
   const pid_t child = WaitForChild(pid);
   ASSERT_NE(child, 0);
+  // Once it is `vfgrasp run` (exec'd), as Slurm's signal finds it.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (
+      testing::ReadFile(fmt::format("/proc/{}/cmdline", child)).find(std::string("\0run\0", 5)) ==
+          std::string::npos &&
+      std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ::kill(child, SIGTERM);
   EXPECT_EQ(Wait(pid), 130);
   EXPECT_LT(Rows(out), 6);
