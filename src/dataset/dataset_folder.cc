@@ -215,8 +215,6 @@ DatasetFolderState MergeDatasetFolders(const std::vector<fs::path>& shards, cons
     if (fs::exists(out) && fs::equivalent(shard, out)) continue;
     PrepareDatasetFolder(out, plan, [&](const fs::path& d) { CopySharedFiles(shard, d); });
   }
-  if (!fs::is_regular_file(out / kManifestFile) && !fs::is_regular_file(out / kPlanFile))
-    PrepareDatasetFolder(out, plan, [&](const fs::path& d) { CopySharedFiles(shards.front(), d); });
   for (const fs::path& shard : shards) {
     if (fs::equivalent(shard, out)) continue;
     for (int e = 0; e < plan.episodes; ++e) {
