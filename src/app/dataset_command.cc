@@ -71,20 +71,10 @@ void PrintStatuses(const GenerationSummary& s) {
              static_cast<double>(s.frames) / std::max(s.wall_time_s, 1e-9));
 }
 
-// A folder the shards of one dataset share: new, empty, or a dataset folder already.
-void PrepareSharedDatasetFolder(const fs::path& out) {
-  CheckOutputTarget(out, kDatasetOutput, false);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw vfg::Error(fmt::format("cannot create '{}': {}", out.string(), ec.message()));
-  if (!fs::exists(out / kResultMarker))
-    WriteFileAtomically(out / kResultMarker, kDatasetOutput.command + "\n");
-}
-
 // Runs the shard's unfinished episodes into the shared folder `out`.
 int RunDatasetShard(const DatasetOptions& options, const DatasetConfig& config, const Shard& shard,
                     const fs::path& out) {
-  PrepareSharedDatasetFolder(out);
+  PrepareSharedOutputDir(out, kDatasetOutput);
   std::unique_ptr<ProgressLine> progress;
   GenerateOptions generate;
   generate.workers = options.workers;
@@ -117,7 +107,7 @@ int RunDatasetShard(const DatasetOptions& options, const DatasetConfig& config, 
 
 int SubmitDataset(const DatasetOptions& options, const DatasetConfig& config, const fs::path& out) {
   ValidateSlurmOptions(options.slurm, config.episodes, out);
-  PrepareSharedDatasetFolder(out);
+  PrepareSharedOutputDir(out, kDatasetOutput);
   // The shared files and the plan now, so that `vfgrasp status` and the tasks find them.
   const dataset::DatasetPlan plan = dataset::PrepareDataset(config, out, VersionString());
   ArrayJob job = ShardedArrayJob("dataset", config.name, options.config, out, options.slurm);
@@ -169,7 +159,7 @@ int DatasetCommand(const DatasetOptions& options) {
 int MergeDatasetCommand(const std::vector<fs::path>& shards, const std::optional<fs::path>& out_arg,
                         bool quiet) {
   const fs::path out = NormalizeOutputPath(out_arg ? *out_arg : shards.front());
-  PrepareSharedDatasetFolder(out);
+  PrepareSharedOutputDir(out, kDatasetOutput);
   const dataset::DatasetFolderState state = dataset::MergeDatasetFolders(shards, out);
   if (!quiet) {
     if (state.complete)

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/files.h"
 
 namespace vfg::app {
 
@@ -82,6 +83,25 @@ void CheckOutputTarget(const fs::path& target, const OutputKind& kind, bool forc
       other.empty() ? fmt::format("vfgrasp did not write (no {} marker)", kResultMarker)
                     : fmt::format("holds a result of 'vfgrasp {}', not of 'vfgrasp {}'", other,
                                   kind.command)));
+}
+
+void PrepareSharedOutputDir(const fs::path& target, const OutputKind& kind) {
+  CheckOutputTarget(target, kind, false);
+  std::error_code ec;
+  fs::create_directories(target, ec);
+  if (ec) throw vfg::Error(fmt::format("cannot create '{}': {}", target.string(), ec.message()));
+  if (fs::exists(target / kResultMarker)) return;
+  const fs::path tmp =
+      target.parent_path() /
+      fmt::format(".{}{}.tmp-{}", target.filename().string(), kResultMarker, ::getpid());
+  WriteFileAtomically(tmp, kind.command + "\n");
+  fs::rename(tmp, target / kResultMarker, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw vfg::Error(
+        fmt::format("{}: cannot be written: {}", (target / kResultMarker).string(), ec.message()));
+  }
 }
 
 int RemoveStaleStaging(const fs::path& target) {

@@ -33,6 +33,13 @@ std::filesystem::path NormalizeOutputPath(const std::filesystem::path& out);
 /// is an empty folder, or holds a result of the same command; with `force` any folder.
 void CheckOutputTarget(const std::filesystem::path& target, const OutputKind& kind, bool force);
 
+/// Prepares a folder that several processes fill together (sweep and dataset shards, resumed in
+/// place): `target` is checked (CheckOutputTarget without force), created, and marked as a `kind`
+/// result. The marker is written beside the folder and renamed into it, so another process never
+/// sees the folder holding anything but a whole marker (a temporary file inside it, or a marker
+/// being truncated, read as "a folder vfgrasp did not write" to a shard starting at that moment).
+void PrepareSharedOutputDir(const std::filesystem::path& target, const OutputKind& kind);
+
 /// Removes `.NAME.partial-HOST-PID` / `.NAME.old-HOST-PID` folders beside `target` left by
 /// processes of this host that no longer exist. Returns how many were removed.
 int RemoveStaleStaging(const std::filesystem::path& target);

@@ -49,16 +49,6 @@ bool WriteResults(const fs::path& out, const sweep::SweepConfig& config,
   return results.size() == episodes.size();
 }
 
-// A sweep folder is shared by shards and resumed in place, so it is never replaced: it may be
-// new, empty, or a sweep folder already (it is marked as one).
-void PrepareSweepFolder(const fs::path& out) {
-  CheckOutputTarget(out, kSweepOutput, false);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw vfg::Error(fmt::format("cannot create '{}': {}", out.string(), ec.message()));
-  std::ofstream(out / kResultMarker) << kSweepOutput.command << '\n';
-}
-
 // Episode `e` is done for a resubmission: finished, and not an error that a rerun retries.
 bool DoneForResubmission(const fs::path& out, const sweep::EpisodeSpec& e, bool retry_errors) {
   return sweep::IsFinished(out, e) && !(retry_errors && sweep::FinishedWithError(out, e));
@@ -93,7 +83,8 @@ int SweepCommand(const SweepOptions& options) {
       throw vfg::Error("--slurm with --shard: the array's tasks are the shards; give one of them");
     ValidateSlurmOptions(options.slurm, static_cast<int>(episodes.size()), out);
   }
-  PrepareSweepFolder(out);
+  // Shared by shards and resumed in place, so never replaced.
+  PrepareSharedOutputDir(out, kSweepOutput);
   sweep::WriteSweepManifest(out, config, episodes, VersionString());
   if (options.slurm.enabled) return SubmitSweep(options, config, episodes, out);
 
@@ -171,7 +162,8 @@ int MergeCommand(const MergeOptions& options) {
                     "folder ({} or {})",
                     options.shards.front().string(), dataset::kManifestFile, dataset::kPlanFile));
   const fs::path out = NormalizeOutputPath(options.out ? *options.out : options.shards.front());
-  PrepareSweepFolder(out);
+  // Shared by shards and resumed in place, so never replaced.
+  PrepareSharedOutputDir(out, kSweepOutput);
   const fs::path sweep_file = sweep::MergeShards(options.shards, out);
   const sweep::SweepConfig config = sweep::LoadSweepConfig(sweep_file);
   // Merged shards of a --smoke run hold the smoke list; use whichever list the shards recorded.

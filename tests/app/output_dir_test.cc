@@ -1,6 +1,12 @@
 #include "app/output_dir.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <vector>
 
 #include "core/error.h"
 #include "support/paper_fixture.h"
@@ -56,6 +62,50 @@ TEST(StagedOutputDir, RefusesAnExistingFileAndLeavesItIntact) {
   const std::string error = ErrorOf([&] { StagedOutputDir staging(target, kRun, true); });
   EXPECT_NE(error.find("is an existing file"), std::string::npos) << error;
   EXPECT_EQ(testing::ReadFile(target), "precious");
+}
+
+// Shards start at the same moment on a cluster: each prepares the shared folder while the
+// others do (a live Slurm array once failed a task on a marker being rewritten).
+TEST(SharedOutputDir, ProcessesPreparingOneFolderTogetherAllSucceed) {
+  const auto dir = testing::FreshDir("shared_race");
+  const OutputKind sweep{"sweep", ""};
+  int failures = 0;
+  std::string first_error;
+  for (int round = 0; round < 100; ++round) {
+    const fs::path target = dir / std::to_string(round);
+    std::vector<pid_t> children;
+    for (int p = 0; p < 3; ++p) {
+      const pid_t pid = ::fork();
+      if (pid == 0) {
+        try {
+          PrepareSharedOutputDir(target, sweep);
+          testing::WriteFile(target / fmt::format("shard{}", p), "x");
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "%s\n", e.what());
+          ::_exit(1);
+        }
+        ::_exit(0);
+      }
+      children.push_back(pid);
+    }
+    for (const pid_t pid : children) {
+      int status = 0;
+      ::waitpid(pid, &status, 0);
+      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failures;
+    }
+    EXPECT_EQ(testing::ReadFile(target / kResultMarker), "sweep\n");
+  }
+  EXPECT_EQ(failures, 0);
+  // Only the folders themselves are left beside them (no marker temporaries).
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_TRUE(fs::is_directory(e.path())) << e.path();
+  // A foreign folder is still refused.
+  fs::create_directories(dir / "foreign");
+  testing::WriteFile(dir / "foreign" / "notes.txt", "notes");
+  EXPECT_NE(ErrorOf([&] {
+              PrepareSharedOutputDir(dir / "foreign", sweep);
+            }).find("vfgrasp did not write"),
+            std::string::npos);
 }
 
 TEST(StagedOutputDir, RefusesAForeignFolderUnlessForced) {
