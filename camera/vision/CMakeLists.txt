@@ -5,6 +5,7 @@ add_library(vfgrasp_camera_vision
   tag_detector.cc
   tag_verifier.cc
   pose_estimator.cc
+  multi_view_pose.cc
   vision_pipeline.cc
   vision_benchmark.cc
 )

@@ -271,6 +271,8 @@ class PoseFit {
     return cam::Unavailable{t_, reason, std::move(detail), rejected_};
   }
 
+  const std::vector<TagRejection>& rejected() const { return rejected_; }
+
   // 1. Image gates on each detection of a layout tag (ids of other tags are ignored).
   std::vector<const TagDetection*> GateDetections(std::span<const TagDetection> detections,
                                                   int* layout_tags_seen) {
@@ -554,6 +556,32 @@ PoseResult PoseEstimator::Estimate(std::span<const TagDetection> detections, Tim
   state->last = PoseEstimatorState::Accepted{t_capture_us, m.X_CO, m.X_WO};
   ++state->accepted;
   return m;
+}
+
+GatedTags PoseEstimator::GateTags(std::span<const TagDetection> detections,
+                                  TimeUs t_capture_us) const {
+  PoseFit fit(config_, intrinsics_, distortion_, layout_, t_capture_us);
+  int layout_tags_seen = 0;
+  const std::vector<UsableTag> usable =
+      fit.UsableTags(fit.GateDetections(detections, &layout_tags_seen));
+  GatedTags out;
+  for (const UsableTag& u : usable) {
+    GatedTag g;
+    g.id = u.placement->id;
+    g.size_m = u.placement->size_m;
+    g.X_OT = u.placement->X_OT;
+    g.decision_margin = u.decision_margin;
+    g.edge_noise_px = u.edge_noise_px;
+    for (int c = 0; c < 4; ++c) {
+      g.ideal[c] = {u.ideal[c].x, u.ideal[c].y};
+      g.p_O[c] = {u.p_O[c].x, u.p_O[c].y, u.p_O[c].z};
+    }
+    out.tags.push_back(g);
+  }
+  out.rejected = fit.rejected();
+  if (out.tags.empty())
+    out.none = std::get<Unavailable>(fit.NoUsableTag(layout_tags_seen, detections.size()));
+  return out;
 }
 
 }  // namespace vfg::cam

@@ -222,6 +222,26 @@ inline const ObjectPoseMeasurement* Measurement(const PoseResult& r) {
   return std::get_if<ObjectPoseMeasurement>(&r);
 }
 
+/// A layout tag of one image that passed the image gates (size, edges, decoding): its corners in
+/// the undistorted image (camera matrix K) and in the object frame, for a fit over several views.
+struct GatedTag {
+  int id = -1;
+  double size_m = 0.0;
+  Eigen::Isometry3d X_OT = Eigen::Isometry3d::Identity();  ///< the tag's frame in the object
+  double decision_margin = 0.0;
+  double edge_noise_px = 0.0;  ///< the verifier's spread of edge positions (0 if not verified)
+  std::array<Eigen::Vector2d, 4> ideal;  ///< undistorted pixels
+  std::array<Eigen::Vector3d, 4> p_O;    ///< the same corners in the object frame
+};
+
+/// The gated tags of one image, the tags rejected on the way and, when none passed, why (what
+/// Estimate would report).
+struct GatedTags {
+  std::vector<GatedTag> tags;
+  std::vector<TagRejection> rejected;
+  std::optional<Unavailable> none;
+};
+
 /// What the estimator remembers between images (owned by the caller).
 struct PoseEstimatorState {
   struct Accepted {
@@ -250,7 +270,13 @@ class PoseEstimator {
                                     const std::optional<Eigen::Isometry3d>& X_WC,
                                     PoseEstimatorState* state) const;
 
+  /// Only the image gates of Estimate (its first two stages) on `detections`: the tags a fit
+  /// over several cameras uses from this one (multi_view_pose.h).
+  [[nodiscard]] GatedTags GateTags(std::span<const TagDetection> detections,
+                                   TimeUs t_capture_us) const;
+
   const PoseEstimatorConfig& config() const { return config_; }
+  const Intrinsics& intrinsics() const { return intrinsics_; }
   const TagLayout& layout() const { return layout_; }
 
  private:

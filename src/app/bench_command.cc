@@ -88,7 +88,7 @@ int BenchSimCommand(const BenchSimOptions& options) {
 int BenchRenderCommand(const BenchRenderOptions& options) {
   CheckOut(options.out, kBenchRender);
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario, options.overrides);
-  if (!scenario.camera)
+  if (!scenario.has_camera())
     throw vfg::ConfigError(scenario.file.string(), 0, "camera", "the scenario has no camera");
   // The scene at t = 0 (the initial state).
   cosim::Episode episode(scenario);
@@ -101,7 +101,7 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
              scene.shapes.size(), scene.tags.size(), options.frames);
   for (const auto& [w, h] : {std::pair{640, 480}, std::pair{1280, 720}}) {
     // Same field of view, scaled to the resolution.
-    cam::CameraConfig camera = scenario.camera->camera;
+    cam::CameraConfig camera = scenario.main_camera().camera;
     const double s = static_cast<double>(w) / camera.intrinsics.width;
     camera.intrinsics.fx *= s;
     camera.intrinsics.fy *= s;
@@ -185,7 +185,7 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
   CheckOut(options.out, kBenchLoop);
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
   scenario.duration_s = options.duration_s;
-  if (!scenario.camera)
+  if (!scenario.has_camera())
     throw vfg::ConfigError(scenario.file.string(), 0, "camera",
                            "the loop benchmark needs a camera");
   if (!options.roi.empty())
@@ -196,11 +196,11 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
   const cosim::StageTimes& st = s.stage_times;
   const double other = s.wall_time_s - st.physics - st.control - st.scene - st.render - st.detect -
                        st.pose - st.video;
-  const cam::Intrinsics& k = scenario.camera->camera.intrinsics;
+  const cam::Intrinsics& k = scenario.main_camera().camera.intrinsics;
   fmt::print(
       "bench loop: {} for {:.1f} s simulated, {}x{} at {:g} fps, dt {} s, control {} Hz, roi {} "
       "({})\n",
-      scenario.name, s.sim_time_s, k.width, k.height, scenario.camera->camera.timing.fps,
+      scenario.name, s.sim_time_s, k.width, k.height, scenario.main_camera().camera.timing.fps,
       scenario.physics.dt_s, scenario.controller.rate_hz, EnumName(scenario.estimation.roi.mode),
       EnumName(s.status));
   fmt::print("  real-time factor {:.2f} ({:.2f} s wall, {} frames)\n", s.real_time_factor,

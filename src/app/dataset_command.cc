@@ -182,12 +182,12 @@ int BenchDatasetCommand(const BenchDatasetOptions& options) {
   if (options.save_every_k_frames)
     overrides.push_back(fmt::format("save_every_k_frames={}", *options.save_every_k_frames));
   const DatasetConfig config = LoadDatasetConfig(options.config, overrides);
-  const cam::Intrinsics& k = config.base.camera->camera.intrinsics;
+  const cam::Intrinsics& k = config.base.main_camera().camera.intrinsics;
   fmt::print(
       "bench dataset: {} ({}), {} episodes x {:g} s, every {} frame(s) of {}x{} at {:g} "
       "fps\n",
       config.name, options.config.string(), config.episodes, config.EpisodeDuration(),
-      config.save_every_k_frames, k.width, k.height, config.base.camera->camera.timing.fps);
+      config.save_every_k_frames, k.width, k.height, config.base.main_camera().camera.timing.fps);
 
   nlohmann::json results = nlohmann::json::array();
   std::optional<std::map<std::string, std::string>> reference;

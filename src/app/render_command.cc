@@ -33,7 +33,7 @@ nlohmann::json PoseJson(const Eigen::Isometry3d& X) {
 
 int RenderCommand(const RenderOptions& options) {
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario, options.overrides);
-  if (!scenario.camera)
+  if (!scenario.has_camera())
     throw vfg::ConfigError(scenario.file.string(), 0, "camera",
                            "the scenario has no camera: nothing to render");
   if (!(options.at_s >= 0.0 && options.at_s <= scenario.duration_s))
@@ -45,7 +45,7 @@ int RenderCommand(const RenderOptions& options) {
                                                 : std::filesystem::path("results") / scenario.name /
                                                       fmt::format("render_{:g}s", t);
   StagedOutputDir staging(out, {"render", "render.json"}, options.force);
-  cam::Renderer renderer(scenario.camera->camera);
+  cam::Renderer renderer(scenario.main_camera().camera);
 
   // Step to T (at 0 the initial state).
   ProgressLine progress(fmt::format("render {} at {:g} s", scenario.name, t), t,

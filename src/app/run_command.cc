@@ -32,7 +32,7 @@ void AddPlots(const cosim::Scenario& scenario, const std::filesystem::path& dir,
                       fmt::format("{}", scenario.termination.attitude_tolerance_deg)});
   (*summary_json)["plot"] = problem.empty() ? "plot.png" : "not written: " + problem;
   if (!problem.empty()) spdlog::warn("plot not written: {}", problem);
-  if (!scenario.camera) return;
+  if (!scenario.has_camera()) return;
   const Eigen::Matrix3d& R_d = scenario.controller.R_d;
   const std::string fig4 =
       RunPlotScript("plot_fig4.py", {trace, (dir / "fig4.png").string(), scenario.name,
@@ -48,13 +48,13 @@ ScenarioRun RunScenarioInto(const cosim::Scenario& scenario, const std::filesyst
                             const RunWriteOptions& options, cosim::EpisodePlugins plugins) {
   cosim::Episode episode(scenario, std::move(plugins));
   StagedOutputDir staging(out, {"run", "manifest.json"}, options.force);
-  ScenarioRun run{{}, cosim::Trace(cosim::Episode::TraceColumns())};
+  ScenarioRun run{{}, cosim::Trace(cosim::Episode::TraceColumns(scenario))};
   ProgressLine progress(fmt::format("run {}", scenario.name), scenario.duration_s,
                         options.progress && scenario.duration_s >= 2.0);
   cosim::EpisodeOutputs outputs;
   outputs.trace = &run.trace;
   outputs.progress = [&](double t) { progress.Update(t, fmt::format("t = {:.1f} s", t)); };
-  const bool video = scenario.camera && scenario.output.video && !options.no_video;
+  const bool video = scenario.has_camera() && scenario.output.video && !options.no_video;
   if (video) outputs.video_file = staging.path() / "camera.mp4";
   run.summary = episode.Run(outputs);
   progress.Finish();

@@ -234,6 +234,16 @@ int ConfigNode::LineOf(std::string_view key) const {
   return MarkLine(node_);
 }
 
+bool ConfigNode::SetByOverride(std::string_view key) const {
+  if (!overrides_) return false;
+  const std::string path = KeyPath(key);
+  for (const auto& [set, o] : *overrides_)
+    if (set.rfind(path, 0) == 0 &&
+        (set.size() == path.size() || set[path.size()] == '.' || set[path.size()] == '['))
+      return true;
+  return false;
+}
+
 const ConfigOverride* ConfigNode::OverrideOf(const std::string& key_path) const {
   if (!overrides_) return nullptr;
   // The key itself, then each parent (an override may set a whole mapping).

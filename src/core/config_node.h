@@ -117,6 +117,11 @@ class ConfigNode {
   double GetSeconds(std::string_view key, double min_s = 0.0) const;
   double GetSeconds(std::string_view key, double fallback, double min_s) const;
 
+  /// Whether `key` of this node, or a key below it, was given by an override ("a.b=value").
+  bool SetByOverride(std::string_view key) const;
+  /// Marks `key` as read without reading it (a section another one replaces).
+  void Skip(std::string_view key) const { used_->insert(std::string(key)); }
+
   /// A file named by a path value, resolved relative to this file's directory; must be a
   /// regular file of at most kMaxConfigFileBytes.
   std::filesystem::path GetExistingFile(std::string_view key) const;

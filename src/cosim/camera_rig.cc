@@ -14,20 +14,22 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-CameraRig::CameraRig(const CameraSetup& setup, std::unique_ptr<Estimator> estimator,
+CameraRig::CameraRig(const CameraSetup& setup, int camera, std::unique_ptr<Estimator> estimator,
                      const SceneBuilder& scenes, const model::HandArmModel& hand, int mount_body,
                      bool keep_depth_mask, const RoiOptions& roi, bool whole_images, bool overlap)
     : setup_(setup),
+      camera_(camera),
       scenes_(scenes),
       mount_body_(mount_body),
       keep_depth_mask_(keep_depth_mask),
       renderer_(setup.camera),
       estimator_(std::move(estimator)),
       kin_(hand),
-      roi_(roi, setup.camera, setup.tags,
-           !keep_depth_mask && !whole_images && estimator_->RegionGridPx().has_value(),
-           estimator_->RegionGridPx().value_or(1)),
-      overlap_(overlap && setup.camera.timing.latency_us > 0) {
+      roi_(
+          roi, setup.camera, setup.tags,
+          estimator_ && !keep_depth_mask && !whole_images && estimator_->RegionGridPx().has_value(),
+          estimator_ ? estimator_->RegionGridPx().value_or(1) : 1),
+      overlap_(overlap && estimator_ && setup.camera.timing.latency_us > 0) {
   StartCapture();
 }
 
@@ -128,11 +130,20 @@ CameraRig::Developed CameraRig::Develop(const Capture& c, CapturedFrame* frame) 
   d.render_s = SecondsSince(t0);
 
   const std::size_t mid = c.scenes.size() / 2;
+  frame->camera = camera_;
   frame->index = c.index;
   frame->extent = c.plan.extent;
   frame->t_capture_us = c.t_capture_us;
   frame->X_WC = c.X_WC[mid];
   frame->X_WO_true = c.X_WO[mid];
+  if (!estimator_) {
+    frame->result = cam::Unavailable{c.t_capture_us,
+                                     cam::UnavailableReason::kNoTag,
+                                     "a record-only camera does not estimate",
+                                     {}};
+    frame->detections.clear();
+    return d;
+  }
   Estimate estimate = estimator_->Process(*frame);
   frame->result = std::move(estimate.result);
   frame->detections = std::move(estimate.detections);
@@ -140,6 +151,9 @@ CameraRig::Developed CameraRig::Develop(const Capture& c, CapturedFrame* frame) 
   d.pose_s = estimate.pose_s;
 
   CameraMeasurement& m = d.measurement;
+  m.camera = camera_;
+  m.X_WC = frame->X_WC;
+  m.detections = frame->detections;
   m.frame = c.index;
   m.t_capture_us = c.t_capture_us;
   m.t_release_us = ReleaseTime(c);
@@ -161,6 +175,7 @@ void CameraRig::Complete(const Developed& d, const Capture& c) {
   timings_.detect += d.detect_s;
   timings_.pose += d.pose_s;
   ++timings_.frames;
+  if (!estimator_) return;  // record-only: no measurement, no region to plan
   const std::size_t mid = c.scenes.size() / 2;
   roi_.Remember(d.measurement.valid ? std::optional(d.measurement.X_WO) : std::nullopt,
                 c.X_WT[mid]);

@@ -34,8 +34,18 @@
 
 namespace vfg::cosim {
 
+/// What one estimating camera of a rig gave to a fused measurement (cosim/pose_fusion.h).
+struct CameraContribution {
+  bool released = false;     ///< it released a measurement at this control update
+  std::vector<int> tag_ids;  ///< its tags used in the fused pose (empty: none)
+  /// Why it gave nothing (released, tag_ids empty): its own gates' reason, or
+  /// reprojection_error when the joint fit dropped its tags.
+  cam::UnavailableReason reason = cam::UnavailableReason::kNoTag;
+};
+
 /// A measurement as the controller receives it.
 struct CameraMeasurement {
+  int camera = 0;  ///< the camera's index in the rig (of the newest view, when fused)
   std::int64_t frame = 0;
   TimeUs t_capture_us = 0;
   TimeUs t_release_us = 0;
@@ -46,6 +56,12 @@ struct CameraMeasurement {
   std::string detail;
   std::vector<int> tag_ids;
   double reprojection_rms_px = 0.0;
+  /// The camera's pose at mid-exposure and the tags it detected (for a joint fit of several
+  /// cameras; the detections of an estimator that reports none stay empty).
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  std::vector<cam::TagDetection> detections;
+  /// Fused measurements: each estimating camera's share, in rig order (empty otherwise).
+  std::vector<CameraContribution> contributions;
 };
 
 /// Wall-clock time spent per stage [s].
@@ -59,13 +75,15 @@ struct CameraTimings {
 
 class CameraRig {
  public:
+  /// `camera`: the camera's index in the rig (frames and measurements carry it).
   /// `keep_depth_mask`: render depth and instance mask too (videos need only colour); they are
-  /// then whole images. `estimator` turns each frame into a measurement. `roi`: the region of
+  /// then whole images. `estimator` turns each frame into a measurement; null for a record-only
+  /// camera (it renders whole images and never releases a measurement). `roi`: the region of
   /// interest (roi_planner.h), used when the estimator accepts regions and `whole_images` is
   /// false (videos, datasets and frame callbacks need whole images). `overlap`: develop captures
   /// on a second thread when the camera has latency (see above; the caller guarantees that the
   /// estimator may run on another thread).
-  CameraRig(const CameraSetup& setup, std::unique_ptr<Estimator> estimator,
+  CameraRig(const CameraSetup& setup, int camera, std::unique_ptr<Estimator> estimator,
             const SceneBuilder& scenes, const model::HandArmModel& hand, int mount_body,
             bool keep_depth_mask, const RoiOptions& roi, bool whole_images, bool overlap);
   ~CameraRig();
@@ -87,6 +105,9 @@ class CameraRig {
   const CapturedFrame& last_frame() const { return frame_; }
   const CameraTimings& timings() const { return timings_; }
   const cam::CameraConfig& camera() const { return setup_.camera; }
+  const CameraSetup& setup() const { return setup_; }
+  /// False for a record-only camera.
+  bool estimates() const { return estimator_ != nullptr; }
   /// True if captures are developed on the second thread.
   bool overlaps() const { return overlap_; }
 
@@ -120,6 +141,7 @@ class CameraRig {
   void Collect();
 
   const CameraSetup& setup_;
+  int camera_;
   const SceneBuilder& scenes_;
   int mount_body_;
   bool keep_depth_mask_;

@@ -2,11 +2,76 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 namespace vfg::cosim {
 
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::size_t kMaxCameras = 8;
+
+bool IsCameraName(const std::string& name) {
+  return !name.empty() && name.size() <= 32 && std::all_of(name.begin(), name.end(), [](char ch) {
+    return (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '_';
+  });
+}
+
+// The list under `key` of `node` (a scenario, or a rig file).
+std::vector<CameraSetup> ParseCameraList(const vfg::ConfigNode& node) {
+  std::vector<CameraSetup> cameras;
+  for (const vfg::ConfigNode& c : node.Children("cameras")) {
+    c.Require(c.Has("name"), "name", "each camera of a rig needs a name");
+    cameras.push_back(ParseCameraSetup(c));
+  }
+  node.Require(!cameras.empty() && cameras.size() <= kMaxCameras, "cameras",
+               fmt::format("a rig holds 1 to {} cameras", kMaxCameras));
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j)
+      node.Require(cameras[j].name != cameras[i].name, "cameras",
+                   fmt::format("two cameras are named '{}'", cameras[i].name));
+    std::error_code ec;
+    node.Require(fs::equivalent(cameras[i].tags_file, cameras[0].tags_file, ec), "cameras",
+                 fmt::format("camera '{}' names tags {}, camera '{}' {}: every camera of a rig "
+                             "sees the same tagged object",
+                             cameras[i].name, cameras[i].tags_file.string(), cameras[0].name,
+                             cameras[0].tags_file.string()));
+  }
+  node.Require(std::any_of(cameras.begin(), cameras.end(),
+                           [](const CameraSetup& c) { return c.role == CameraRole::kEstimate; }),
+               "cameras", "a rig needs at least one camera with role: estimate");
+  return cameras;
+}
+
+}  // namespace
+
+std::vector<CameraSetup> ParseCameras(const vfg::ConfigNode& root) {
+  if (root.Has("camera") && root.Has("cameras")) {
+    // A sweep or --set picking a rig for a scenario written with one camera.
+    root.Require(root.SetByOverride("cameras") && !root.SetByOverride("camera"), "cameras",
+                 "give camera: (one camera) or cameras: (a rig), not both (an override of "
+                 "cameras replaces the file's camera:, unless camera is overridden too)");
+    root.Skip("camera");
+  } else if (auto one = root.MaybeChild("camera")) {
+    std::vector<CameraSetup> cameras = {ParseCameraSetup(*one)};
+    one->Require(cameras[0].role == CameraRole::kEstimate, "role",
+                 "the only camera must estimate (role: estimate)");
+    return cameras;
+  }
+  if (!root.Has("cameras")) return {};
+  if (!root.GetRaw("cameras").IsScalar()) return ParseCameraList(root);
+  const vfg::ConfigNode rig = vfg::ConfigNode::LoadFile(root.GetExistingFile("cameras"));
+  std::vector<CameraSetup> cameras = ParseCameraList(rig);
+  rig.Finish();
+  return cameras;
+}
+
 void CameraSetup::Check(FieldChecker& c) const {
+  c.Require(IsCameraName(name), "name",
+            "must be 1 to 32 characters of a-z, 0-9 and _ (it names trace columns)");
   c.Require(camera.realism.blur_subframes == 1 || camera.timing.exposure_us > 0, "realism",
             "blur_subframes > 1 needs an exposure (timing.exposure_s > 0)");
   c.Require(look_at_path.empty() || camera.mount.link.empty(), "look_at_path",

@@ -2,10 +2,13 @@
 // The camera side of a scenario: which camera file, which tag layout, how the scene looks, the
 // scripted occluders and an optional camera look-at path (for panning out of view).
 //
-// YAML (all under the scenario's `camera:`, `scene:` and `occluders:` keys):
+// YAML (under the scenario's `camera:` or `cameras:`, `scene:` and `occluders:` keys):
 //   camera: {model: FILE, tags: FILE, look_at_path: [{t, look_at: [x,y,z]}, ...],
 //            timing: {...}, realism: {...}, mount: {link, pose: {...}}}
 //            (timing, realism and mount replace the camera file's values)
+//   cameras: [{name, role: estimate | record, frusta, <the keys of camera:>}, ...]
+//            or a rig file (cameras: FILE) holding that list under its own `cameras:` key
+//            (a rig; `camera:` is the rig of one camera named "camera")
 //   scene: {background: [r,g,b], light_direction: [x,y,z], light_intensity, table_top_z_m,
 //           table_color, backdrop: {center, normal, up, size: [w, h], tiles: [nu, nv],
 //                                   color_min, color_max, colors, seed}}
@@ -21,6 +24,7 @@
 #include "camera/camera_model.h"
 #include "camera/tag_layout.h"
 #include "core/config_node.h"
+#include "core/enum_names.h"
 #include "core/field_list.h"
 #include "cosim/keyframes.h"
 #include "cosim/scene_builder.h"
@@ -45,7 +49,23 @@ struct OccluderSpec {
   void Check(FieldChecker& c) const;
 };
 
+/// What a camera of a rig is for.
+enum class CameraRole {
+  kEstimate,  ///< its images give pose measurements (fused with the rig's other estimating ones)
+  kRecord     ///< rendered for the video and datasets only: it never gives a measurement
+};
+inline constexpr EnumTable<CameraRole, 2> kCameraRoleNames = {
+    {{CameraRole::kEstimate, "estimate"}, {CameraRole::kRecord, "record"}}};
+constexpr const auto& NamesOf(CameraRole) { return kCameraRoleNames; }
+
 struct CameraSetup {
+  /// Names the camera in trace.csv's columns, summary.json and the video ("camera" for the
+  /// `camera:` section; required in a `cameras:` list).
+  std::string name = "camera";
+  CameraRole role = CameraRole::kEstimate;
+  /// The video draws the rig's estimating cameras' view frusta into this camera's images (an
+  /// overview camera).
+  bool frusta = false;
   std::filesystem::path model_file;
   std::filesystem::path tags_file;
   cam::CameraConfig camera;
@@ -57,15 +77,24 @@ struct CameraSetup {
   /// `look_at_path` are read beside it.
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
+    v("name", s.name);
+    v("role", s.role);
+    v("frusta", s.frusta);
     v("model", s.model_file, NoRule().Required());
     v("tags", s.tags_file, NoRule().Required());
   }
-  /// Blur needs an exposure; a look-at path needs a camera fixed in the world.
+  /// Blur needs an exposure; a look-at path needs a camera fixed in the world; a name that can
+  /// name trace columns.
   void Check(FieldChecker& c) const;
 };
 
-/// Reads `camera:` (required keys model, tags).
+/// Reads one camera (`camera:`, or an entry of `cameras:`; required keys model, tags).
 CameraSetup ParseCameraSetup(const vfg::ConfigNode& node);
+/// Reads the scenario's cameras: `camera:` (one) or `cameras:` (a list, or a rig file holding
+/// one). Names must be unique, every camera must see the same tag layout, and a rig needs at
+/// least one estimating camera. An override of `cameras` (a sweep's rig axis, --set) replaces
+/// the file's `camera:`. Empty when the scenario has neither key.
+std::vector<CameraSetup> ParseCameras(const vfg::ConfigNode& root);
 /// Reads `scene:` over the defaults.
 SceneLook ParseSceneLook(const vfg::ConfigNode& node);
 /// Reads `scene.backdrop:`.

@@ -1,33 +1,57 @@
 #pragma once
-// camera.mp4: what the camera saw, with the detected tag outlines (green: used, orange: seen but
-// rejected), the estimated object axes, an availability banner, the controller's mode and time.
+// camera.mp4: what the cameras saw, one tile per camera of the rig (in rig order, at the first
+// camera's size and frame rate; a tile shows its camera's newest frame). Estimating cameras show
+// the detected tag outlines (green: used, orange: seen but rejected), the estimated object axes
+// and a banner with their own vision result; a record-only camera's tile shows its name and, if
+// it draws them, the estimating cameras' view frusta. Every banner has the controller's mode and
+// the time.
 
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cosim/camera_rig.h"
 
 namespace cv {
+class Mat;
 class VideoWriter;
-}
+}  // namespace cv
 
 namespace vfg::cosim {
 
+/// An estimating camera's view as an overview camera draws it.
+struct CameraFrustum {
+  std::string name;
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  cam::Intrinsics intrinsics;
+};
+
 class CameraVideo {
  public:
-  /// Opens `file` for frames of the camera's size at its frame rate (MPEG-4 Part 2, "mp4v").
-  /// Throws vfg::Error if OpenCV's video backend cannot write it.
-  CameraVideo(const std::filesystem::path& file, const cam::CameraConfig& camera);
+  /// Opens `file` for frames tiling the cameras of `rig` marked in `shown` (MPEG-4 Part 2,
+  /// "mp4v"). Throws vfg::Error if OpenCV's video backend cannot write it.
+  CameraVideo(const std::filesystem::path& file, const std::vector<CameraSetup>& rig,
+              const std::vector<bool>& shown);
   ~CameraVideo();
 
-  /// Appends `frame` with overlays; `mode` is the controller's current mode (e.g. "object").
-  void Add(const CapturedFrame& frame, const std::string& mode);
+  /// Takes camera `frame.camera`'s frame with overlays; `mode` is the controller's current mode
+  /// (e.g. "object"), `frusta` what this camera draws. A frame of the first camera writes the
+  /// video's next frame.
+  void Add(const CapturedFrame& frame, const std::string& mode,
+           const std::vector<CameraFrustum>& frusta = {});
   int frames() const { return frames_; }
 
  private:
-  cam::CameraConfig camera_;
+  cv::Mat Annotated(const CapturedFrame& frame, const std::string& mode,
+                    const std::vector<CameraFrustum>& frusta) const;
+
+  std::vector<CameraSetup> rig_;
+  std::vector<int> tile_of_;  // camera index in the rig -> tile (-1: not shown)
+  std::vector<cv::Mat> tiles_;
   std::unique_ptr<cv::VideoWriter> writer_;
+  int columns_ = 1;
   int frames_ = 0;
 };
 

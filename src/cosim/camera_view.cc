@@ -1,5 +1,7 @@
 #include "cosim/camera_view.h"
 
+#include <fmt/format.h>
+
 #include "camera/image_noise.h"
 #include "core/error.h"
 #include "cosim/episode.h"
@@ -15,21 +17,23 @@ Eigen::Isometry3d BuildCameraView(const SceneBuilder& scenes, const CameraSetup&
   return CameraPoseAt(setup, mount_body, *kin, t_s);
 }
 
-CameraView ViewOfEpisode(const Episode& episode) {
+CameraView ViewOfEpisode(const Episode& episode, int camera) {
   const Scenario& sc = episode.scenario();
-  if (!sc.camera) throw vfg::Error(sc.file.string() + ": the scenario has no camera");
-  const SceneBuilder scenes(episode.hand(), episode.object(), sc.camera->tags, sc.look);
+  if (camera < 0 || camera >= static_cast<int>(sc.cameras.size()))
+    throw vfg::Error(fmt::format("{}: the scenario has no camera {}", sc.file.string(), camera));
+  const CameraSetup& setup = sc.cameras[static_cast<std::size_t>(camera)];
+  const SceneBuilder scenes(episode.hand(), episode.object(), setup.tags, sc.look);
   model::KinematicsData kin(episode.hand());
   CameraView view;
-  view.X_WC = BuildCameraView(scenes, *sc.camera, episode.camera_mount_body(), sc.occluders,
+  view.X_WC = BuildCameraView(scenes, setup, episode.camera_mount_body(camera), sc.occluders,
                               episode.simulation().q(), episode.simulation().object().X_WO,
                               episode.time_s(), &kin, &view.scene);
   return view;
 }
 
-RenderedView RenderEpisodeView(const Episode& episode, cam::Renderer& renderer) {
-  const CameraSetup& camera = *episode.scenario().camera;
-  const CameraView view = ViewOfEpisode(episode);
+RenderedView RenderEpisodeView(const Episode& episode, cam::Renderer& renderer, int camera_index) {
+  const CameraView view = ViewOfEpisode(episode, camera_index);
+  const CameraSetup& camera = episode.scenario().cameras[static_cast<std::size_t>(camera_index)];
   RenderedView r;
   r.t_s = episode.time_s();
   r.X_WC = view.X_WC;

@@ -34,7 +34,7 @@ struct CameraView {
 
 /// The camera's view of an episode's current state (after Reset or any Step). Throws vfg::Error
 /// if its scenario has no camera.
-CameraView ViewOfEpisode(const Episode& episode);
+CameraView ViewOfEpisode(const Episode& episode, int camera = 0);
 
 /// The episode's current state as `vfgrasp render` shows it: colour (with the camera's pixel
 /// noise for the frame index of t), depth and instance mask, the poses, and every tag's
@@ -48,7 +48,7 @@ struct RenderedView {
   std::vector<cam::TagVisibility> tags;
 };
 /// Renders ViewOfEpisode with `renderer` (made for the scenario's camera).
-RenderedView RenderEpisodeView(const Episode& episode, cam::Renderer& renderer);
+RenderedView RenderEpisodeView(const Episode& episode, cam::Renderer& renderer, int camera = 0);
 
 /// One tag's visibility as render.json lists it (id, faces_camera, area_px, in_frame_fraction,
 /// visible_fraction, corners_px).

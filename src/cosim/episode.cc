@@ -44,7 +44,7 @@ struct Episode::Loop {
   control::ControllerContext context;
   std::unique_ptr<control::Controller> controller;
   std::unique_ptr<SceneBuilder> scenes;
-  std::unique_ptr<CameraRig> rig;
+  std::vector<std::unique_ptr<CameraRig>> rigs;  // per camera of the rig (null: not run)
   std::unique_ptr<CameraVideo> video;
   std::unique_ptr<MeasurementGate> gate;
   model::KinematicsData kin;
@@ -65,7 +65,11 @@ struct Episode::Loop {
   EpisodeSummary s;
 };
 
-std::vector<std::string> Episode::TraceColumns() { return TraceColumnNames(); }
+std::vector<std::string> Episode::TraceColumns(const Scenario& scenario) {
+  std::vector<std::string> names;
+  for (const CameraSetup* c : scenario.estimating_cameras()) names.push_back(c->name);
+  return TraceColumnNames(names.size() > 1 ? names : std::vector<std::string>());
+}
 
 Episode::Episode(const Scenario& scenario, EpisodePlugins plugins)
     : scenario_((scenario.Validate(), scenario)),
@@ -74,14 +78,20 @@ Episode::Episode(const Scenario& scenario, EpisodePlugins plugins)
                                    scenario.model.fingertip_links)),
       object_(model::LoadObjectUrdf(scenario.model.object_urdf)),
       sim_(std::make_unique<sim::Simulation>(hand_, object_, scenario.physics)) {
-  if (scenario.camera && !scenario.camera->camera.mount.link.empty()) {
-    const std::string& link = scenario.camera->camera.mount.link;
-    camera_mount_body_ = hand_.BodyIndex(link);
-    if (camera_mount_body_ < 0)
+  for (const CameraSetup& camera : scenario.cameras) {
+    const std::string& link = camera.camera.mount.link;
+    camera_mount_bodies_.push_back(link.empty() ? -1 : hand_.BodyIndex(link));
+    if (camera_mount_bodies_.back() < 0 && !link.empty())
       throw vfg::Error(fmt::format("{}: camera mount link '{}' is not a moving link of {}",
-                                   scenario.camera->model_file.string(), link,
+                                   camera.model_file.string(), link,
                                    scenario.model.hand_arm_urdf.string()));
   }
+}
+
+int Episode::camera_mount_body(int camera) const {
+  return camera >= 0 && camera < static_cast<int>(camera_mount_bodies_.size())
+             ? camera_mount_bodies_[static_cast<std::size_t>(camera)]
+             : -1;
 }
 
 Episode::~Episode() = default;
@@ -103,21 +113,11 @@ void Episode::Reset(const EpisodeOutputs& outputs) {
   l.wall_start = l.last_progress = Clock::now();
   // A controller that reads the true pose needs no camera: it runs only for its frames.
   const bool reads_truth = l.entry.pose_source == control::PoseSource::kTruth;
-  if (sc.camera && (!reads_truth || !outputs.video_file.empty() || outputs.on_frame)) {
-    l.scenes = std::make_unique<SceneBuilder>(hand_, object_, sc.camera->tags, sc.look);
-    const EstimatorContext context{*sc.camera, sc.estimation.vision};
-    const EstimatorEntry& estimator =
-        plugins_.estimator ? *plugins_.estimator : EstimatorNamed(sc.estimation.estimator);
-    // Videos and frame callbacks need whole images, each when its capture completes.
-    const bool whole_images = !outputs.video_file.empty() || static_cast<bool>(outputs.on_frame);
-    l.rig = std::make_unique<CameraRig>(
-        *sc.camera, estimator.make(context), *l.scenes, hand_, camera_mount_body_,
-        outputs.depth_and_mask, sc.estimation.roi, whole_images,
-        sc.estimation.overlap_camera && !whole_images && estimator.may_run_on_another_thread);
-    if (!outputs.video_file.empty())
-      l.video = std::make_unique<CameraVideo>(outputs.video_file, sc.camera->camera);
-  }
-  l.gate = std::make_unique<MeasurementGate>(sc, l.rig.get(), reads_truth);
+  MakeCameras(outputs, reads_truth);
+  std::vector<CameraRig*> estimating;
+  for (const std::unique_ptr<CameraRig>& rig : l.rigs)
+    if (rig && rig->estimates()) estimating.push_back(rig.get());
+  l.gate = std::make_unique<MeasurementGate>(sc, estimating, reads_truth);
   l.steps_per_control =
       static_cast<int>(std::lround(1.0 / (sc.controller.rate_hz * sc.physics.dt_s)));
   l.controls_per_trace =
@@ -126,6 +126,44 @@ void Episode::Reset(const EpisodeOutputs& outputs) {
   l.s.controller = l.entry.name;
   l.s.min_dr_m = std::numeric_limits<double>::infinity();
   l.s.max_dr_m = -std::numeric_limits<double>::infinity();
+}
+
+// The cameras that run: estimating ones when the controller needs them, all for frames.
+void Episode::MakeCameras(const EpisodeOutputs& outputs, bool reads_truth) {
+  const Scenario& sc = scenario_;
+  Loop& l = *loop_;
+  // Videos and frame callbacks need whole images, each when its capture completes.
+  const bool whole_images = !outputs.video_file.empty() || static_cast<bool>(outputs.on_frame);
+  const bool records = whole_images || outputs.record_cameras;
+  l.rigs.resize(sc.cameras.size());
+  const EstimatorEntry* estimator = nullptr;
+  for (std::size_t i = 0; i < sc.cameras.size(); ++i) {
+    const CameraSetup& camera = sc.cameras[i];
+    const bool estimates = camera.role == CameraRole::kEstimate;
+    CameraStats stats;
+    stats.name = camera.name;
+    stats.role = camera.role;
+    l.s.cameras.push_back(stats);
+    if (!(estimates ? !reads_truth || records : records)) continue;
+    if (!l.scenes) l.scenes = std::make_unique<SceneBuilder>(hand_, object_, camera.tags, sc.look);
+    std::unique_ptr<Estimator> made;
+    if (estimates) {
+      if (!estimator)
+        estimator =
+            plugins_.estimator ? &*plugins_.estimator : &EstimatorNamed(sc.estimation.estimator);
+      made = estimator->make(EstimatorContext{camera, sc.estimation.vision});
+    }
+    const bool overlap = sc.estimation.overlap_camera && !whole_images && estimator &&
+                         estimator->may_run_on_another_thread;
+    l.rigs[i] = std::make_unique<CameraRig>(camera, static_cast<int>(i), std::move(made), *l.scenes,
+                                            hand_, camera_mount_bodies_[i], outputs.depth_and_mask,
+                                            sc.estimation.roi, whole_images || !estimates, overlap);
+  }
+  if (!outputs.video_file.empty() && l.scenes) {
+    std::vector<bool> shown;
+    for (const std::unique_ptr<CameraRig>& rig : l.rigs) shown.push_back(rig != nullptr);
+    l.video = std::make_unique<CameraVideo>(outputs.video_file, sc.cameras, shown);
+  }
 }
 
 bool Episode::Step() {
@@ -165,25 +203,46 @@ EpisodeSummary Episode::Run(const EpisodeOutputs& outputs) {
 // 1 The camera sees the state at t (renders and estimates when an exposure completes).
 void Episode::CaptureStage(TimeUs t) {
   Loop& l = *loop_;
-  if (!l.rig) return;
-  if (l.rig->Observe(t, sim_->q(), sim_->object().X_WO, scenario_.occluders)) CountFrame();
+  for (std::size_t i = 0; i < l.rigs.size(); ++i)
+    if (l.rigs[i] && l.rigs[i]->Observe(t, sim_->q(), sim_->object().X_WO, scenario_.occluders))
+      CountFrame(i);
 }
 
-void Episode::CountFrame() {
+void Episode::CountFrame(std::size_t i) {
   Loop& l = *loop_;
-  const CapturedFrame& f = l.rig->last_frame();
-  ++l.s.camera_frames;
-  ++l.s.capture_extents[f.extent];
-  if (f.extent == CaptureExtent::kRegion) l.s.region_pixels += f.image.region.area();
-  if (cam::Measurement(f.result))
-    ++l.s.valid_frames;
-  else
-    ++l.s.unavailable_reasons[std::get<cam::Unavailable>(f.result).reason];
+  const CapturedFrame& f = l.rigs[i]->last_frame();
+  CameraStats& c = l.s.cameras[i];
+  ++c.frames;
+  if (l.rigs[i]->estimates()) {
+    ++l.s.camera_frames;
+    ++l.s.capture_extents[f.extent];
+    if (f.extent == CaptureExtent::kRegion) l.s.region_pixels += f.image.region.area();
+    if (cam::Measurement(f.result)) {
+      ++l.s.valid_frames;
+      ++c.valid_frames;
+    } else {
+      const cam::UnavailableReason reason = std::get<cam::Unavailable>(f.result).reason;
+      ++l.s.unavailable_reasons[reason];
+      ++c.unavailable_reasons[reason];
+    }
+  }
   const auto tv = Clock::now();
   const std::string mode = EnumName(l.state.mode);
-  if (l.video) l.video->Add(f, mode);
+  if (l.video) l.video->Add(f, mode, Frusta(i));
   if (l.outputs.on_frame) l.outputs.on_frame(f, mode);
   l.s.stage_times.video += Since(tv);
+}
+
+// The estimating cameras' view frusta for camera i's video tile, if it draws them.
+std::vector<CameraFrustum> Episode::Frusta(std::size_t i) const {
+  const Loop& l = *loop_;
+  std::vector<CameraFrustum> frusta;
+  if (!scenario_.cameras[i].frusta) return frusta;
+  for (std::size_t j = 0; j < l.rigs.size(); ++j)
+    if (j != i && l.rigs[j] && l.rigs[j]->estimates() && l.rigs[j]->timings().frames > 0)
+      frusta.push_back({scenario_.cameras[j].name, l.rigs[j]->last_frame().X_WC,
+                        scenario_.cameras[j].camera.intrinsics});
+  return frusta;
 }
 
 // 2 The pose the controller gets at t, if available.
@@ -295,6 +354,25 @@ bool Episode::ContactHealth(std::size_t tip) {
   return false;
 }
 
+// Each estimating camera's own newest measurement and its share of the newest fused one (rigs
+// of two or more estimating cameras; none otherwise).
+std::vector<CameraTraceSample> Episode::CameraSamples() const {
+  const Loop& l = *loop_;
+  std::vector<CameraTraceSample> out;
+  const std::vector<const CameraSetup*> estimating = scenario_.estimating_cameras();
+  if (estimating.size() < 2 || !l.gate) return out;
+  const std::optional<CameraMeasurement>& fused = l.gate->latest();
+  for (std::size_t k = 0; k < estimating.size(); ++k) {
+    CameraTraceSample c;
+    c.name = estimating[k]->name;
+    c.latest = l.gate->camera_latest(k) ? &*l.gate->camera_latest(k) : nullptr;
+    if (fused && k < fused->contributions.size())
+      c.tags_used = static_cast<int>(fused->contributions[k].tag_ids.size());
+    out.push_back(c);
+  }
+  return out;
+}
+
 // A trace row at the current time.
 void Episode::TraceStage() {
   Loop& l = *loop_;
@@ -312,6 +390,7 @@ void Episode::TraceStage() {
   r.mode = out.mode;
   r.availability_code = l.gate->availability().TraceCode();
   r.latest = l.gate->latest() ? &*l.gate->latest() : nullptr;
+  r.cameras = CameraSamples();
   r.R_vir = out.R_vir;
   r.latched = l.state.switches > 0 || out.mode == control::ControlMode::kVirtualFrame;
   r.x_d_vir = l.state.x_d_vir;
@@ -362,15 +441,19 @@ bool Episode::End() {
   s.equilibrium = CheckEquilibrium(*sim_);
   s.outage = l.outages.Finish(s.sim_time_s);
   s.switch_count = l.state.switches;
-  if (l.rig) {
-    if (l.rig->Drain()) CountFrame();  // a capture still developing on the second thread
-    const CameraTimings& ct = l.rig->timings();
-    s.stage_times.scene = ct.scene;
-    s.stage_times.render = ct.render;
-    s.stage_times.detect = ct.detect;
-    s.stage_times.pose = ct.pose;
-    s.stage_times.camera_wait = ct.wait;
-    s.overlapped_frames = ct.overlapped_frames;
+  std::size_t estimating = 0;
+  for (std::size_t i = 0; i < l.rigs.size(); ++i) {
+    if (!l.rigs[i]) continue;
+    if (l.rigs[i]->Drain()) CountFrame(i);  // a capture still developing on the second thread
+    const CameraTimings& ct = l.rigs[i]->timings();
+    s.stage_times.scene += ct.scene;
+    s.stage_times.render += ct.render;
+    s.stage_times.detect += ct.detect;
+    s.stage_times.pose += ct.pose;
+    s.stage_times.camera_wait += ct.wait;
+    s.overlapped_frames += ct.overlapped_frames;
+    if (l.rigs[i]->estimates())
+      s.cameras[i].fused_contributions = l.gate->contributions(estimating++);
   }
   if (l.outputs.progress) l.outputs.progress(s.sim_time_s);
   return false;
@@ -395,8 +478,12 @@ const Eigen::VectorXd& Episode::qd() const { return sim_->qd(); }
 const sim::ObjectState& Episode::object_state() const { return sim_->object(); }
 const std::vector<sim::ContactState>& Episode::contacts() const { return sim_->contacts(); }
 const model::KinematicsData& Episode::kinematics() const { return loop().kin; }
-const CapturedFrame* Episode::last_frame() const {
-  return loop().rig && loop().s.camera_frames > 0 ? &loop().rig->last_frame() : nullptr;
+const CapturedFrame* Episode::last_frame(int camera) const {
+  const Loop& l = loop();
+  if (camera < 0 || camera >= static_cast<int>(l.rigs.size())) return nullptr;
+  const std::unique_ptr<CameraRig>& rig = l.rigs[static_cast<std::size_t>(camera)];
+  return rig && l.s.cameras[static_cast<std::size_t>(camera)].frames > 0 ? &rig->last_frame()
+                                                                         : nullptr;
 }
 const std::optional<CameraMeasurement>& Episode::last_measurement() const {
   return loop().gate->latest();

@@ -18,11 +18,13 @@
 #include "control/controller_registry.h"
 #include "core/enum_names.h"
 #include "cosim/camera_rig.h"
+#include "cosim/camera_video.h"
 #include "cosim/grasp_checks.h"
 #include "cosim/measurement_gate.h"
 #include "cosim/outage_tracker.h"
 #include "cosim/scenario.h"
 #include "cosim/trace.h"
+#include "cosim/trace_row.h"
 #include "model/hand_arm_model.h"
 #include "model/object_model.h"
 
@@ -42,6 +44,16 @@ struct StageTimes {
   /// Waiting for captures developed on the second thread (render, detect and pose then ran
   /// there, alongside physics and control).
   double camera_wait = 0;
+};
+
+/// One camera of the rig over a run.
+struct CameraStats {
+  std::string name;
+  CameraRole role = CameraRole::kEstimate;
+  std::int64_t frames = 0, valid_frames = 0;  ///< valid: its own estimate (estimating cameras)
+  std::map<cam::UnavailableReason, int> unavailable_reasons;  ///< its own, per frame
+  /// Fused measurements that used its tags (rigs of two or more estimating cameras).
+  std::int64_t fused_contributions = 0;
 };
 
 struct EpisodeSummary {
@@ -68,6 +80,8 @@ struct EpisodeSummary {
   std::int64_t region_pixels = 0;
   std::int64_t overlapped_frames = 0;                         ///< developed on the second thread
   std::map<cam::UnavailableReason, int> unavailable_reasons;  ///< vision's reasons, per frame
+  /// Per camera of the rig, in rig order (the counters above add up its estimating cameras).
+  std::vector<CameraStats> cameras;
   StageTimes stage_times;
 };
 
@@ -81,6 +95,8 @@ struct EpisodeOutputs {
   std::function<void(double)> progress;
   /// Render depth and instance masks for each frame (datasets).
   bool depth_and_mask = false;
+  /// Render the record-only cameras too (they run anyway for a video or frame callbacks).
+  bool record_cameras = false;
 };
 
 /// A controller and an estimator given in code instead of the ones the scenario names (e.g. the
@@ -137,8 +153,9 @@ class Episode {
   const std::vector<sim::ContactState>& contacts() const;
   /// The hand's kinematics at the last control update.
   const model::KinematicsData& kinematics() const;
-  /// The last completed camera frame (colour; depth and mask when asked for), or nullptr.
-  const CapturedFrame* last_frame() const;
+  /// The last completed frame of camera `camera` of the rig (colour; depth and mask when asked
+  /// for), or nullptr.
+  const CapturedFrame* last_frame(int camera = 0) const;
   /// The newest released measurement (valid or not), if any.
   const std::optional<CameraMeasurement>& last_measurement() const;
   /// Whether the pose was available at the last control update, and why not.
@@ -153,18 +170,21 @@ class Episode {
   const model::RigidObjectModel& object() const { return object_; }
   /// The simulation (its state is the end of the last step).
   const sim::Simulation& simulation() const { return *sim_; }
-  /// Body the camera rides on, or -1 for a camera fixed in the world (or no camera).
-  int camera_mount_body() const { return camera_mount_body_; }
+  /// Body camera `camera` of the rig rides on, or -1 for a camera fixed in the world (or none).
+  int camera_mount_body(int camera = 0) const;
 
-  /// The trace's column names (fixed).
-  static std::vector<std::string> TraceColumns();
+  /// The trace's column names for `scenario` (a rig of several cameras adds per-camera columns).
+  static std::vector<std::string> TraceColumns(const Scenario& scenario);
 
  private:
   struct Loop;
   const Loop& loop() const;
+  void MakeCameras(const EpisodeOutputs& outputs, bool reads_truth);
   void CaptureStage(TimeUs t);
-  // Counts the rig's last completed frame and hands it to the video and the frame callback.
-  void CountFrame();
+  // Counts camera i's last completed frame and hands it to the video and the frame callback.
+  void CountFrame(std::size_t i);
+  std::vector<CameraFrustum> Frusta(std::size_t i) const;
+  std::vector<CameraTraceSample> CameraSamples() const;
   std::optional<control::PoseMeasurement> EstimateStage(TimeUs t);
   bool ControlStage(TimeUs t);
   void ProbeSwitch(const control::ControllerState& before, const control::ControlOutput& out);
@@ -180,7 +200,7 @@ class Episode {
   model::HandArmModel hand_;
   model::RigidObjectModel object_;
   std::unique_ptr<sim::Simulation> sim_;
-  int camera_mount_body_ = -1;
+  std::vector<int> camera_mount_bodies_;  // per camera of the rig
   std::unique_ptr<Loop> loop_;
 };
 

@@ -24,6 +24,7 @@ namespace vfg::cosim {
 
 /// One completed capture (for estimators, videos and datasets).
 struct CapturedFrame {
+  int camera = 0;  ///< the camera's index in the scenario's rig
   std::int64_t index = -1;
   TimeUs t_capture_us = 0;
   /// rgb as the detector saw it (noise, blur, distortion applied): the whole image, or only the

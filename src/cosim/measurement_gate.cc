@@ -20,8 +20,40 @@ std::map<int, std::string> AvailabilityCodeLegend() {
   return legend;
 }
 
-MeasurementGate::MeasurementGate(const Scenario& scenario, CameraRig* rig, bool reads_truth)
-    : sc_(scenario), rig_(rig), reads_truth_(reads_truth) {}
+MeasurementGate::MeasurementGate(const Scenario& scenario, std::vector<CameraRig*> rigs,
+                                 bool reads_truth)
+    : sc_(scenario),
+      rigs_(std::move(rigs)),
+      reads_truth_(reads_truth),
+      camera_latest_(rigs_.size()),
+      contributions_(rigs_.size(), 0) {
+  if (rigs_.size() < 2) return;
+  std::vector<const CameraSetup*> cameras;
+  for (const CameraRig* r : rigs_) cameras.push_back(&r->setup());
+  fusion_ = std::make_unique<PoseFusion>(cameras, scenario.estimation.vision);
+}
+
+MeasurementGate::~MeasurementGate() = default;
+
+// The measurement released at t: the one camera's, or the fusion of those released now.
+std::optional<CameraMeasurement> MeasurementGate::Released(TimeUs t) {
+  if (!fusion_) {
+    std::optional<CameraMeasurement> m = rigs_.front()->TakeReleased(t);
+    if (m) camera_latest_[0] = m;
+    return m;
+  }
+  std::vector<std::optional<CameraMeasurement>> released(rigs_.size());
+  bool any = false;
+  for (std::size_t i = 0; i < rigs_.size(); ++i) {
+    released[i] = rigs_[i]->TakeReleased(t);
+    if (released[i]) camera_latest_[i] = released[i], any = true;
+  }
+  if (!any) return std::nullopt;
+  CameraMeasurement fused = fusion_->Fuse(released);
+  for (std::size_t i = 0; i < rigs_.size(); ++i)
+    if (!fused.contributions[i].tag_ids.empty()) ++contributions_[i];
+  return fused;
+}
 
 std::optional<control::PoseMeasurement> MeasurementGate::At(TimeUs t, const sim::ObjectState& truth,
                                                             const model::KinematicsData& kin) {
@@ -30,7 +62,7 @@ std::optional<control::PoseMeasurement> MeasurementGate::At(TimeUs t, const sim:
     availability_.state = Availability::kAvailable;
     return control::PoseMeasurement{truth.X_WO.translation(), truth.X_WO.linear()};
   }
-  if (std::optional<CameraMeasurement> m = rig_->TakeReleased(t)) {
+  if (std::optional<CameraMeasurement> m = Released(t)) {
     consecutive_valid_ = m->valid ? consecutive_valid_ + 1 : 0;
     latest_ = std::move(m);
   }

@@ -3,9 +3,12 @@
 // pose it gets: the newest released camera measurement, unless it is invalid, too old, or the
 // estimate is still recovering from a loss; optionally carried from its capture time to now
 // along the fingertips. A controller that reads the true pose (the oracle) always gets it.
+// With several estimating cameras, the measurements released at an update are fused into one
+// (cosim/pose_fusion.h) and the rules act on the fused measurement.
 
 #include <deque>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -13,6 +16,7 @@
 #include "control/controller.h"
 #include "core/enum_names.h"
 #include "cosim/camera_rig.h"
+#include "cosim/pose_fusion.h"
 #include "cosim/scenario.h"
 #include "model/kinematics.h"
 #include "sim/simulation.h"
@@ -48,8 +52,9 @@ std::map<int, std::string> AvailabilityCodeLegend();
 
 class MeasurementGate {
  public:
-  /// `rig` may be null when the controller reads the true pose.
-  MeasurementGate(const Scenario& scenario, CameraRig* rig, bool reads_truth);
+  /// `rigs`: the estimating cameras (none when the controller reads the true pose).
+  MeasurementGate(const Scenario& scenario, std::vector<CameraRig*> rigs, bool reads_truth);
+  ~MeasurementGate();
 
   /// Pose for the control update at t, or nullopt when unavailable (availability() says why).
   /// `kin` holds the hand's kinematics at t (for carrying a measurement along the fingertips).
@@ -57,18 +62,28 @@ class MeasurementGate {
                                              const model::KinematicsData& kin);
 
   const PoseAvailability& availability() const { return availability_; }
-  /// The newest released measurement (valid or not).
+  /// The newest released measurement (valid or not; fused with several cameras).
   const std::optional<CameraMeasurement>& latest() const { return latest_; }
+  /// The newest measurement released by estimating camera i itself (its own estimate).
+  const std::optional<CameraMeasurement>& camera_latest(std::size_t i) const {
+    return camera_latest_[i];
+  }
+  /// Fused measurements so far that used tags of estimating camera i.
+  std::int64_t contributions(std::size_t i) const { return contributions_[i]; }
 
  private:
+  std::optional<CameraMeasurement> Released(TimeUs t);
   void Classify(TimeUs t);
   void Remember(TimeUs t, const model::KinematicsData& kin);
   void Propagate(TimeUs t_capture, const model::KinematicsData& kin,
                  control::PoseMeasurement* m) const;
 
   const Scenario& sc_;
-  CameraRig* rig_;
+  std::vector<CameraRig*> rigs_;
   bool reads_truth_;
+  std::unique_ptr<PoseFusion> fusion_;  // with two or more estimating cameras
+  std::vector<std::optional<CameraMeasurement>> camera_latest_;
+  std::vector<std::int64_t> contributions_;
   PoseAvailability availability_;
   std::optional<CameraMeasurement> latest_;
   std::deque<std::pair<TimeUs, control::FingertipSnapshot>> history_;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "control/controller_registry.h"
+#include "core/error.h"
 #include "core/time.h"
 #include "cosim/estimator.h"
 #include "model/joint_groups.h"
@@ -51,13 +52,13 @@ void ParseSections(const vfg::ConfigNode& root, Scenario* sc) {
     sc->controller = control::ParseControllerConfig(*c, model::kPaperJointCount);
   else
     sc->controller = control::PaperTable2();
-  if (auto cam_node = root.MaybeChild("camera")) sc->camera = ParseCameraSetup(*cam_node);
+  sc->cameras = ParseCameras(root);
   if (auto look = root.MaybeChild("scene")) sc->look = ParseSceneLook(*look);
   sc->occluders = ParseOccluders(root);
   if (!sc->estimation.vision_file.empty())
     sc->estimation.vision = cam::LoadVisionConfig(sc->estimation.vision_file);
   // Without a camera only the oracle can know the pose; with one, the paper's scheme is default.
-  if (!sc->controller.variant_given) sc->controller.variant = sc->camera ? "paper" : "oracle";
+  if (!sc->controller.variant_given) sc->controller.variant = sc->has_camera() ? "paper" : "oracle";
 }
 
 }  // namespace
@@ -104,19 +105,31 @@ void Scenario::Check(FieldChecker& c) const {
                         FormatNumber(control_period), FormatNumber(physics.dt_s)));
   c.Require(output.trace_rate_hz <= controller.rate_hz, "output.trace_rate_hz",
             "must be in (0, controller.rate_hz]");
-  c.Require(occluders.empty() || camera, "occluders", "need a camera");
-  c.Require(camera || ControllerReadsTruth(*this), "controller",
+  c.Require(occluders.empty() || has_camera(), "occluders", "need a camera");
+  c.Require(!estimating_cameras().empty() || ControllerReadsTruth(*this), "controller",
             fmt::format("variant '{}' needs the pose from a camera: add a camera: section",
                         controller.variant));
+}
+
+const CameraSetup& Scenario::main_camera() const {
+  if (cameras.empty()) throw vfg::Error(file.string() + ": the scenario has no camera");
+  return cameras.front();
+}
+
+std::vector<const CameraSetup*> Scenario::estimating_cameras() const {
+  std::vector<const CameraSetup*> out;
+  for (const CameraSetup& c : cameras)
+    if (c.role == CameraRole::kEstimate) out.push_back(&c);
+  return out;
 }
 
 void Scenario::Validate() const {
   ValidateFields(*this, "");
   ValidateFields(initial, "initial_state");
   controller.Validate();
-  if (camera) {
-    ValidateFields(*camera, "camera");
-    camera->camera.Validate();
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    ValidateFields(cameras[i], cameras.size() == 1 ? "camera" : fmt::format("cameras[{}]", i));
+    cameras[i].camera.Validate();
   }
   estimation.vision.detector.Validate();
   estimation.vision.pose.Validate();

@@ -132,8 +132,9 @@ struct Scenario {
   control::ControllerConfig controller;
   Termination termination;
   OutputOptions output;
-  /// The virtual camera, its tags and the scene's looks (absent: no camera in this scenario).
-  std::optional<CameraSetup> camera;
+  /// The virtual cameras (a rig: `cameras:`, or `camera:` for one) and their tags (empty: no
+  /// camera in this scenario), and the scene's looks.
+  std::vector<CameraSetup> cameras;
   SceneLook look;
   std::vector<OccluderSpec> occluders;
   EstimationOptions estimation;
@@ -153,6 +154,13 @@ struct Scenario {
     v.Section("output", s.output);
     v.Section("estimation", s.estimation);
   }
+  bool has_camera() const { return !cameras.empty(); }
+  /// The first camera of the rig (the one single-camera tools use: render, bench render,
+  /// datasets' shared camera); throws vfg::Error naming the file when there is none.
+  const CameraSetup& main_camera() const;
+  /// The cameras with role estimate, in rig order.
+  std::vector<const CameraSetup*> estimating_cameras() const;
+
   /// Rules across sections (control period vs dt, trace rate vs control rate, a camera for a
   /// controller that needs one, ...).
   void Check(FieldChecker& c) const;

@@ -167,6 +167,27 @@ SummaryRecord ReadSummary(const nlohmann::json& j, const std::string& file) {
   return r;
 }
 
+namespace {
+
+// One camera as summary.json's scenario echo lists it.
+nlohmann::json CameraToJson(const CameraSetup& setup) {
+  const cam::CameraConfig& c = setup.camera;
+  nlohmann::json j = FieldsToJson(c);
+  j["model"] = setup.model_file.string();
+  j["tags"] = setup.tags_file.string();
+  j["clip"] = {c.near_m, c.far_m};
+  j["mount"] = {{"link", c.mount.link},
+                {"position", Vec(c.mount.pose.translation())},
+                {"rotation", Mat(c.mount.pose.linear())}};
+  nlohmann::json path = nlohmann::json::array();
+  for (const Keyframe& k : setup.look_at_path.keys())
+    path.push_back({{"t", k.t_s}, {"look_at", Vec(k.value)}});
+  j["look_at_path"] = path;
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json ScenarioToJson(const Scenario& s) {
   nlohmann::json j = FieldsToJson(s);
   j["file"] = s.file.string();
@@ -178,19 +199,16 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   j["controller"]["R_d_given"] = Mat(k.R_d_given);
   j["controller"]["R_d"] = Mat(k.R_d);
   j["controller"]["R_d_projection_residual"] = k.R_d_projection_residual;
-  if (s.camera) {
-    const cam::CameraConfig& c = s.camera->camera;
-    j["camera"] = FieldsToJson(c);
-    j["camera"]["model"] = s.camera->model_file.string();
-    j["camera"]["tags"] = s.camera->tags_file.string();
-    j["camera"]["clip"] = {c.near_m, c.far_m};
-    j["camera"]["mount"] = {{"link", c.mount.link},
-                            {"position", Vec(c.mount.pose.translation())},
-                            {"rotation", Mat(c.mount.pose.linear())}};
-    nlohmann::json path = nlohmann::json::array();
-    for (const Keyframe& k : s.camera->look_at_path.keys())
-      path.push_back({{"t", k.t_s}, {"look_at", Vec(k.value)}});
-    j["camera"]["look_at_path"] = path;
+  if (s.has_camera()) j["camera"] = CameraToJson(s.main_camera());
+  if (s.cameras.size() > 1) {
+    j["cameras"] = nlohmann::json::array();
+    for (const CameraSetup& c : s.cameras) {
+      nlohmann::json cj = CameraToJson(c);
+      cj["name"] = c.name;
+      cj["role"] = EnumName(c.role);
+      cj["frusta"] = c.frusta;
+      j["cameras"].push_back(cj);
+    }
   }
   j["scene"] = FieldsToJson(s.look);
   j["scene"]["table"] = s.look.table;

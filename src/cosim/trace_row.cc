@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/rotation.h"
+#include "cosim/measurement_gate.h"
 
 namespace vfg::cosim {
 namespace {
@@ -79,6 +80,21 @@ void WriteAvailability(const TraceSample& s, TraceRowSink* sink) {
   PutVector("target_", s.target_position, true, sink);
 }
 
+// Per camera of a rig: its own newest measurement in the codes of `unavailable_reason`
+// (available, no measurement yet, or its vision reason) and the tags it gave the fused pose.
+void WriteCameras(const TraceSample& s, TraceRowSink* sink) {
+  for (const CameraTraceSample& c : s.cameras) {
+    const std::string prefix = "cam_" + c.name;
+    PoseAvailability a;
+    a.state = !c.latest         ? Availability::kNoMeasurementYet
+              : c.latest->valid ? Availability::kAvailable
+                                : Availability::kVisionUnavailable;
+    if (c.latest) a.vision_reason = c.latest->reason;
+    sink->Put(prefix, "_unavailable_reason", a.TraceCode());
+    sink->Put(prefix, "_tags_used", c.tags_used);
+  }
+}
+
 }  // namespace
 
 void TraceRowSink::Put(std::string_view name, double v) {
@@ -100,12 +116,15 @@ void WriteTraceRow(const TraceSample& s, TraceRowSink* sink) {
   WriteTruth(s, sink);
   WriteEffort(s, sink);
   WriteAvailability(s, sink);
+  WriteCameras(s, sink);
 }
 
-std::vector<std::string> TraceColumnNames() {
+std::vector<std::string> TraceColumnNames(const std::vector<std::string>& cameras) {
   std::vector<std::string> names;
   TraceRowSink sink{&names, nullptr};
-  WriteTraceRow(TraceSample{}, &sink);
+  TraceSample sample;
+  for (const std::string& name : cameras) sample.cameras.push_back({name, nullptr, 0});
+  WriteTraceRow(sample, &sink);
   return names;
 }
 

@@ -16,6 +16,14 @@
 
 namespace vfg::cosim {
 
+/// One estimating camera of a rig in a trace row: its own newest measurement and how many of
+/// its tags the newest fused measurement used.
+struct CameraTraceSample {
+  std::string name;
+  const CameraMeasurement* latest = nullptr;
+  int tags_used = 0;
+};
+
 /// What a trace row records at one time.
 struct TraceSample {
   TimeUs t_us = 0;
@@ -34,6 +42,8 @@ struct TraceSample {
   Eigen::Vector3d x_d_vir = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R_d_vir = Eigen::Matrix3d::Identity();
   Eigen::Vector3d target_position = Eigen::Vector3d::Zero();
+  /// Rigs of two or more estimating cameras: per camera (columns cam_<name>_...); else empty.
+  std::vector<CameraTraceSample> cameras;
 };
 
 /// Receives a row's (name, value) pairs: names, values or both.
@@ -47,7 +57,8 @@ struct TraceRowSink {
 
 void WriteTraceRow(const TraceSample& s, TraceRowSink* sink);
 
-/// The column names (WriteTraceRow's names for a default sample).
-std::vector<std::string> TraceColumnNames();
+/// The column names (WriteTraceRow's names for a default sample with these cameras' columns:
+/// none for one camera).
+std::vector<std::string> TraceColumnNames(const std::vector<std::string>& cameras = {});
 
 }  // namespace vfg::cosim

@@ -66,15 +66,18 @@ void DatasetConfig::Check(FieldChecker& c) const {
             "scene ids (first_scene_id + episode) must be in [0, 999999]");
   c.Require(IsSplitName(split), "split",
             "must be lower-case letters, digits and '_' (e.g. train, test)");
-  c.Require(base.camera.has_value(), "base_scenario",
+  c.Require(base.has_camera(), "base_scenario",
             fmt::format("'{}' has no camera: a dataset needs images", base_scenario.string()));
-  if (!base.camera) return;
-  c.Require(base.camera->camera.distortion.IsZero(), "base_scenario",
+  if (!base.has_camera()) return;
+  c.Require(base.cameras.size() == 1, "base_scenario",
+            fmt::format("'{}' has a rig of {} cameras; a dataset is made with one camera",
+                        base_scenario.string(), base.cameras.size()));
+  c.Require(base.main_camera().camera.distortion.IsZero(), "base_scenario",
             fmt::format("the camera of '{}' has lens distortion; BOP describes a pinhole camera "
                         "(cam_K) only",
                         base_scenario.string()));
   c.Require(skip_first_s < EpisodeDuration(), "skip_first_s", "must be shorter than an episode");
-  CheckAgainstCamera(randomize, *base.camera, c);
+  CheckAgainstCamera(randomize, base.main_camera(), c);
 }
 
 void DatasetConfig::Validate() const {

@@ -77,8 +77,8 @@ EpisodeResult RunEpisode(Shared* s, FrameLabeler* labeler, ImageWriter* images, 
   const DatasetConfig& config = s->config;
   const EpisodePlan plan = PlanEpisode(config, e);
   const cosim::Scenario scenario = cosim::LoadScenario(config.base_scenario, plan.overrides);
-  const cam::CameraConfig& camera = scenario.camera->camera;
-  if (!SameIntrinsics(camera.intrinsics, config.base.camera->camera.intrinsics) ||
+  const cam::CameraConfig& camera = scenario.main_camera().camera;
+  if (!SameIntrinsics(camera.intrinsics, config.base.main_camera().camera.intrinsics) ||
       !camera.distortion.IsZero())
     throw vfg::Error(fmt::format(
         "{}: episode {} changes the camera's intrinsics or distortion; one dataset has one "
@@ -150,8 +150,8 @@ EpisodeResult RunEpisode(Shared* s, FrameLabeler* labeler, ImageWriter* images, 
 
 void Worker(Shared* s) {
   try {
-    FrameLabeler labeler(s->config.base.camera->camera, s->object, s->config.base.camera->tags,
-                         s->bop, s->config);
+    FrameLabeler labeler(s->config.base.main_camera().camera, s->object,
+                         s->config.base.main_camera().tags, s->bop, s->config);
     ImageWriter images(PngParams(s->config.png_compression));
     GenerationTimes times;
     std::int64_t truncated_before = 0;
@@ -213,7 +213,8 @@ void WriteSharedFiles(const DatasetConfig& config, const BopModel& bop, const fs
   fs::create_directories(dir / "models");
   WritePly(dir / "models" / fmt::format("obj_{:06d}.ply", kPrismObjectId), bop);
   WriteModelsInfo(dir / "models" / "models_info.json", bop);
-  WriteCameraJson(dir / "camera.json", config.base.camera->camera.intrinsics, config.depth_scale);
+  WriteCameraJson(dir / "camera.json", config.base.main_camera().camera.intrinsics,
+                  config.depth_scale);
   std::ifstream in(config.file, std::ios::binary);
   WriteTextFile(dir / "dataset.yaml",
                 std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()));
@@ -239,7 +240,7 @@ GenerationSummary GenerateDataset(const DatasetConfig& config, const fs::path& d
                                   const GenerateOptions& options) {
   const auto t0 = Clock::now();
   if (options.workers < 1) throw vfg::Error("dataset: --workers must be >= 1");
-  const cam::CameraConfig& camera = config.base.camera->camera;
+  const cam::CameraConfig& camera = config.base.main_camera().camera;
   const DatasetPlan plan = PrepareDataset(config, dir, options.version);
   const model::RigidObjectModel object = model::LoadObjectUrdf(config.base.model.object_urdf);
   const BopModel bop = MakeBopModel(object);

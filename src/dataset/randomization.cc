@@ -90,7 +90,7 @@ EpisodePlan PlanEpisode(const DatasetConfig& config, int episode) {
   plan.scene_id = config.first_scene_id + episode;
   plan.seed = BlockRandom(config.seed, episode, kEpisodeSeed).Bits() >> 1;  // fits YAML int64
   const cosim::Scenario& base = config.base;
-  const cosim::CameraSetup& camera = *base.camera;
+  const cosim::CameraSetup& camera = base.main_camera();
   const Randomization& rz = config.randomize;
   const double duration = config.EpisodeDuration();
 

@@ -33,7 +33,7 @@ cosim::EpisodePlugins Plugins(const cosim::Scenario& sc, const py::object& contr
     plugins.controller = PythonControllerEntry(controller, source);
   }
   if (!estimator.is_none()) {
-    if (!sc.camera)
+    if (!sc.has_camera())
       throw vfg::Error(sc.file.string() + ": an estimator needs a camera, the scenario has none");
     plugins.estimator = PythonEstimatorEntry(estimator);
   }
@@ -84,7 +84,7 @@ class PyEpisode {
   }
 
   void Reset() {
-    trace_ = std::make_unique<cosim::Trace>(cosim::Episode::TraceColumns());
+    trace_ = std::make_unique<cosim::Trace>(cosim::Episode::TraceColumns(episode_.scenario()));
     cosim::EpisodeOutputs outputs;
     outputs.trace = trace_.get();
     outputs.depth_and_mask = depth_and_mask_;
@@ -139,14 +139,15 @@ class PyEpisode {
 
 py::dict Render(const ScenarioHandle& sc, double t) {
   const cosim::Scenario& scenario = sc.scenario;
-  if (!scenario.camera) throw vfg::Error(scenario.file.string() + ": the scenario has no camera");
+  if (!scenario.has_camera())
+    throw vfg::Error(scenario.file.string() + ": the scenario has no camera");
   if (!(t >= 0.0 && t <= scenario.duration_s))
     throw py::value_error(fmt::format("t = {} is outside [0, {}] s", t, scenario.duration_s));
   cosim::Episode episode(scenario);
   cosim::RenderedView view;
   {
     py::gil_scoped_release release;
-    cam::Renderer renderer(scenario.camera->camera);
+    cam::Renderer renderer(scenario.main_camera().camera);
     episode.Reset();
     episode.StepUntil(t);
     view = cosim::RenderEpisodeView(episode, renderer);
@@ -179,7 +180,7 @@ py::dict Run(const ScenarioHandle& sc, const py::object& out, const py::object& 
   const auto ignore = [](const std::string&) {};
   if (out.is_none()) {
     cosim::Episode episode(sc.scenario, std::move(plugins));
-    cosim::Trace trace(cosim::Episode::TraceColumns());
+    cosim::Trace trace(cosim::Episode::TraceColumns(sc.scenario));
     cosim::EpisodeOutputs outputs;
     outputs.trace = &trace;
     const cosim::EpisodeSummary summary = WithoutGil([&] { return episode.Run(outputs); }, ignore);
@@ -273,7 +274,7 @@ void BindEpisode(py::module_& m) {
   m.def("render", &Render, py::arg("scenario"), py::arg("t"),
         "The camera's view at time t as `vfgrasp render` writes it: rgb/bgr/depth/mask arrays, "
         "X_WC, X_WO, X_CO (4x4) and each tag's visibility.");
-  m.attr("TRACE_COLUMNS") = cosim::Episode::TraceColumns();
+  m.attr("TRACE_COLUMNS") = cosim::TraceColumnNames();  // one camera (a rig adds cam_* columns)
 }
 
 }  // namespace vfg::python

@@ -75,7 +75,7 @@ void BindScenario(py::module_& m) {
       .def_property_readonly("duration_s",
                              [](const ScenarioHandle& s) { return s.scenario.duration_s; })
       .def_property_readonly("has_camera",
-                             [](const ScenarioHandle& s) { return s.scenario.camera.has_value(); })
+                             [](const ScenarioHandle& s) { return s.scenario.has_camera(); })
       .def_property_readonly("controller",
                              [](const ScenarioHandle& s) { return s.scenario.controller.variant; })
       .def_readonly("overrides", &ScenarioHandle::overrides, "the overrides applied (key=value)")

@@ -30,7 +30,7 @@ void ExpectSameTrace(const Trace& a, const Trace& b) {
 
 TEST(EpisodeStepping, StepUntilGivesTheRunThatRunGives) {
   const Scenario sc = Shipped("fig4.yaml", 0.6);
-  Trace run_trace(Episode::TraceColumns()), step_trace(Episode::TraceColumns());
+  Trace run_trace(Episode::TraceColumns(Scenario{})), step_trace(Episode::TraceColumns(Scenario{}));
   Episode whole(sc);
   const EpisodeSummary s = whole.Run(TraceTo(&run_trace));
 
@@ -68,14 +68,14 @@ TEST(EpisodeStepping, StepUntilGivesTheRunThatRunGives) {
 
 TEST(EpisodeStepping, ResetStartsTheSameRunOver) {
   Episode episode(Shipped("fig4.yaml", 0.3));
-  Trace first(Episode::TraceColumns()), second(Episode::TraceColumns());
+  Trace first(Episode::TraceColumns(Scenario{})), second(Episode::TraceColumns(Scenario{}));
   episode.Reset(TraceTo(&first));
   ASSERT_TRUE(episode.StepUntil(0.2));
   episode.Reset(TraceTo(&second));  // mid-run: the world and the camera start over
   EXPECT_EQ(episode.time_s(), 0.0);
   while (episode.Step()) {
   }
-  Trace whole(Episode::TraceColumns());
+  Trace whole(Episode::TraceColumns(Scenario{}));
   Episode(Shipped("fig4.yaml", 0.3)).Run(TraceTo(&whole));
   ExpectSameTrace(whole, second);
 }
@@ -112,7 +112,7 @@ TEST(EpisodeStepping, ARegisteredControllerRunsInARealEpisode) {
   Scenario paper = Shipped("frameout.yaml", 4.0);
   Scenario counted = paper;
   counted.controller.variant = "counting_paper";
-  Trace a(Episode::TraceColumns()), b(Episode::TraceColumns());
+  Trace a(Episode::TraceColumns(Scenario{})), b(Episode::TraceColumns(Scenario{}));
   const EpisodeSummary sa = Episode(paper).Run(TraceTo(&a));
   const EpisodeSummary sb = Episode(counted).Run(TraceTo(&b));
   ExpectSameTrace(a, b);
@@ -219,7 +219,7 @@ TEST(EpisodeStepping, ConfigsBuiltInCodeAreValidated) {
   s.initial.object_rotation(0, 0) = 2;
   refused(s, "initial_state.object_rotation must be a rotation matrix");
   s = base;
-  s.camera.reset();
+  s.cameras.clear();
   refused(s, "occluders need a camera");
   s.occluders.clear();
   refused(s, "controller variant 'paper' needs the pose from a camera");

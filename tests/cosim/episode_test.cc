@@ -15,7 +15,7 @@ using testing::Shipped;
 
 TEST(Episode, GroundTruthGraspHoldsAndMovesTowardTheTarget) {
   Episode episode(Shipped("paper_ground_truth.yaml", 12.0));
-  Trace trace(Episode::TraceColumns());
+  Trace trace(Episode::TraceColumns(Scenario{}));
   EpisodeOutputs outputs;
   outputs.trace = &trace;
   const EpisodeSummary s = episode.Run(outputs);

@@ -59,7 +59,7 @@ std::string Difference(const std::string& want, const std::string& got, double t
 void ExpectGolden(const std::string& scenario_file, const std::string& golden_name) {
   Scenario sc = LoadScenario(testing::SourceRoot() / "experiments" / scenario_file,
                              std::vector<std::string>{"duration_s=2", "output.trace_rate_hz=20"});
-  Trace trace(Episode::TraceColumns());
+  Trace trace(Episode::TraceColumns(Scenario{}));
   const EpisodeSummary s = Episode(sc).Run(TraceTo(&trace));
   ASSERT_EQ(s.status, RunStatus::kOk) << s.status_detail;
   const fs::path got_file = fs::temp_directory_path() / ("vfgrasp_" + golden_name);

@@ -45,7 +45,8 @@ void ExpectSameSummary(const EpisodeSummary& a, const EpisodeSummary& b) {
 TEST(RoiEquivalence, WholeFig4SeesEveryTagTheWholeImageShows) {
   const Scenario base = Shipped("fig4.yaml", 60.0);
   Episode roi(WithRoi(base, RoiMode::kAuto)), whole(WithRoi(base, RoiMode::kOff));
-  Trace roi_trace(Episode::TraceColumns()), whole_trace(Episode::TraceColumns());
+  Trace roi_trace(Episode::TraceColumns(Scenario{})),
+      whole_trace(Episode::TraceColumns(Scenario{}));
   roi.Reset(TraceTo(&roi_trace));
   whole.Reset(TraceTo(&whole_trace));
   std::int64_t compared = 0, regions = 0, tags_in_regions = 0;
@@ -61,7 +62,7 @@ TEST(RoiEquivalence, WholeFig4SeesEveryTagTheWholeImageShows) {
     ASSERT_EQ(f->index, g->index);
     SCOPED_TRACE(::testing::Message() << "frame " << f->index);
     ++compared;
-    ASSERT_TRUE(g->image.IsWhole(base.camera->camera.intrinsics));
+    ASSERT_TRUE(g->image.IsWhole(base.cameras.front().camera.intrinsics));
     if (f->extent == CaptureExtent::kRegion) {
       ++regions;
       // Every corner of every tag the whole image shows lies inside the region.
@@ -73,7 +74,7 @@ TEST(RoiEquivalence, WholeFig4SeesEveryTagTheWholeImageShows) {
               << "tag " << d.id << " corner " << c << " outside " << f->image.region;
       }
     } else {
-      EXPECT_TRUE(f->image.IsWhole(base.camera->camera.intrinsics));
+      EXPECT_TRUE(f->image.IsWhole(base.cameras.front().camera.intrinsics));
     }
     // The same detections, corner for corner.
     ASSERT_EQ(f->detections.size(), g->detections.size());
@@ -96,7 +97,7 @@ TEST(RoiEquivalence, FrameoutAndSelfOcclusionGiveTheSameTraces) {
   for (const char* name : {"frameout.yaml", "self_occlusion.yaml"}) {
     SCOPED_TRACE(name);
     const Scenario base = Shipped(name, 20.0);
-    Trace a(Episode::TraceColumns()), b(Episode::TraceColumns());
+    Trace a(Episode::TraceColumns(Scenario{})), b(Episode::TraceColumns(Scenario{}));
     const EpisodeSummary with = Episode(WithRoi(base, RoiMode::kAuto)).Run(TraceTo(&a));
     const EpisodeSummary without = Episode(WithRoi(base, RoiMode::kOff)).Run(TraceTo(&b));
     EXPECT_GT(with.capture_extents.at(CaptureExtent::kRegion), 300);
@@ -107,12 +108,12 @@ TEST(RoiEquivalence, FrameoutAndSelfOcclusionGiveTheSameTraces) {
 
 TEST(CameraOverlap, LatencyRunIsTheSameDevelopedOnASecondThread) {
   Scenario base = Shipped("fig4.yaml", 8.0);
-  base.camera->camera.timing.latency_us = 50000;
+  base.cameras.front().camera.timing.latency_us = 50000;
   base.estimation.max_measurement_age_s = 0.3;
   base.estimation.overlap_camera = true;
   Scenario serial = base;
   serial.estimation.overlap_camera = false;
-  Trace a(Episode::TraceColumns()), b(Episode::TraceColumns());
+  Trace a(Episode::TraceColumns(Scenario{})), b(Episode::TraceColumns(Scenario{}));
   const EpisodeSummary overlapped = Episode(base).Run(TraceTo(&a));
   const EpisodeSummary plain = Episode(serial).Run(TraceTo(&b));
   EXPECT_EQ(overlapped.overlapped_frames, overlapped.camera_frames);

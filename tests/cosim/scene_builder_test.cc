@@ -18,11 +18,11 @@ class PaperView : public ::testing::Test {
   void SetUp() override {
     model::ComputeKinematics(hand, testing::Table3Q(), &kin);
     X_WO.translation() = testing::Table3X();
-    X_WC = scenario.camera->camera.mount.pose;
+    X_WC = scenario.cameras.front().camera.mount.pose;
   }
   Eigen::Vector2d Project(const Eigen::Vector3d& p_W) const {
     const Eigen::Vector3d p = X_WC.inverse() * p_W;
-    const cam::Intrinsics& k = scenario.camera->camera.intrinsics;
+    const cam::Intrinsics& k = scenario.cameras.front().camera.intrinsics;
     return Eigen::Vector2d(k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy);
   }
   Scenario scenario =
@@ -32,11 +32,11 @@ class PaperView : public ::testing::Test {
   model::KinematicsData kin{hand};
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_WC;
-  cam::Renderer renderer{scenario.camera->camera};
+  cam::Renderer renderer{scenario.cameras.front().camera};
 };
 
 TEST_F(PaperView, BodiesGetTheirFingersInstanceIds) {
-  const SceneBuilder b(hand, prism, scenario.camera->tags, scenario.look);
+  const SceneBuilder b(hand, prism, scenario.cameras.front().tags, scenario.look);
   for (int body : {0, 1, 2, 3, 4}) EXPECT_EQ(b.BodyInstance(body), instance::kArm);
   for (int body = 5; body < 10; ++body) EXPECT_EQ(b.BodyInstance(body), instance::kFingerBase);
   for (int body = 10; body < 14; ++body) EXPECT_EQ(b.BodyInstance(body), instance::kFingerBase + 1);
@@ -44,7 +44,7 @@ TEST_F(PaperView, BodiesGetTheirFingersInstanceIds) {
 }
 
 TEST_F(PaperView, FingertipsAppearWhereTheyAreWithTheirDepth) {
-  const SceneBuilder b(hand, prism, scenario.camera->tags, scenario.look);
+  const SceneBuilder b(hand, prism, scenario.cameras.front().tags, scenario.look);
   cam::Scene scene;
   b.Build(kin, X_WO, {}, &scene);
   const cam::RenderedFrame f = renderer.Render(scene, X_WC, cam::RenderOutputs::kRgbDepthMask);
@@ -69,13 +69,14 @@ TEST_F(PaperView, FingertipsAppearWhereTheyAreWithTheirDepth) {
 }
 
 TEST_F(PaperView, OccluderOverATagHalvesItsVisibleFraction) {
-  const SceneBuilder b(hand, prism, scenario.camera->tags, scenario.look);
+  const SceneBuilder b(hand, prism, scenario.cameras.front().tags, scenario.look);
   cam::Scene scene;
   b.Build(kin, X_WO, {}, &scene);
   const cam::RenderedFrame clear = renderer.Render(scene, X_WC, cam::RenderOutputs::kRgbDepthMask);
   const Eigen::Isometry3d X_CO = X_WC.inverse() * X_WO;
-  const auto before = cam::ComputeTagVisibility(scenario.camera->camera, scenario.camera->tags,
-                                                X_CO, clear.mask, instance::kObject);
+  const auto before =
+      cam::ComputeTagVisibility(scenario.cameras.front().camera, scenario.cameras.front().tags,
+                                X_CO, clear.mask, instance::kObject);
   // The end-cap tag (id 6) is fully visible from the default camera at the start pose.
   const auto tag6 =
       std::find_if(before.begin(), before.end(), [](const auto& v) { return v.id == 6; });
@@ -86,7 +87,7 @@ TEST_F(PaperView, OccluderOverATagHalvesItsVisibleFraction) {
   EXPECT_GT(tag6->area_px, 500);
   // A thin plate 3 mm in front of the end cap (its plane is y = const, x_T = world x) covering
   // the tag's +x half: x from the tag centre to 10 cm beyond, the tag's whole height.
-  const cam::TagPlacement& t6 = *scenario.camera->tags.FindTag(6);
+  const cam::TagPlacement& t6 = *scenario.cameras.front().tags.FindTag(6);
   const Eigen::Isometry3d X_WT = X_WO * t6.X_OT;
   ASSERT_LT((X_WT.linear().col(0) - Eigen::Vector3d::UnitX()).norm(), 1e-9);
   OccluderPose plate;
@@ -95,8 +96,9 @@ TEST_F(PaperView, OccluderOverATagHalvesItsVisibleFraction) {
   b.Build(kin, X_WO, {plate}, &scene);
   const cam::RenderedFrame covered =
       renderer.Render(scene, X_WC, cam::RenderOutputs::kRgbDepthMask);
-  const auto after = cam::ComputeTagVisibility(scenario.camera->camera, scenario.camera->tags, X_CO,
-                                               covered.mask, instance::kObject);
+  const auto after =
+      cam::ComputeTagVisibility(scenario.cameras.front().camera, scenario.cameras.front().tags,
+                                X_CO, covered.mask, instance::kObject);
   const auto tag6_after =
       std::find_if(after.begin(), after.end(), [](const auto& v) { return v.id == 6; });
   EXPECT_NEAR(tag6_after->visible_fraction, 0.5 * tag6->visible_fraction, 0.08);

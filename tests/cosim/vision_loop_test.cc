@@ -28,8 +28,8 @@ TEST(VisionLoop, UnavailableIntervalMatchesTheFramesWhoseMaskShowsTheTagsCovered
   out.depth_and_mask = true;
   out.on_frame = [&](const CapturedFrame& f, const std::string&) {
     const auto visibility =
-        cam::ComputeTagVisibility(s.camera->camera, s.camera->tags, f.X_WC.inverse() * f.X_WO_true,
-                                  f.image.mask, instance::kObject);
+        cam::ComputeTagVisibility(s.cameras.front().camera, s.cameras.front().tags,
+                                  f.X_WC.inverse() * f.X_WO_true, f.image.mask, instance::kObject);
     bool any_clear = false;
     for (const cam::TagVisibility& v : visibility)
       any_clear = any_clear || (v.faces_camera && v.in_frame_fraction > 0.999 &&
@@ -51,8 +51,8 @@ TEST(VisionLoop, UnavailableIntervalMatchesTheFramesWhoseMaskShowsTheTagsCovered
   // The camera's reported availability, the controller's view: one outage, matching it.
   ASSERT_EQ(summary.outage.unavailable_intervals.size(), 1u);
   const auto [t0, t1] = summary.outage.unavailable_intervals[0];
-  const double frame_period = 1.0 / s.camera->camera.timing.fps;
-  const double latency = UsToSeconds(s.camera->camera.timing.latency_us);
+  const double frame_period = 1.0 / s.cameras.front().camera.timing.fps;
+  const double latency = UsToSeconds(s.cameras.front().camera.timing.latency_us);
   const double tolerance = frame_period + latency + 1.0 / s.controller.rate_hz;
   EXPECT_NEAR(t0, covered_from, tolerance);
   EXPECT_NEAR(t1, covered_to, tolerance);

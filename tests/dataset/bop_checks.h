@@ -67,7 +67,7 @@ PlyMesh ModelWithTags(const PlyMesh& model) {
   const Eigen::Vector3d b = 0.5 * (lo + hi);  // the model frame's origin in the body frame
   PlyMesh out = model;
   const double scale = static_cast<double>(cam::TagTotalWidthCells()) / cam::TagBlackWidthCells();
-  for (const cam::TagPlacement& tag : fig4.camera->tags.tags) {
+  for (const cam::TagPlacement& tag : fig4.cameras.front().tags.tags) {
     const int first = static_cast<int>(out.vertices.size());
     for (const Eigen::Vector3d& c : cam::TagCornersInTag(tag.size_m * scale))
       out.vertices.push_back(1e3 * (tag.X_OT * c - b));

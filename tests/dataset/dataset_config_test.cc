@@ -16,11 +16,11 @@ TEST(DatasetConfig, ShippedDatasetLoads) {
   EXPECT_EQ(c.split, "train");
   EXPECT_GE(c.episodes, 1);
   EXPECT_GE(c.save_every_k_frames, 1);
-  ASSERT_TRUE(c.base.camera.has_value());
-  EXPECT_TRUE(c.base.camera->camera.distortion.IsZero());
+  ASSERT_TRUE(c.base.has_camera());
+  EXPECT_TRUE(c.base.cameras.front().camera.distortion.IsZero());
   // A few thousand frames: episodes x duration x fps / k.
-  const double images =
-      c.episodes * c.EpisodeDuration() * c.base.camera->camera.timing.fps / c.save_every_k_frames;
+  const double images = c.episodes * c.EpisodeDuration() *
+                        c.base.cameras.front().camera.timing.fps / c.save_every_k_frames;
   EXPECT_GE(images, 2000);
   EXPECT_LE(images, 10000);
   const Randomization& r = c.randomize;

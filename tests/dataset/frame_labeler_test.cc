@@ -18,10 +18,11 @@ class Labeler : public ::testing::Test {
  protected:
   void SetUp() override {
     scenario = cosim::LoadScenario(testing::SourceRoot() / "experiments" / "fig4.yaml");
-    camera = scenario.camera->camera;
+    camera = scenario.cameras.front().camera;
     object = testing::PaperPrism();
     bop = MakeBopModel(object);
-    labeler = std::make_unique<FrameLabeler>(camera, object, scenario.camera->tags, bop, config);
+    labeler =
+        std::make_unique<FrameLabeler>(camera, object, scenario.cameras.front().tags, bop, config);
     renderer = std::make_unique<cam::Renderer>(camera);
     X_WO.translation() = scenario.initial.object_position;
     // Looking at face 2 (tags 0 and 1) from 1.2 m along its normal, a little from above.
@@ -53,7 +54,7 @@ class Labeler : public ::testing::Test {
   cam::Scene PrismScene() const {
     cam::Scene scene;
     scene.shapes.push_back(cam::SceneShape::MeshShape(cosim::RenderMesh(object.mesh), X_WO, {}, 1));
-    for (const cam::TagPlacement& tag : scenario.camera->tags.tags) {
+    for (const cam::TagPlacement& tag : scenario.cameras.front().tags.tags) {
       cam::SceneTag s;
       s.tag_id = tag.id;
       s.size_m = tag.size_m;
@@ -168,8 +169,9 @@ TEST_F(Labeler, TruncatedSilhouetteCountsAsOnALargerCanvas) {
 
 TEST_F(Labeler, DetectorOutcomes) {
   cosim::CapturedFrame f = Frame(X_WC);
-  const std::vector<cam::TagVisibility> truth = cam::ComputeTagVisibility(
-      camera, scenario.camera->tags, X_WC.inverse() * X_WO, f.image.mask, cosim::instance::kObject);
+  const std::vector<cam::TagVisibility> truth =
+      cam::ComputeTagVisibility(camera, scenario.cameras.front().tags, X_WC.inverse() * X_WO,
+                                f.image.mask, cosim::instance::kObject);
   ASSERT_TRUE(truth[0].faces_camera && truth[1].faces_camera);
   ASSERT_GE(truth[0].visible_fraction, 0.99);
   ASSERT_GE(truth[1].visible_fraction, 0.99);

@@ -51,8 +51,8 @@ TEST_F(Randomisation, EveryEpisodeIsAValidScenarioInsideTheRanges) {
     EXPECT_LE(Degrees(RotationDistance(s.controller.R_d, base.controller.R_d)),
               r.target->rotation_deg + 1e-9);
     // Camera.
-    const Eigen::Isometry3d& X0 = base.camera->camera.mount.pose;
-    const Eigen::Isometry3d& X = s.camera->camera.mount.pose;
+    const Eigen::Isometry3d& X0 = base.cameras.front().camera.mount.pose;
+    const Eigen::Isometry3d& X = s.cameras.front().camera.mount.pose;
     EXPECT_LE(
         ((X.translation() - X0.translation()).cwiseAbs() - r.camera->position_offset_m).maxCoeff(),
         1e-12);
@@ -77,7 +77,7 @@ TEST_F(Randomisation, EveryEpisodeIsAValidScenarioInsideTheRanges) {
     ASSERT_EQ(s.occluders.size(), 1u);
     EXPECT_LE(s.occluders[0].half_extents_m.maxCoeff(), 0.05 + 1e-12);
     // Noise and blur.
-    const cam::CameraConfig& c = s.camera->camera;
+    const cam::CameraConfig& c = s.cameras.front().camera;
     EXPECT_GE(c.realism.noise_sigma, 1.0);
     EXPECT_LE(c.realism.noise_sigma, 3.0);
     if (c.realism.blur_subframes > 1) {

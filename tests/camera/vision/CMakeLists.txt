@@ -12,6 +12,7 @@ vfgrasp_add_test(camera_vision_test
     tag_detector_test.cc
     aruco_crosscheck_test.cc
     pose_estimator_test.cc
+    multi_view_pose_test.cc
     tag_verifier_test.cc
     vision_pipeline_test.cc
     vision_benchmark_test.cc
