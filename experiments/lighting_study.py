@@ -21,7 +21,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # every face the camera sees, as a lamp beside the camera does.
 FILL = '"scene.fill_light_direction=[-0.36, 0.88, 0.55]"'
 VARIANTS = [
-    ("key light only (fig4 as shipped)", []),
+    ("key light only (the default before)", ['"scene.fill_light_intensity=0"']),
     ("key + fill 0.4 beside the camera", [FILL, '"scene.fill_light_intensity=0.4"']),
     ("key + fill 0.7 beside the camera", [FILL, '"scene.fill_light_intensity=0.7"']),
     ("key + fill 0.4, shadows", [FILL, '"scene.fill_light_intensity=0.4"', '"scene.shadows=true"']),

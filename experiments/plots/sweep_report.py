@@ -3,8 +3,8 @@
 
 Usage: sweep_report.py OUT [NAME]
 Per block: grasp-survival rate (Wilson 95 % interval) and final position error (median with a
-bootstrap 95 % interval) against the block's swept condition, one series per controller; and a
-summary table. Survival means: the run ended "ok" with the grasp kept (all contacts, 0 < dr < 3 cm).
+bootstrap 95 % interval) against the block's swept condition, one series per controller (or, in
+a block that keeps the controller and varies the camera rig, per rig); and a summary table. Survival means: the run ended "ok" with the grasp kept (all contacts, 0 < dr < 3 cm).
 """
 import csv
 import math
@@ -18,8 +18,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 CONTROLLER = "controller.variant"
+RIG = "cameras"  # a rig file (assets/rigs/*.yaml)
 ORDER = ["paper", "hold_last", "grasp_only", "oracle"]
-NOT_AXES = {CONTROLLER, "seed", "camera.realism.seed"}
+NOT_AXES = {CONTROLLER, RIG, "seed", "camera.realism.seed"}
 
 
 def wilson(k, n, z=1.96):
@@ -58,14 +59,27 @@ def as_float(text):
 
 
 def x_axis(rows, parameters):
-    """The block's swept condition: the first parameter besides the controller that varies."""
+    """The block's swept condition: the first numeric parameter besides the controller and the
+    rig that varies."""
     for p in parameters:
         if p in NOT_AXES or p.startswith("camera.realism.blur"):
             continue
-        values = {r[p] for r in rows if r[p] != ""}
-        if len(values) > 1:
+        values = {as_float(r[p]) for r in rows if r[p] != ""}
+        if len(values) > 1 and None not in values:
             return p
     return None
+
+
+def series_of(rows, parameters):
+    """What the block's series are: the controller, or the rig when only the rig varies."""
+    if RIG in parameters and len({r[RIG] for r in rows}) > 1 and \
+            len({r.get(CONTROLLER, "") for r in rows}) == 1:
+        return RIG
+    return CONTROLLER
+
+
+def series_label(key, value):
+    return os.path.splitext(os.path.basename(value))[0] if key == RIG else value
 
 
 def fmt_ci(v, lo, hi, scale=1.0, digits=1):
@@ -91,21 +105,22 @@ def main():
              "0 < dr < 30 mm) the whole run; 95 % intervals: Wilson for rates, bootstrap "
              "(2000 resamples, seeded) for medians. Errors are the true pose's at the end of the "
              "run.", ""]
-    table = ["| block | condition | controller | episodes | survival | final position error [mm] "
-             "| final attitude error [deg] | error at recovery [mm] | max error while lost [mm] "
-             "| reacquired | switches |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    table = ["| block | condition | controller / rig | episodes | survival | final position error "
+             "[mm] | final attitude error [deg] | error at recovery [mm] | max error while lost "
+             "[mm] | unavailable [s] | reacquired | switches |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for block in blocks:
         brows = [r for r in rows if r["block"] == block]
         axis = x_axis(brows, parameters)
-        controllers = sorted({r.get(CONTROLLER, "") for r in brows},
+        key = series_of(brows, parameters)
+        controllers = sorted({r.get(key, "") for r in brows},
                              key=lambda c: ORDER.index(c) if c in ORDER else len(ORDER))
         xs = sorted({as_float(r[axis]) for r in brows if axis and as_float(r[axis]) is not None})
         fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))
         for ci, c in enumerate(controllers):
             surv, err = [], []
             for x in xs or [None]:
-                sel = [r for r in brows if r.get(CONTROLLER, "") == c and
+                sel = [r for r in brows if r.get(key, "") == c and
                        (x is None or as_float(r[axis]) == x)]
                 ok = [r for r in sel if r["status"] == "ok" and r["grasp_kept"] == "1"]
                 p, lo, hi = wilson(len(ok), len(sel))
@@ -119,24 +134,27 @@ def main():
                 lost = [as_float(r["max_position_error_during_outage_m"]) for r in sel
                         if as_float(r["max_position_error_during_outage_m"]) is not None]
                 reacq = sum(r["reacquired"] == "1" for r in sel)
+                unavailable = median([as_float(r["unavailable_total_s"]) for r in sel
+                                      if as_float(r["unavailable_total_s"]) is not None])
                 switches = median([as_float(r["switch_count"]) for r in sel])
                 surv.append((p, lo, hi))
                 err.append((m, mlo, mhi))
                 cond = "-" if x is None else f"{axis} = {x:g}"
                 table.append(
-                    f"| {block} | {cond} | {c or '-'} | {len(sel)} | "
+                    f"| {block} | {cond} | {series_label(key, c) or '-'} | {len(sel)} | "
                     f"{fmt_ci(p, lo, hi, 100, 0)} % | {fmt_ci(m, mlo, mhi, 1e3)} | "
                     f"{median(att):.2f} | {median(rec) * 1e3:.1f} | {median(lost) * 1e3:.1f} | "
-                    f"{reacq}/{len(sel)} | {switches:.0f} |".replace("nan", "-"))
+                    f"{unavailable:.2f} | {reacq}/{len(sel)} | {switches:.0f} |"
+                    .replace("nan", "-"))
             if xs:
                 offs = (ci - (len(controllers) - 1) / 2) * 0.02 * (max(xs) - min(xs) or 1)
                 xx = [x + offs for x in xs]
                 ax[0].errorbar(xx, [s[0] for s in surv], yerr=[[s[0] - s[1] for s in surv],
-                               [s[2] - s[0] for s in surv]], marker="o", capsize=3, label=c)
+                               [s[2] - s[0] for s in surv]], marker="o", capsize=3, label=series_label(key, c))
                 ax[1].errorbar(xx, [1e3 * e[0] for e in err],
                                yerr=[[1e3 * (e[0] - e[1]) for e in err],
                                      [1e3 * (e[2] - e[0]) for e in err]],
-                               marker="o", capsize=3, label=c)
+                               marker="o", capsize=3, label=series_label(key, c))
         if xs:
             ax[0].set_xlabel(axis)
             ax[1].set_xlabel(axis)

@@ -74,9 +74,12 @@ struct SceneLook {
   Eigen::Vector3f background_rgb = Eigen::Vector3f(0.55f, 0.6f, 0.65f);
   Eigen::Vector3d light_direction = Eigen::Vector3d(-0.4, 0.3, -1.0);  ///< the key light's travel
   float light_intensity = 1.0f;
-  /// A fill light (world frame, the direction it travels); off at intensity 0.
-  Eigen::Vector3d fill_light_direction = Eigen::Vector3d(0.0, 0.0, 1.0);
-  float fill_light_intensity = 0.0f;
+  /// A fill light (world frame, the direction it travels; off at intensity 0). The default is a
+  /// lab's lamp beside the default camera, travelling along its view: with the key light alone
+  /// (from above) the prism's bottom face is lit by the ambient term only and its tag is missed
+  /// on a third of the frames where it is fully visible (README, "Light").
+  Eigen::Vector3d fill_light_direction = Eigen::Vector3d(-0.36, 0.88, 0.55);
+  float fill_light_intensity = 0.4f;
   float ambient = 1.0f;  ///< scales every material's ambient term
   bool shadows = false;  ///< the key light casts shadows
   bool table = false;

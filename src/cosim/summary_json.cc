@@ -39,6 +39,22 @@ nlohmann::json Legend(const std::map<int, std::string>& legend) {
   return j;
 }
 
+// Each camera of a rig over the run (rigs of two or more cameras).
+nlohmann::json CameraStatsJson(const std::vector<CameraStats>& cameras) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const CameraStats& c : cameras) {
+    nlohmann::json reasons = nlohmann::json::object();
+    for (const auto& [reason, count] : c.unavailable_reasons) reasons[EnumName(reason)] = count;
+    out.push_back({{"name", c.name},
+                   {"role", EnumName(c.role)},
+                   {"frames", c.frames},
+                   {"valid_frames", c.valid_frames},
+                   {"unavailable_reasons", reasons},
+                   {"fused_contributions", c.fused_contributions}});
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json SummaryToJson(const EpisodeSummary& s) {
@@ -80,6 +96,7 @@ nlohmann::json SummaryToJson(const EpisodeSummary& s) {
   for (const auto& [extent, count] : s.capture_extents) extents[EnumName(extent)] = count;
   j["capture_extents"] = extents;
   j["region_pixels"] = s.region_pixels;
+  if (s.cameras.size() > 1) j["cameras"] = CameraStatsJson(s.cameras);
   j["trace_unavailable_reason_codes"] = Legend(AvailabilityCodeLegend());
   j["trace_mode_codes"] = Legend(EnumCodeLegend<control::ControlMode>());
   const StageTimes& st = s.stage_times;
