@@ -29,8 +29,21 @@ struct Candidate {
 
 class JointFit {
  public:
-  explicit JointFit(std::span<const PoseView> views) : views_(views) {
+  // `noise_floor_px`: the smallest corner noise a tag's weight assumes.
+  JointFit(std::span<const PoseView> views, double noise_floor_px)
+      : views_(views), noise_floor_px_(noise_floor_px) {
     for (const PoseView& v : views) X_CW_.push_back(v.X_WC.inverse());
+  }
+
+  // A tag's corners count by the inverse of the noise its verifier saw on them: the largest of
+  // the floor, its edges' spread and its edges' offset at the corners.
+  double Weight(const Observation& o) const {
+    return 1.0 / std::max({noise_floor_px_, o.tag->edge_noise_px, o.tag->corner_offset_px});
+  }
+  double WeightedCost(const Eigen::Isometry3d& X_WO, std::span<const Observation> obs) const {
+    double sum = 0.0;
+    for (const Observation& o : obs) sum += Weight(o) * Weight(o) * SquaredError(X_WO, o);
+    return sum;
   }
 
   // Sum of squared pixel errors of one tag's corners under X_WO.
@@ -55,9 +68,10 @@ class JointFit {
     return std::sqrt(sum / (4.0 * static_cast<double>(obs.size())));
   }
 
-  // Residuals and their Jacobian with respect to (w, v) of R <- Exp(w) R, x <- x + v (world).
+  // Residuals and their Jacobian with respect to (w, v) of R <- Exp(w) R, x <- x + v (world),
+  // each tag's rows scaled by `weighted` ? Weight : 1.
   void Linearise(const Eigen::Isometry3d& X_WO, std::span<const Observation> obs,
-                 Eigen::MatrixXd* J, Eigen::VectorXd* r) const {
+                 Eigen::MatrixXd* J, Eigen::VectorXd* r, bool weighted) const {
     J->resize(8 * static_cast<Eigen::Index>(obs.size()), 6);
     r->resize(8 * static_cast<Eigen::Index>(obs.size()));
     Eigen::Index row = 0;
@@ -74,31 +88,37 @@ class JointFit {
         J->block<2, 3>(row, 3) = P * R_CW;
         (*r)(row) = k.fx * p.x() / p.z() + k.cx - o.tag->ideal[c].x();
         (*r)(row + 1) = k.fy * p.y() / p.z() + k.cy - o.tag->ideal[c].y();
+        if (weighted) {
+          J->block<2, 6>(row, 0) *= Weight(o);
+          r->segment<2>(row) *= Weight(o);
+        }
       }
     }
   }
 
-  // Levenberg-Marquardt over all corners of `obs`, from X_WO.
+  // Levenberg-Marquardt over all corners of `obs` (weighted), from X_WO.
   Candidate Refine(const Eigen::Isometry3d& start, std::span<const Observation> obs) const {
-    Candidate best{start, Rms(start, obs)};
+    Eigen::Isometry3d best = start;
+    double cost = WeightedCost(start, obs);
     double lambda = 1e-3;
     Eigen::MatrixXd J;
     Eigen::VectorXd r;
-    for (int iteration = 0; iteration < 50 && best.rms < kBehindCamera; ++iteration) {
-      Linearise(best.X_WO, obs, &J, &r);
+    for (int iteration = 0; iteration < 50 && Rms(best, obs) < kBehindCamera; ++iteration) {
+      Linearise(best, obs, &J, &r, true);
       const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
       const Eigen::Matrix<double, 6, 1> g = J.transpose() * r;
       Eigen::Matrix<double, 6, 6> H = JtJ;
       H.diagonal() += lambda * JtJ.diagonal().cwiseMax(1e-12);
       const Eigen::Matrix<double, 6, 1> step = -H.ldlt().solve(g);
       if (!step.allFinite()) break;
-      Candidate next = best;
-      next.X_WO.linear() = ExpSO3(step.head<3>()) * best.X_WO.linear();
-      next.X_WO.translation() += step.tail<3>();
-      next.rms = Rms(next.X_WO, obs);
-      if (next.rms < best.rms) {
-        const bool converged = best.rms - next.rms < 1e-12 * std::max(1.0, best.rms);
+      Eigen::Isometry3d next = best;
+      next.linear() = ExpSO3(step.head<3>()) * best.linear();
+      next.translation() += step.tail<3>();
+      const double next_cost = WeightedCost(next, obs);
+      if (next_cost < cost) {
+        const bool converged = cost - next_cost < 1e-12 * std::max(1.0, cost);
         best = next;
+        cost = next_cost;
         lambda = std::max(lambda / 10.0, 1e-9);
         if (converged || step.norm() < 1e-12) break;
       } else {
@@ -106,7 +126,7 @@ class JointFit {
         if (lambda > 1e9) break;
       }
     }
-    return best;
+    return {best, Rms(best, obs)};
   }
 
   // The two IPPE solutions of one tag, as world-frame object poses.
@@ -167,7 +187,7 @@ class JointFit {
                                   double sigma_px) const {
     Eigen::MatrixXd J;
     Eigen::VectorXd r;
-    Linearise(X_WO, obs, &J, &r);
+    Linearise(X_WO, obs, &J, &r, false);
     const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
     const Eigen::Matrix<double, 6, 6> cov =
         sigma_px * sigma_px * JtJ.completeOrthogonalDecomposition().pseudoInverse();
@@ -179,6 +199,7 @@ class JointFit {
 
  private:
   std::span<const PoseView> views_;
+  double noise_floor_px_;
   std::vector<Eigen::Isometry3d> X_CW_;
 };
 
@@ -195,7 +216,7 @@ std::string TagList(std::span<const Observation> obs) {
 class MultiViewFit {
  public:
   MultiViewFit(const PoseEstimatorConfig& g, std::span<const PoseView> views, TimeUs t)
-      : g_(g), views_(views), t_(t), fit_(views) {
+      : g_(g), views_(views), t_(t), fit_(views, g.corner_noise_px) {
     for (std::size_t v = 0; v < views.size(); ++v) {
       for (const GatedTag& tag : views[v].gated.tags) obs_.push_back({v, &tag});
       rejected_.insert(rejected_.end(), views[v].gated.rejected.begin(),

@@ -6,11 +6,15 @@
 // Method. Every gated tag's two IPPE solutions, taken into the world through its camera's pose
 // X_WC, seed candidates scored on all corners of all views; the best is refined by
 // Levenberg-Marquardt over all corners (the pose perturbed as R <- Exp(w) R, x <- x + v in the
-// world). While one tag, or all corners together, fit worse than their gates, the tag that
-// disagrees most is dropped and the fit repeated. The planar ambiguity (a second distinct
-// candidate fitting about as well), the predicted precision (covariance from the stacked
-// Jacobians of all views) and the consistency with the previous estimate follow as for one
-// camera. Each view's outcome says which of its tags were used, or why it gave nothing.
+// world), each tag's corners weighted by 1 / the noise its edge verifier measured on them (the
+// largest of pose.corner_noise_px, the edges' spread and their offset at the corners: a tag seen
+// at a grazing angle from one camera counts less than a frontal one from another; unweighted,
+// fig4's two-camera rig gave a worse attitude than the front camera alone). While one tag, or all
+// corners together, fit worse than their gates, the tag that disagrees most is dropped and the fit
+// repeated. The planar ambiguity (a second distinct candidate fitting about as well), the predicted
+// precision (covariance from the stacked Jacobians of all views) and the consistency with the
+// previous estimate follow as for one camera. Each view's outcome says which of its tags were used,
+// or why it gave nothing.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -22,6 +22,7 @@ struct UsableTag {
   const TagPlacement* placement = nullptr;
   double decision_margin = 0.0;
   double edge_noise_px = 0.0;        // the verifier's spread of edge positions (0 if not verified)
+  double corner_offset_px = 0.0;     // the verifier's largest edge offset at the corners
   std::array<cv::Point2d, 4> ideal;  // undistorted pixels
   std::array<cv::Point3d, 4> p_O;    // corners in the object frame
 };
@@ -474,7 +475,10 @@ class PoseFit {
     UsableTag t;
     t.placement = layout_.FindTag(d.id);
     t.decision_margin = d.decision_margin;
-    if (d.edge.verified) t.edge_noise_px = d.edge.residual_sigma_px;
+    if (d.edge.verified) {
+      t.edge_noise_px = d.edge.residual_sigma_px;
+      t.corner_offset_px = d.edge.max_offset_px;
+    }
     for (int c = 0; c < 4; ++c) t.ideal[c] = ideal[c];
     const std::array<Eigen::Vector3d, 4> p_O = TagCornersInObject(*t.placement);
     for (int c = 0; c < 4; ++c) t.p_O[c] = {p_O[c].x(), p_O[c].y(), p_O[c].z()};
@@ -572,6 +576,7 @@ GatedTags PoseEstimator::GateTags(std::span<const TagDetection> detections,
     g.X_OT = u.placement->X_OT;
     g.decision_margin = u.decision_margin;
     g.edge_noise_px = u.edge_noise_px;
+    g.corner_offset_px = u.corner_offset_px;
     for (int c = 0; c < 4; ++c) {
       g.ideal[c] = {u.ideal[c].x, u.ideal[c].y};
       g.p_O[c] = {u.p_O[c].x, u.p_O[c].y, u.p_O[c].z};

@@ -230,6 +230,9 @@ struct GatedTag {
   Eigen::Isometry3d X_OT = Eigen::Isometry3d::Identity();  ///< the tag's frame in the object
   double decision_margin = 0.0;
   double edge_noise_px = 0.0;  ///< the verifier's spread of edge positions (0 if not verified)
+  /// The verifier's largest distance between a detected edge and the image's step at its ends
+  /// (EdgeCheck::max_offset_px; 0 if not verified): how far off its corners may be.
+  double corner_offset_px = 0.0;
   std::array<Eigen::Vector2d, 4> ideal;  ///< undistorted pixels
   std::array<Eigen::Vector3d, 4> p_O;    ///< the same corners in the object frame
 };

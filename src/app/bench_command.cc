@@ -181,9 +181,24 @@ nlohmann::json CaptureExtentsJson(const cosim::EpisodeSummary& s) {
 
 }  // namespace
 
+namespace {
+
+// Each camera of the rig: name, role, frames rendered.
+nlohmann::json RigFramesJson(const cosim::EpisodeSummary& s) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const cosim::CameraStats& c : s.cameras)
+    out.push_back({{"name", c.name}, {"role", EnumName(c.role)}, {"frames", c.frames}});
+  return out;
+}
+
+}  // namespace
+
 int BenchLoopCommand(const BenchLoopOptions& options) {
   CheckOut(options.out, kBenchLoop);
-  cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
+  std::vector<std::string> overrides;
+  if (options.rig)
+    overrides.push_back("cameras=" + std::filesystem::absolute(*options.rig).string());
+  cosim::Scenario scenario = cosim::LoadScenario(options.scenario, overrides);
   scenario.duration_s = options.duration_s;
   if (!scenario.has_camera())
     throw vfg::ConfigError(scenario.file.string(), 0, "camera",
@@ -192,7 +207,9 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
     scenario.estimation.roi.mode =
         options.roi == "off" ? cosim::RoiMode::kOff : cosim::RoiMode::kAuto;
   cosim::Episode episode(scenario);
-  const cosim::EpisodeSummary s = episode.Run();
+  cosim::EpisodeOutputs outputs;
+  outputs.record_cameras = true;
+  const cosim::EpisodeSummary s = episode.Run(outputs);
   const cosim::StageTimes& st = s.stage_times;
   const double other = s.wall_time_s - st.physics - st.control - st.scene - st.render - st.detect -
                        st.pose - st.video;
@@ -205,6 +222,12 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
       EnumName(s.status));
   fmt::print("  real-time factor {:.2f} ({:.2f} s wall, {} frames)\n", s.real_time_factor,
              s.wall_time_s, s.camera_frames);
+  if (s.cameras.size() > 1) {
+    fmt::print("  rig:");
+    for (const cosim::CameraStats& c : s.cameras)
+      fmt::print(" {} ({}, {} frames)", c.name, EnumName(c.role), c.frames);
+    fmt::print("\n");
+  }
   const auto row = [&](const char* name, double t, std::int64_t count, const char* per) {
     fmt::print("  {:<9} {:7.2f} s  {:5.1f} %  {:7.3f} ms per {}\n", name, t,
                100 * t / s.wall_time_s,
@@ -242,6 +265,8 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
         {"wall_time_s", s.wall_time_s},
         {"real_time_factor", s.real_time_factor},
         {"camera_frames", s.camera_frames},
+        {"rig", options.rig ? options.rig->string() : ""},
+        {"rig_frames", RigFramesJson(s)},
         {"capture_extents", CaptureExtentsJson(s)},
         {"mean_region_fraction", region_fraction},
         {"stage_wall_time_s",

@@ -36,6 +36,9 @@ struct BenchLoopOptions {
   std::filesystem::path sim_scenario;
   double duration_s = 20.0;
   std::string roi;  ///< "auto" | "off" replaces estimation.roi.mode; empty: the scenario's
+  /// A camera rig file (assets/rigs/) replacing the scenario's cameras; its record-only cameras
+  /// render every frame too (as for a video), so their cost is in the figure.
+  std::optional<std::filesystem::path> rig;
   std::optional<std::filesystem::path> out;  ///< writes bench_loop.json there
 };
 

@@ -209,6 +209,11 @@ int main(int argc, char** argv) {
       ->add_option("--roi", bench_loop.roi,
                    "Region of interest: auto | off (default: the scenario's estimation.roi)")
       ->check(CLI::IsMember({"auto", "off"}));
+  bench_loop_cmd
+      ->add_option("--rig", bench_loop.rig,
+                   "Camera rig file replacing the scenario's cameras (e.g. assets/rigs/two.yaml); "
+                   "its record-only cameras render every frame")
+      ->check(CLI::ExistingFile);
   bench_loop_cmd->add_option("--out", bench_loop_out, "Folder for bench_loop.json");
 
   vfg::app::BenchSweepOptions bench_sweep;

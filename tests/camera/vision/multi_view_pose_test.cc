@@ -1,6 +1,7 @@
 // The joint fit over several cameras: on renders of the prism from two viewpoints with exact
 // ground truth it beats each camera alone; each view's outcome says what it gave; a view whose
-// corners disagree with the others is dropped; one view alone gives the single-camera pose.
+// corners disagree with the others is dropped; one view alone, its tags weighted equally, gives
+// the single-camera pose.
 #include "camera/vision/multi_view_pose.h"
 
 #include <gtest/gtest.h>
@@ -162,7 +163,13 @@ TEST(MultiViewPose, OneViewGivesTheSingleCameraPose) {
     const TestView v = Shoot(sc, layout, X_WC, X_WO);
     PoseEstimatorState s1, s2;
     const PoseResult single = estimator.Estimate(v.detections, 0, X_WC, &s1);
-    const std::vector<PoseView> views = {ToPoseView(estimator, v)};
+    std::vector<PoseView> views = {ToPoseView(estimator, v)};
+    // Equal weights (the joint fit weighs each tag by the noise its verifier saw; the single
+    // camera's fit does not): then the two minimise the same sum. The precision uses the
+    // largest edge noise in both, so every tag gets that one.
+    double noise = 0.0;
+    for (const GatedTag& t : views[0].gated.tags) noise = std::max(noise, t.edge_noise_px);
+    for (GatedTag& t : views[0].gated.tags) t.edge_noise_px = noise, t.corner_offset_px = 0.0;
     const MultiViewPose joint = EstimateMultiView(PoseEstimatorConfig{}, views, 0, &s2);
     ASSERT_EQ(single.index(), joint.result.index());
     const ObjectPoseMeasurement *a = Measurement(single), *b = Measurement(joint.result);
