@@ -113,8 +113,9 @@ def main():
         brows = [r for r in rows if r["block"] == block]
         axis = x_axis(brows, parameters)
         key = series_of(brows, parameters)
-        controllers = sorted({r.get(key, "") for r in brows},
-                             key=lambda c: ORDER.index(c) if c in ORDER else len(ORDER))
+        first_seen = list(dict.fromkeys(r.get(key, "") for r in brows))  # rigs: file order
+        controllers = sorted(first_seen, key=lambda c: ORDER.index(c) if c in ORDER
+                             else len(ORDER) + first_seen.index(c))
         xs = sorted({as_float(r[axis]) for r in brows if axis and as_float(r[axis]) is not None})
         fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))
         for ci, c in enumerate(controllers):

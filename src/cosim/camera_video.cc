@@ -152,7 +152,13 @@ void CameraVideo::Add(const CapturedFrame& frame, const std::string& mode,
   cv::Mat& slot = tiles_[static_cast<std::size_t>(tile)];
   if (img.size() != slot.size()) cv::resize(img, img, slot.size(), 0, 0, cv::INTER_AREA);
   slot = img;
-  if (tile != 0) return;
+  if (tile == 0) first_camera_updated_ = true;
+}
+
+void CameraVideo::Flush() {
+  if (!first_camera_updated_) return;
+  first_camera_updated_ = false;
+  const cv::Mat& slot = tiles_.front();
   if (tiles_.size() == 1) {
     writer_->write(slot);
   } else {

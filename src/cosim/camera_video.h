@@ -37,10 +37,13 @@ class CameraVideo {
   ~CameraVideo();
 
   /// Takes camera `frame.camera`'s frame with overlays; `mode` is the controller's current mode
-  /// (e.g. "object"), `frusta` what this camera draws. A frame of the first camera writes the
-  /// video's next frame.
+  /// (e.g. "object"), `frusta` what this camera draws.
   void Add(const CapturedFrame& frame, const std::string& mode,
            const std::vector<CameraFrustum>& frusta = {});
+  /// Writes the video's next frame if the first camera gave a new one since the last call (the
+  /// episode calls it once every camera has taken the frames due at a time, so that the tiles
+  /// of cameras capturing at the same instant show the same instant).
+  void Flush();
   int frames() const { return frames_; }
 
  private:
@@ -53,6 +56,7 @@ class CameraVideo {
   std::unique_ptr<cv::VideoWriter> writer_;
   int columns_ = 1;
   int frames_ = 0;
+  bool first_camera_updated_ = false;
 };
 
 }  // namespace vfg::cosim

@@ -206,6 +206,7 @@ void Episode::CaptureStage(TimeUs t) {
   for (std::size_t i = 0; i < l.rigs.size(); ++i)
     if (l.rigs[i] && l.rigs[i]->Observe(t, sim_->q(), sim_->object().X_WO, scenario_.occluders))
       CountFrame(i);
+  if (l.video) l.video->Flush();
 }
 
 void Episode::CountFrame(std::size_t i) {
@@ -455,6 +456,7 @@ bool Episode::End() {
     if (l.rigs[i]->estimates())
       s.cameras[i].fused_contributions = l.gate->contributions(estimating++);
   }
+  if (l.video) l.video->Flush();
   if (l.outputs.progress) l.outputs.progress(s.sim_time_s);
   return false;
 }

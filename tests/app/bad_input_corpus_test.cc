@@ -647,6 +647,10 @@ void CommandLineCases(std::vector<Case>* cases) {
   set("huge_latency", "camera.timing.latency_s=1e300",
       {"key 'camera.timing.latency_s'", by + "camera.timing.latency_s=1e300'", "outside"});
   set("vision_directory", "estimation.vision=/tmp", {"key 'estimation.vision'", "is a directory"});
+  set("rig_missing", "cameras=/nonexistent/rig.yaml", {"key 'cameras'", "/nonexistent/rig.yaml"});
+  set("rig_bad_role", "cameras=[{name: a, role: watch, model: x, tags: y}]",
+      {"key 'cameras[0].role'", "watch"});
+  set("rig_unnamed", "cameras=[{model: x, tags: y}]", {"each camera of a rig needs a name"});
 
   // --out that cannot be written: empty, an existing file, a folder vfgrasp did not write.
   const std::string existing = kDir + "/existing.txt", foreign = kDir + "/foreign";
