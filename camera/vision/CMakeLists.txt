@@ -6,6 +6,7 @@ add_library(vfgrasp_camera_vision
   tag_verifier.cc
   pose_estimator.cc
   multi_view_pose.cc
+  pose_gates.cc
   vision_pipeline.cc
   vision_benchmark.cc
 )

@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "camera/opencv_camera.h"
+#include "camera/vision/pose_gates.h"
 #include "core/rotation.h"
 
 namespace vfg::cam {
@@ -188,13 +189,7 @@ class JointFit {
     Eigen::MatrixXd J;
     Eigen::VectorXd r;
     Linearise(X_WO, obs, &J, &r, false);
-    const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
-    const Eigen::Matrix<double, 6, 6> cov =
-        sigma_px * sigma_px * JtJ.completeOrthogonalDecomposition().pseudoInverse();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> rot(cov.topLeftCorner<3, 3>());
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pos(cov.bottomRightCorner<3, 3>());
-    return {std::sqrt(std::max(0.0, pos.eigenvalues().maxCoeff())),
-            std::sqrt(std::max(0.0, rot.eigenvalues().maxCoeff()))};
+    return PoseSigmaFromNormalMatrix(J.transpose() * J, sigma_px);
   }
 
  private:
@@ -297,8 +292,7 @@ class MultiViewFit {
   std::optional<PoseResult> Choose(const PoseEstimatorState::Accepted* prev) {
     chosen_ = candidates_[0];
     if (!(candidates_.size() > 1 &&
-          candidates_[1].rms <
-              g_.ambiguity_ratio * std::max(candidates_[0].rms, g_.corner_noise_px)))
+          CandidatesAmbiguous(g_, candidates_[0].rms, candidates_[1].rms)))
       return std::nullopt;
     ambiguous_ = true;
     if (prev != nullptr) {
@@ -311,35 +305,20 @@ class MultiViewFit {
     }
     const double apart =
         Degrees(RotationDistance(candidates_[0].X_WO.linear(), candidates_[1].X_WO.linear()));
-    if (apart > g_.max_unresolved_ambiguity_deg)
-      return Unavailable(
-          UnavailableReason::kAmbiguous,
-          fmt::format("tags [{}]: two poses {} deg apart fit equally well (RMS {} vs {} px) "
-                      "and there is no previous estimate",
-                      TagList(obs_), vfg::FormatNumber(apart),
-                      vfg::FormatNumber(candidates_[0].rms),
-                      vfg::FormatNumber(candidates_[1].rms)));
+    if (auto f =
+            UnresolvedAmbiguity(g_, TagList(obs_), apart, candidates_[0].rms, candidates_[1].rms))
+      return Unavailable(f->reason, f->detail);
     resolution_ = AmbiguityResolution::kUnresolved;
     return std::nullopt;
   }
 
   std::optional<PoseResult> CheckPrecision(double* sigma_t, double* sigma_r) const {
-    if (chosen_.rms > g_.max_reprojection_rms_px)
-      return Unavailable(UnavailableReason::kReprojectionError,
-                         fmt::format("tags [{}]: RMS reprojection error {} px > {} px",
-                                     TagList(obs_), vfg::FormatNumber(chosen_.rms),
-                                     vfg::FormatNumber(g_.max_reprojection_rms_px)));
     double noise = std::max(g_.corner_noise_px, chosen_.rms);
     for (const Observation& o : obs_) noise = std::max(noise, o.tag->edge_noise_px);
-    std::tie(*sigma_t, *sigma_r) = fit_.Sigma(chosen_.X_WO, obs_, noise);
-    if (*sigma_t > g_.max_translation_sigma_m || Degrees(*sigma_r) > g_.max_rotation_sigma_deg)
-      return Unavailable(
-          UnavailableReason::kImprecise,
-          fmt::format("tags [{}]: predicted 1-sigma error {} mm, {} deg (allowed {} mm, {} deg)",
-                      TagList(obs_), vfg::FormatNumber(1000.0 * *sigma_t),
-                      vfg::FormatNumber(Degrees(*sigma_r)),
-                      vfg::FormatNumber(1000.0 * g_.max_translation_sigma_m),
-                      vfg::FormatNumber(g_.max_rotation_sigma_deg)));
+    if (chosen_.rms <= g_.max_reprojection_rms_px)
+      std::tie(*sigma_t, *sigma_r) = fit_.Sigma(chosen_.X_WO, obs_, noise);
+    if (auto f = FitAndPrecision(g_, TagList(obs_), chosen_.rms, *sigma_t, *sigma_r))
+      return Unavailable(f->reason, f->detail);
     return std::nullopt;
   }
 
@@ -348,16 +327,9 @@ class MultiViewFit {
     const double dt = UsToSeconds(t_ - prev->t_capture_us);
     const double moved = (chosen_.X_WO.translation() - prev->X_WO->translation()).norm();
     const double turned = Degrees(RotationDistance(chosen_.X_WO.linear(), prev->X_WO->linear()));
-    const PoseEstimatorConfig::Consistency& c = g_.consistency;
-    const double max_moved = c.max_translation_m + c.max_speed_m_s * dt;
-    const double max_turned = c.max_rotation_deg + c.max_angular_speed_deg_s * dt;
-    if (!(moved > max_moved || turned > max_turned)) return std::nullopt;
-    return Unavailable(
-        UnavailableReason::kInconsistentJump,
-        fmt::format("tags [{}]: moved {} m and turned {} deg in {} s (allowed {} m, {} deg)",
-                    TagList(obs_), vfg::FormatNumber(moved), vfg::FormatNumber(turned),
-                    vfg::FormatNumber(dt), vfg::FormatNumber(max_moved),
-                    vfg::FormatNumber(max_turned)));
+    if (auto f = ConsistencyJump(g_, TagList(obs_), moved, turned, dt))
+      return Unavailable(f->reason, f->detail);
+    return std::nullopt;
   }
 
   ObjectPoseMeasurement Accept(double sigma_t, double sigma_r) {

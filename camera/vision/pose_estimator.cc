@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "camera/opencv_camera.h"
+#include "camera/vision/pose_gates.h"
 #include "core/error.h"
 #include "core/rotation.h"
 
@@ -194,12 +195,7 @@ std::pair<double, double> PoseSigma(const Eigen::Isometry3d& X_CO, std::span<con
       JtJ += J.transpose() * J;
     }
   }
-  const Eigen::Matrix<double, 6, 6> cov =
-      sigma_px * sigma_px * JtJ.completeOrthogonalDecomposition().pseudoInverse();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> rot(cov.topLeftCorner<3, 3>());
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pos(cov.bottomRightCorner<3, 3>());
-  return {std::sqrt(std::max(0.0, pos.eigenvalues().maxCoeff())),
-          std::sqrt(std::max(0.0, rot.eigenvalues().maxCoeff()))};
+  return PoseSigmaFromNormalMatrix(JtJ, sigma_px);
 }
 
 // The same, with OpenCV's failures on degenerate corners (thrown) turned into "no candidate".
@@ -377,8 +373,7 @@ class PoseFit {
                                    const std::vector<UsableTag>& tags, const Previous& prev,
                                    Choice* choice) const {
     choice->chosen = candidates[0];
-    if (!(candidates.size() > 1 &&
-          candidates[1].rms < g_.ambiguity_ratio * std::max(candidates[0].rms, g_.corner_noise_px)))
+    if (!(candidates.size() > 1 && CandidatesAmbiguous(g_, candidates[0].rms, candidates[1].rms)))
       return std::nullopt;
     choice->ambiguous = true;
     if (prev.accepted != nullptr) {
@@ -391,13 +386,9 @@ class PoseFit {
     }
     const double apart =
         Degrees(RotationDistance(candidates[0].X_CO.linear(), candidates[1].X_CO.linear()));
-    if (apart > g_.max_unresolved_ambiguity_deg)
-      return Unavailable(
-          UnavailableReason::kAmbiguous,
-          fmt::format("tags [{}]: two poses {} deg apart fit equally well (RMS {} vs {} px) "
-                      "and there is no previous estimate",
-                      TagList(tags), vfg::FormatNumber(apart), vfg::FormatNumber(candidates[0].rms),
-                      vfg::FormatNumber(candidates[1].rms)));
+    if (auto f =
+            UnresolvedAmbiguity(g_, TagList(tags), apart, candidates[0].rms, candidates[1].rms))
+      return Unavailable(f->reason, f->detail);
     choice->resolution = AmbiguityResolution::kUnresolved;
     return std::nullopt;
   }
@@ -406,22 +397,12 @@ class PoseFit {
   std::optional<PoseResult> CheckPrecision(const Choice& choice, const std::vector<UsableTag>& tags,
                                            double* sigma_t, double* sigma_r) const {
     const Candidate& chosen = choice.chosen;
-    if (chosen.rms > g_.max_reprojection_rms_px)
-      return Unavailable(UnavailableReason::kReprojectionError,
-                         fmt::format("tags [{}]: RMS reprojection error {} px > {} px",
-                                     TagList(tags), vfg::FormatNumber(chosen.rms),
-                                     vfg::FormatNumber(g_.max_reprojection_rms_px)));
     double corner_noise = std::max(g_.corner_noise_px, chosen.rms);
     for (const UsableTag& t : tags) corner_noise = std::max(corner_noise, t.edge_noise_px);
-    std::tie(*sigma_t, *sigma_r) = PoseSigma(chosen.X_CO, tags, k_, corner_noise);
-    if (*sigma_t > g_.max_translation_sigma_m || Degrees(*sigma_r) > g_.max_rotation_sigma_deg)
-      return Unavailable(
-          UnavailableReason::kImprecise,
-          fmt::format("tags [{}]: predicted 1-sigma error {} mm, {} deg (allowed {} mm, {} deg)",
-                      TagList(tags), vfg::FormatNumber(1000.0 * *sigma_t),
-                      vfg::FormatNumber(Degrees(*sigma_r)),
-                      vfg::FormatNumber(1000.0 * g_.max_translation_sigma_m),
-                      vfg::FormatNumber(g_.max_rotation_sigma_deg)));
+    if (chosen.rms <= g_.max_reprojection_rms_px)
+      std::tie(*sigma_t, *sigma_r) = PoseSigma(chosen.X_CO, tags, k_, corner_noise);
+    if (auto f = FitAndPrecision(g_, TagList(tags), chosen.rms, *sigma_t, *sigma_r))
+      return Unavailable(f->reason, f->detail);
     return std::nullopt;
   }
 
@@ -433,16 +414,9 @@ class PoseFit {
     const Eigen::Isometry3d now = prev.Compared(choice.chosen.X_CO), before = prev.Pose();
     const double moved = (now.translation() - before.translation()).norm();
     const double turned = Degrees(RotationDistance(now.linear(), before.linear()));
-    const PoseEstimatorConfig::Consistency& c = g_.consistency;
-    const double max_moved = c.max_translation_m + c.max_speed_m_s * prev.dt;
-    const double max_turned = c.max_rotation_deg + c.max_angular_speed_deg_s * prev.dt;
-    if (!(moved > max_moved || turned > max_turned)) return std::nullopt;
-    return Unavailable(
-        UnavailableReason::kInconsistentJump,
-        fmt::format("tags [{}]: moved {} m and turned {} deg in {} s (allowed {} m, {} deg)",
-                    TagList(tags), vfg::FormatNumber(moved), vfg::FormatNumber(turned),
-                    vfg::FormatNumber(prev.dt), vfg::FormatNumber(max_moved),
-                    vfg::FormatNumber(max_turned)));
+    if (auto f = ConsistencyJump(g_, TagList(tags), moved, turned, prev.dt))
+      return Unavailable(f->reason, f->detail);
+    return std::nullopt;
   }
 
   // 6. The accepted measurement.

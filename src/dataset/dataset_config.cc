@@ -69,13 +69,24 @@ void DatasetConfig::Check(FieldChecker& c) const {
   c.Require(base.has_camera(), "base_scenario",
             fmt::format("'{}' has no camera: a dataset needs images", base_scenario.string()));
   if (!base.has_camera()) return;
-  c.Require(base.cameras.size() == 1, "base_scenario",
-            fmt::format("'{}' has a rig of {} cameras; a dataset is made with one camera",
-                        base_scenario.string(), base.cameras.size()));
-  c.Require(base.main_camera().camera.distortion.IsZero(), "base_scenario",
-            fmt::format("the camera of '{}' has lens distortion; BOP describes a pinhole camera "
-                        "(cam_K) only",
-                        base_scenario.string()));
+  for (const cosim::CameraSetup& camera : base.cameras) {
+    c.Require(camera.camera.distortion.IsZero(), "base_scenario",
+              fmt::format("camera '{}' of '{}' has lens distortion; BOP describes a pinhole "
+                          "camera (cam_K) only",
+                          camera.name, base_scenario.string()));
+    const cam::Intrinsics &k = camera.camera.intrinsics, &k0 = base.main_camera().camera.intrinsics;
+    c.Require(k.width == k0.width && k.height == k0.height, "base_scenario",
+              fmt::format("camera '{}' of '{}' has another image size than camera '{}': a "
+                          "dataset's images have one size (camera.json)",
+                          camera.name, base_scenario.string(), base.main_camera().name));
+  }
+  if (base.cameras.size() > 1)
+    for (const auto& [on, key] : {std::pair{randomize.camera.has_value(), "randomize.camera"},
+                                  {randomize.noise.has_value(), "randomize.noise"},
+                                  {randomize.blur.has_value(), "randomize.blur"}})
+      c.Require(!on, key,
+                fmt::format("varies the scenario's camera: section; '{}' has a rig of {} cameras",
+                            base_scenario.string(), base.cameras.size()));
   c.Require(skip_first_s < EpisodeDuration(), "skip_first_s", "must be shorter than an episode");
   CheckAgainstCamera(randomize, base.main_camera(), c);
 }

@@ -7,6 +7,7 @@
 #include <exception>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -72,34 +73,54 @@ void Report(Shared* s, int episode, double sim_s, int new_frames) {
   s->options.progress(total, s->frames);
 }
 
-EpisodeResult RunEpisode(Shared* s, FrameLabeler* labeler, ImageWriter* images, int e,
-                         GenerationTimes* times) {
+// The rig's cameras, in order (scene_robot.json names each image's).
+std::vector<std::string> CameraNames(const cosim::Scenario& scenario) {
+  std::vector<std::string> names;
+  for (const cosim::CameraSetup& c : scenario.cameras) names.push_back(c.name);
+  return names;
+}
+
+std::int64_t TruncatedFrames(const std::vector<std::unique_ptr<FrameLabeler>>& labelers) {
+  std::int64_t n = 0;
+  for (const std::unique_ptr<FrameLabeler>& l : labelers) n += l->truncated_frames();
+  return n;
+}
+
+// One episode into its scene: the frames of every camera of the rig (labelers[i] labels camera
+// i's), in the order they complete.
+EpisodeResult RunEpisode(Shared* s, const std::vector<std::unique_ptr<FrameLabeler>>& labelers,
+                         ImageWriter* images, int e, GenerationTimes* times) {
   const DatasetConfig& config = s->config;
   const EpisodePlan plan = PlanEpisode(config, e);
   const cosim::Scenario scenario = cosim::LoadScenario(config.base_scenario, plan.overrides);
-  const cam::CameraConfig& camera = scenario.main_camera().camera;
-  if (!SameIntrinsics(camera.intrinsics, config.base.main_camera().camera.intrinsics) ||
-      !camera.distortion.IsZero())
+  bool same = scenario.cameras.size() == config.base.cameras.size();
+  for (std::size_t i = 0; same && i < scenario.cameras.size(); ++i)
+    same = SameIntrinsics(scenario.cameras[i].camera.intrinsics,
+                          config.base.cameras[i].camera.intrinsics) &&
+           scenario.cameras[i].camera.distortion.IsZero();
+  if (!same)
     throw vfg::Error(fmt::format(
-        "{}: episode {} changes the camera's intrinsics or distortion; one dataset has one "
-        "pinhole camera (camera.json)",
+        "{}: episode {} changes the cameras, their intrinsics or distortion; the dataset's "
+        "cameras are the base scenario's pinhole cameras",
         config.file.string(), e));
   cosim::Episode episode(scenario);
-  SceneWriter writer(SceneStagingDir(s->dir, s->plan, e), camera.intrinsics, config.depth_scale,
-                     images, scenario.model.fingertip_links);
-  const std::int64_t truncated_before = labeler->truncated_frames();
+  SceneWriter writer(SceneStagingDir(s->dir, s->plan, e), config.depth_scale, images,
+                     scenario.model.fingertip_links);
+  const std::int64_t truncated_before = TruncatedFrames(labelers);
 
   // Every k-th frame from skip_first_s on is labelled and written as it completes.
   double label_s = 0.0, write_s = 0.0;
   int pending_frames = 0;
   cosim::EpisodeOutputs outputs;
   outputs.depth_and_mask = true;
+  outputs.record_cameras = true;
   outputs.on_frame = [&](const cosim::CapturedFrame& f, const std::string& mode) {
     if (f.index % config.save_every_k_frames != 0 ||
         UsToSeconds(f.t_capture_us) < config.skip_first_s)
       return;
     auto t0 = Clock::now();
-    const FrameLabels& labels = labeler->Label(f, mode, episode.simulation().contacts());
+    const FrameLabels& labels = labelers[static_cast<std::size_t>(f.camera)]->Label(
+        f, mode, episode.simulation().contacts());
     label_s += Since(t0);
     t0 = Clock::now();
     writer.Add(labels);
@@ -136,8 +157,9 @@ EpisodeResult RunEpisode(Shared* s, FrameLabeler* labeler, ImageWriter* images, 
                                {"unavailable_reasons", summary.unavailable_reasons},
                                {"switch_count", summary.switch_count},
                                {"images", r.frames},
-                               {"truncated_images", labeler->truncated_frames() - truncated_before},
-                               {"save_every_k_frames", config.save_every_k_frames}};
+                               {"truncated_images", TruncatedFrames(labelers) - truncated_before},
+                               {"save_every_k_frames", config.save_every_k_frames},
+                               {"cameras", CameraNames(scenario)}};
   const auto t_finish = Clock::now();
   writer.Finish(info);
   CommitScene(s->dir, s->plan, e);
@@ -150,19 +172,20 @@ EpisodeResult RunEpisode(Shared* s, FrameLabeler* labeler, ImageWriter* images, 
 
 void Worker(Shared* s) {
   try {
-    FrameLabeler labeler(s->config.base.main_camera().camera, s->object,
-                         s->config.base.main_camera().tags, s->bop, s->config);
+    std::vector<std::unique_ptr<FrameLabeler>> labelers;
+    for (const cosim::CameraSetup& camera : s->config.base.cameras)
+      labelers.push_back(std::make_unique<FrameLabeler>(camera, s->object, s->bop, s->config));
     ImageWriter images(PngParams(s->config.png_compression));
     GenerationTimes times;
     std::int64_t truncated_before = 0;
     while (!s->failed) {
       const std::size_t k = s->next++;
       if (k >= s->todo.size()) break;
-      EpisodeResult r = RunEpisode(s, &labeler, &images, s->todo[k], &times);
+      EpisodeResult r = RunEpisode(s, labelers, &images, s->todo[k], &times);
       const std::lock_guard<std::mutex> lock(s->mutex);
       s->results[k] = std::move(r);
-      s->truncated += labeler.truncated_frames() - truncated_before;
-      truncated_before = labeler.truncated_frames();
+      s->truncated += TruncatedFrames(labelers) - truncated_before;
+      truncated_before = TruncatedFrames(labelers);
     }
     const std::lock_guard<std::mutex> lock(s->mutex);
     s->times.loop += times.loop;
@@ -191,6 +214,7 @@ nlohmann::json ManifestHead(const DatasetConfig& config, const model::RigidObjec
           {"episode_duration_s", config.EpisodeDuration()},
           {"save_every_k_frames", config.save_every_k_frames},
           {"skip_first_s", config.skip_first_s},
+          {"cameras", CameraNames(config.base)},
           {"depth_scale", config.depth_scale},
           {"png_compression", config.png_compression},
           {"objects",

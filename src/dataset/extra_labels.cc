@@ -119,7 +119,8 @@ nlohmann::json RobotJson(const FrameLabels& labels,
                     {"tangential_force_N", c.tangential_force_W.norm()},
                     {"friction_bound_reached", c.tangential_saturated}});
   }
-  return {{"camera_frame", labels.camera_frame},
+  return {{"camera", labels.camera},
+          {"camera_frame", labels.camera_frame},
           {"t_capture_s", labels.t_capture_s},
           {"mode", labels.mode},
           {"fingertips", tips}};

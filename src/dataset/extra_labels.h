@@ -2,7 +2,8 @@
 // vfgrasp's own labels, beside BOP's, as one JSON value per image (README.md in this folder):
 //   scene_tags.json   each tag's ground truth and the detector's outcome, every detection
 //   scene_pose.json   the pose estimator's result and its outcome
-//   scene_robot.json  capture time, controller mode, fingertip contacts
+//   scene_robot.json  which camera (its name in the rig), capture time, controller mode,
+//                     fingertip contacts
 // Units are in the key names (_px, _mm, _deg, _m, _N, _s); NaN is written as null.
 
 #include <nlohmann/json.hpp>

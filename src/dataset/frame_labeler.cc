@@ -92,6 +92,8 @@ const FrameLabels& FrameLabeler::Label(const cosim::CapturedFrame& frame, const 
       frame.image.rgb.rows != k.height)
     throw vfg::Error("dataset: a camera frame came without depth and mask or with another size");
   FrameLabels& l = labels_;
+  l.camera = name_;
+  l.K = camera_.intrinsics.K();
   l.camera_frame = frame.index;
   l.t_capture_s = UsToSeconds(frame.t_capture_us);
   l.X_CW = frame.X_WC.inverse();
@@ -345,6 +347,13 @@ void FrameLabeler::LabelTags(const cosim::CapturedFrame& frame, const Eigen::Iso
   }
 }
 
+FrameLabeler::FrameLabeler(const cosim::CameraSetup& setup, const model::RigidObjectModel& object,
+                           const BopModel& bop_model, const DatasetConfig& config)
+    : FrameLabeler(setup.camera, object, setup.tags, bop_model, config) {
+  name_ = setup.name;
+  estimates_ = setup.role == cosim::CameraRole::kEstimate;
+}
+
 void FrameLabeler::LabelPose(const cosim::CapturedFrame& frame) {
   FrameLabels& l = labels_;
   PoseLabel& p = l.pose;
@@ -372,6 +381,10 @@ void FrameLabeler::LabelPose(const cosim::CapturedFrame& frame) {
     p.translation_error_mm = p.rotation_error_deg = kNaN;
     p.outcome = expected ? outcome::kMissed : outcome::kNone;
   }
+  if (estimates_) return;
+  p.outcome = outcome::kNotEstimated;
+  for (TagLabel& t : l.tags)
+    if (t.outcome == outcome::kMissed) t.outcome = outcome::kNotEstimated;
 }
 
 }  // namespace vfg::dataset

@@ -63,6 +63,8 @@ inline constexpr const char* kMissed = "missed";
 inline constexpr const char* kFalsePositive = "false_positive";
 inline constexpr const char* kNotVisible = "not_visible";
 inline constexpr const char* kNone = "none";
+/// A record-only camera's frame (cameras of a rig with role: record): nothing was estimated.
+inline constexpr const char* kNotEstimated = "not_estimated";
 }  // namespace outcome
 
 /// One detection of the tag detector, judged against the ground truth.
@@ -110,6 +112,8 @@ struct PoseLabel {
 /// Everything written for one frame. The images belong to the labeler and stay valid until its
 /// next Label call.
 struct FrameLabels {
+  std::string camera;                               ///< the camera's name in the rig
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  ///< its camera matrix (scene_camera's cam_K)
   std::int64_t camera_frame = 0;
   double t_capture_s = 0.0;
   Eigen::Isometry3d X_CW = Eigen::Isometry3d::Identity();
@@ -130,6 +134,10 @@ class FrameLabeler {
  public:
   FrameLabeler(const cam::CameraConfig& camera, const model::RigidObjectModel& object,
                const cam::TagLayout& tags, const BopModel& bop_model, const DatasetConfig& config);
+  /// For camera `setup` of a rig: its name goes into the labels, and a record-only camera's
+  /// frames get the outcome not_estimated where a missed pose or tag would be.
+  FrameLabeler(const cosim::CameraSetup& setup, const model::RigidObjectModel& object,
+               const BopModel& bop_model, const DatasetConfig& config);
   ~FrameLabeler();
 
   /// Labels `frame` (rendered with depth and mask). `contacts` and `mode` are the simulation's
@@ -147,6 +155,8 @@ class FrameLabeler {
   void LabelPose(const cosim::CapturedFrame& frame);
 
   cam::CameraConfig camera_;
+  std::string name_ = "camera";  // `camera:` is the rig of one camera named "camera"
+  bool estimates_ = true;
   cam::TagLayout tags_;
   BopModel bop_;
   OutcomeThresholds thresholds_;

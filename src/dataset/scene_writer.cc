@@ -10,11 +10,9 @@ namespace vfg::dataset {
 
 namespace fs = std::filesystem;
 
-SceneWriter::SceneWriter(const fs::path& scene_dir, const cam::Intrinsics& intrinsics,
-                         double depth_scale, ImageWriter* images,
+SceneWriter::SceneWriter(const fs::path& scene_dir, double depth_scale, ImageWriter* images,
                          std::vector<std::string> fingertip_names)
     : dir_(scene_dir),
-      K_(intrinsics.K()),
       depth_scale_(depth_scale),
       images_(images),
       fingertip_names_(std::move(fingertip_names)) {
@@ -35,7 +33,7 @@ void SceneWriter::Add(const FrameLabels& l) {
                    {dir_ / "mask" / mask, &l.mask},
                    {dir_ / "mask_visib" / mask, &l.mask_visib}});
 
-  camera_[id] = {{"cam_K", RowMajor(K_)},
+  camera_[id] = {{"cam_K", RowMajor(l.K)},
                  {"cam_R_w2c", RowMajor(l.X_CW.linear())},
                  {"cam_t_w2c", Vector(1e3 * l.X_CW.translation())},
                  {"depth_scale", depth_scale_}};

@@ -23,8 +23,8 @@ namespace vfg::dataset {
 class SceneWriter {
  public:
   /// Creates the scene's folders (throws vfg::Error if it cannot). PNGs go through `images`.
-  SceneWriter(const std::filesystem::path& scene_dir, const cam::Intrinsics& intrinsics,
-              double depth_scale, ImageWriter* images, std::vector<std::string> fingertip_names);
+  SceneWriter(const std::filesystem::path& scene_dir, double depth_scale, ImageWriter* images,
+              std::vector<std::string> fingertip_names);
 
   /// Queues one frame's images and keeps its labels.
   void Add(const FrameLabels& labels);
@@ -35,7 +35,6 @@ class SceneWriter {
 
  private:
   std::filesystem::path dir_;
-  Eigen::Matrix3d K_;
   double depth_scale_;
   ImageWriter* images_;
   std::vector<std::string> fingertip_names_;

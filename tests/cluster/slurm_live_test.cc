@@ -123,11 +123,8 @@ TEST_F(LiveSlurmTest, ACancelledTaskIsResubmittedWithoutLostOrDuplicatedEpisodes
   const std::vector<std::string> submit = {
       "sweep", SmokeSweep().string(), "--smoke", "--out", out.string(), "--slurm", "--tasks", "4"};
   const nlohmann::json first = Submit(submit, out);
-  // While its jobs are queued, a second submission into the folder is refused.
-  const CommandRun early = Vfgrasp(submit);
-  EXPECT_EQ(early.exit_code, 2);
-  EXPECT_NE(early.err.find("still queued or running"), std::string::npos) << early.err;
-  // Task 1 runs the list's second episode; cancel it once that episode's `vfgrasp run` started.
+  // Task 1 runs the list's second episode; cancel it once that episode's `vfgrasp run` started
+  // (watched from right after the submission: a 3 s episode may be over within seconds).
   const std::vector<std::string> ids = ReadJson(out / "sweep.json").at("episodes");
   const nlohmann::json rows = ReadJson(work_ / "local" / "sweep.json").at("episodes");
   ASSERT_EQ(ids.size(), 4u);
@@ -148,6 +145,11 @@ TEST_F(LiveSlurmTest, ACancelledTaskIsResubmittedWithoutLostOrDuplicatedEpisodes
   ASSERT_TRUE(fs::exists(log)) << "task 1 never started its episode\n" << cluster_->LogTails();
   const std::string task1 = fmt::format("{}_1", first.at("array_job").get<std::string>());
   cluster_->Client({"scancel", task1});
+  // While jobs of it are queued (the merge waits for the array), a second submission into the
+  // folder is refused.
+  const CommandRun early = Vfgrasp(submit);
+  EXPECT_EQ(early.exit_code, 2);
+  EXPECT_NE(early.err.find("still queued or running"), std::string::npos) << early.err;
   ASSERT_NO_THROW(cluster_->WaitUntilIdle(600));
   EXPECT_EQ(cluster_->JobState(task1), "CANCELLED");
   // The merge ran after the array (afterany) and says the sweep is incomplete.

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <map>
 
 #include "app/dataset_command.h"
 #include "camera/tag_family.h"
@@ -228,6 +229,67 @@ TEST(HandComputedFrame, PoseUnitsAndRowMajorLayout) {
       ++compared;
     }
   EXPECT_GT(compared, 100);
+}
+
+// A rig's cameras all go into the episode's scene (images in the order they complete), each
+// image labelled as a one-camera dataset's: the BOP checks hold on every image, the object's
+// world pose is the same in every camera at one capture time, and the record-only overview
+// camera's frames say not_estimated.
+TEST(RigDataset, EveryCameraOfTheRigIsWrittenAndLabelled) {
+  const fs::path dir = testing::FreshDir("dataset_rig");
+  const fs::path file = testing::WriteDatasetFile(
+      dir, "rig",
+      "episodes: 1\nduration_s: 1.0\nsave_every_k_frames: 3\n"
+      "set: [\"output.video=false\", \"cameras=../assets/rigs/two_overview.yaml\"]\n"
+      "randomize:\n  light: {direction_deg: 20}\n");
+  const DatasetConfig config = LoadDatasetConfig(file);
+  ASSERT_EQ(config.base.cameras.size(), 3u);
+  const fs::path out = dir / "out";
+  GenerateOptions options;
+  options.version = "test";
+  GenerateDataset(config, out, options);
+  testing::ExpectBopLayout(out);
+  testing::ExpectModelCoversMasksAndMatchesDepth(out);
+  testing::ExpectGtInfoIsThePixelCountsOfTheMasks(out);
+  const fs::path scene = out / "train" / "000000";
+  const nlohmann::json robot = testing::ReadJson(scene / "scene_robot.json");
+  const nlohmann::json cams = testing::ReadJson(scene / "scene_camera.json");
+  const nlohmann::json gt = testing::ReadJson(scene / "scene_gt.json");
+  const nlohmann::json pose = testing::ReadJson(scene / "scene_pose.json");
+  std::map<std::string, int> per_camera;
+  std::map<double, std::vector<Eigen::Vector3d>> world_position;  // by capture time
+  for (const auto& [id, r] : robot.items()) {
+    const std::string camera = r.at("camera");
+    ++per_camera[camera];
+    const Eigen::Matrix3d R_CW = testing::RowMajor3(cams.at(id).at("cam_R_w2c"));
+    const Eigen::Vector3d t_CW = testing::Vec3(cams.at(id).at("cam_t_w2c"));
+    const Eigen::Vector3d t_CM = testing::Vec3(gt.at(id).at(0).at("cam_t_m2c"));
+    world_position[r.at("t_capture_s").get<double>()].push_back(R_CW.transpose() * (t_CM - t_CW));
+    if (camera == "overview") {
+      EXPECT_EQ(pose.at(id).at("outcome"), "not_estimated") << id;
+    }
+  }
+  ASSERT_EQ(per_camera.size(), 3u);
+  EXPECT_GE(per_camera["front"], 3);
+  EXPECT_EQ(per_camera["side"], per_camera["front"]);
+  EXPECT_EQ(per_camera["overview"], per_camera["front"]);
+  for (const auto& [t, positions] : world_position) {
+    ASSERT_EQ(positions.size(), 3u) << t;
+    for (const Eigen::Vector3d& p : positions) EXPECT_LT((p - positions[0]).norm(), 1e-3) << t;
+  }
+  EXPECT_EQ(testing::ReadJson(scene / "scene_episode.json").at("cameras"),
+            (std::vector<std::string>{"front", "side", "overview"}));
+  // Randomising the camera: section cannot apply to a rig.
+  const fs::path moved = testing::WriteDatasetFile(
+      dir, "moved",
+      "episodes: 1\nset: [\"cameras=../assets/rigs/two.yaml\"]\n"
+      "randomize:\n  camera: {position_offset_m: [0.01, 0.01, 0.01], rotation_deg: 1}\n");
+  try {
+    LoadDatasetConfig(moved);
+    ADD_FAILURE() << "a rig with randomize.camera was accepted";
+  } catch (const vfg::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("randomize.camera"), std::string::npos) << e.what();
+  }
 }
 
 TEST(DatasetCommand, BadConfigIsRejectedAndWritesNothing) {

@@ -17,15 +17,6 @@
 namespace vfg::cam::testing {
 namespace {
 
-std::vector<TagDetection> Detect(const cv::Mat& image, const CameraConfig& camera) {
-  TagDetector detector(DetectorConfig{});
-  std::vector<TagDetection> found;
-  EXPECT_TRUE(detector.Detect(image, &found).ok);
-  const TagEdgeVerifier verifier(camera);
-  for (TagDetection& d : found) verifier.Verify(image, &d);
-  return found;
-}
-
 // A camera of the test's rig: its pose in the world and the image it takes of the object.
 struct TestView {
   Eigen::Isometry3d X_WC;
@@ -34,7 +25,7 @@ struct TestView {
 
 TestView Shoot(const SyntheticCamera& sc, const TagLayout& layout, const Eigen::Isometry3d& X_WC,
                const Eigen::Isometry3d& X_WO) {
-  return {X_WC, Detect(sc.Render(ObjectScene(layout, X_WC.inverse() * X_WO)), sc.camera())};
+  return {X_WC, DetectVerified(sc.Render(ObjectScene(layout, X_WC.inverse() * X_WO)), sc.camera())};
 }
 
 PoseView ToPoseView(const PoseEstimator& e, const TestView& v) {
@@ -116,7 +107,7 @@ TEST(MultiViewPose, AViewThatDisagreesIsDroppedAndEachViewSaysWhatItGave) {
   const Eigen::Isometry3d X_WO = PrismPoses()[2];
   const Eigen::Isometry3d X_WA = Eigen::Isometry3d::Identity();
   std::vector<int> seen;
-  for (const TagDetection& d : Detect(sc.Render(ObjectScene(layout, X_WO)), cam))
+  for (const TagDetection& d : DetectVerified(sc.Render(ObjectScene(layout, X_WO)), cam))
     seen.push_back(d.id);
   ASSERT_GE(seen.size(), 2u);
   TestView a{X_WA, {}};

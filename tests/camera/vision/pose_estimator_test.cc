@@ -14,21 +14,11 @@
 namespace vfg::cam::testing {
 namespace {
 
-// Detections of the image, verified, as VisionPipeline hands them to the estimator.
-std::vector<TagDetection> Detect(const cv::Mat& image, const CameraConfig& camera) {
-  TagDetector detector(DetectorConfig{});
-  std::vector<TagDetection> found;
-  EXPECT_TRUE(detector.Detect(image, &found).ok);
-  const TagEdgeVerifier verifier(camera);
-  for (TagDetection& d : found) verifier.Verify(image, &d);
-  return found;
-}
-
 PoseResult EstimateOnce(const PoseEstimatorConfig& config, const CameraConfig& camera,
                         const TagLayout& layout, const cv::Mat& image) {
   const PoseEstimator estimator(config, camera, layout);
   PoseEstimatorState state;
-  return estimator.Estimate(Detect(image, camera), 0, std::nullopt, &state);
+  return estimator.Estimate(DetectVerified(image, camera), 0, std::nullopt, &state);
 }
 
 cv::Mat RenderSingleTag(const SyntheticCamera& sc, int id, double size,
@@ -174,7 +164,7 @@ TEST(PoseEstimator, NearFrontalAmbiguityResolvedByThePreviousEstimate) {
   const double tilt = Radians(5.0);
   const Eigen::Isometry3d X_CT = Pose({0.02, -0.01, 0.9}, {tilt, 0.5 * tilt, 0.3});
   const Eigen::Isometry3d X_flip = Pose({0.02, -0.01, 0.9}, {-tilt, -0.5 * tilt, 0.3});
-  const std::vector<TagDetection> found = Detect(RenderSingleTag(sc, 9, 0.1, X_CT), cam);
+  const std::vector<TagDetection> found = DetectVerified(RenderSingleTag(sc, 9, 0.1, X_CT), cam);
   const PoseEstimator estimator(PoseEstimatorConfig{}, cam, layout);
 
   // No previous estimate: the two candidates differ too much to pick one.
@@ -296,8 +286,8 @@ TEST(PoseEstimator, InconsistentJumpRejectedInsideTheWindowOnly) {
   const PoseEstimator estimator(PoseEstimatorConfig{}, cam, layout);
   const Eigen::Isometry3d A = Pose({0.0, 0.0, 0.6}, {0.4, 0.2, 0.1});
   const Eigen::Isometry3d B = Pose({0.1, 0.0, 0.6}, {0.4, 0.2, 0.1});  // 10 cm to the side
-  const std::vector<TagDetection> at_a = Detect(RenderSingleTag(sc, 3, 0.1, A), cam);
-  const std::vector<TagDetection> at_b = Detect(RenderSingleTag(sc, 3, 0.1, B), cam);
+  const std::vector<TagDetection> at_a = DetectVerified(RenderSingleTag(sc, 3, 0.1, A), cam);
+  const std::vector<TagDetection> at_b = DetectVerified(RenderSingleTag(sc, 3, 0.1, B), cam);
 
   PoseEstimatorState state;
   ASSERT_NE(Measurement(estimator.Estimate(at_a, 0, std::nullopt, &state)), nullptr);
@@ -427,7 +417,7 @@ TEST(PoseEstimator, TagThatDisagreesWithTheOthersIsDropped) {
   const PoseEstimator estimator(config, cam, layout);
   int checked = 0;
   for (const Eigen::Isometry3d& X_CO : PrismPoses()) {
-    std::vector<TagDetection> found = Detect(sc.Render(ObjectScene(layout, X_CO)), cam);
+    std::vector<TagDetection> found = DetectVerified(sc.Render(ObjectScene(layout, X_CO)), cam);
     if (found.size() < 2) continue;
     for (cv::Point2d& c : found[1].corners) c += cv::Point2d(3.0, 2.0);
     found[1].corners[0] += cv::Point2d(2.0, 0.0);
@@ -453,8 +443,8 @@ TEST(PoseEstimator, RunsReplayExactly) {
   const TagLayout layout = PrismLayout();
   std::vector<std::vector<TagDetection>> frames;
   for (int i = 0; i < 4; ++i)
-    frames.push_back(
-        Detect(sc.Render(ObjectScene(layout, PrismPoses()[static_cast<std::size_t>(i)])), cam));
+    frames.push_back(DetectVerified(
+        sc.Render(ObjectScene(layout, PrismPoses()[static_cast<std::size_t>(i)])), cam));
   const PoseEstimator estimator(PoseEstimatorConfig{}, cam, layout);
   const auto run = [&]() {
     PoseEstimatorState state;

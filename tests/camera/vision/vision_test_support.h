@@ -1,5 +1,8 @@
 #pragma once
-// Helpers shared by the vision tests: cameras, poses, a one-tag layout, pose errors.
+// Helpers shared by the vision tests: cameras, poses, a one-tag layout, pose errors, verified
+// detections.
+
+#include <gtest/gtest.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -9,9 +12,21 @@
 
 #include "camera/camera_model.h"
 #include "camera/tag_layout.h"
+#include "camera/vision/tag_detector.h"
+#include "camera/vision/tag_verifier.h"
 #include "core/rotation.h"
 
 namespace vfg::cam::testing {
+
+/// The detections of `image`, verified, as VisionPipeline hands them to the estimator.
+inline std::vector<TagDetection> DetectVerified(const cv::Mat& image, const CameraConfig& camera) {
+  TagDetector detector(DetectorConfig{});
+  std::vector<TagDetection> found;
+  EXPECT_TRUE(detector.Detect(image, &found).ok);
+  const TagEdgeVerifier verifier(camera);
+  for (TagDetection& d : found) verifier.Verify(image, &d);
+  return found;
+}
 
 /// The project's default camera model: 640 x 480, fx = fy = 600, principal point at the centre.
 inline CameraConfig DefaultCamera() { return CameraConfig{}; }
