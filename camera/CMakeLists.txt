@@ -6,6 +6,7 @@ add_library(vfgrasp_camera
   tag_family.cc
   tag_visibility.cc
   image_noise.cc
+  auto_exposure.cc
   opencv_camera.cc
 )
 target_include_directories(vfgrasp_camera PUBLIC ${PROJECT_SOURCE_DIR})

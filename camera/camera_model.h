@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "camera/auto_exposure.h"
 #include "core/config_node.h"
 #include "core/field_list.h"
 #include "core/time.h"
@@ -99,12 +100,15 @@ struct ImageRealism {
   /// Number of sub-frames averaged over the exposure (1 = no motion blur).
   int blur_subframes = 1;
   std::uint64_t seed = 1;
+  /// Gain set from the frame before (camera/auto_exposure.h); off by default.
+  AutoExposure auto_exposure;
 
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("noise_sigma", s.noise_sigma, Between(0, 128, "grey levels"));
     v("blur_subframes", s.blur_subframes, Between(1, 64));
     v("seed", s.seed);
+    v.Section("auto_exposure", s.auto_exposure);
   }
 };
 

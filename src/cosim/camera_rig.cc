@@ -1,7 +1,9 @@
 #include "cosim/camera_rig.h"
 
+#include <algorithm>
 #include <chrono>
 
+#include "camera/auto_exposure.h"
 #include "camera/image_noise.h"
 #include "cosim/camera_view.h"
 
@@ -10,6 +12,19 @@ namespace {
 
 double SecondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Auto-exposure metering: the mean grey of the tags the pose used, or without a pose of every
+// detected tag of the layout (rejected by a gate: too dark to decode firmly, say); detections
+// are in the whole image's coordinates, the image may be a region.
+std::optional<double> MeterTags(const CapturedFrame& frame, const cam::TagLayout& layout) {
+  const cam::ObjectPoseMeasurement* pose = cam::Measurement(frame.result);
+  std::vector<std::array<cv::Point2d, 4>> quads;
+  for (const cam::TagDetection& d : frame.detections)
+    if (pose ? std::find(pose->tag_ids.begin(), pose->tag_ids.end(), d.id) != pose->tag_ids.end()
+             : layout.FindTag(d.id) != nullptr)
+      quads.push_back(d.corners);
+  return cam::MeanGreyInside(frame.image.rgb, frame.image.region.tl(), quads);
 }
 
 }  // namespace
@@ -67,6 +82,7 @@ bool CameraRig::Observe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isom
     TakeSubframe(t_us, q, X_WO, occluders);
     if (capture_.taken < capture_.times.size()) continue;
     capture_.plan = roi_.Plan();
+    capture_.gain = gain_;
     if (overlap_) {
       std::swap(capture_, developing_);
       pending_ = std::async(std::launch::async,
@@ -125,6 +141,8 @@ CameraRig::Developed CameraRig::Develop(const Capture& c, CapturedFrame* frame) 
   Developed d;
   const auto t0 = std::chrono::steady_clock::now();
   renderer_.RenderExposure(c.scenes, c.X_WC, outputs, &frame->image, c.plan.region);
+  if (c.gain != 1.0) cam::ApplyGain(c.gain, &frame->image.rgb);
+  frame->gain = c.gain;
   cam::AddCameraNoise(setup_.camera.realism, c.index, frame->image.region,
                       setup_.camera.intrinsics.width, &frame->image.rgb);
   d.render_s = SecondsSince(t0);
@@ -150,6 +168,7 @@ CameraRig::Developed CameraRig::Develop(const Capture& c, CapturedFrame* frame) 
   d.detect_s = estimate.detect_s;
   d.pose_s = estimate.pose_s;
 
+  if (setup_.camera.realism.auto_exposure.enabled) d.metered_grey = MeterTags(*frame, setup_.tags);
   CameraMeasurement& m = d.measurement;
   m.camera = camera_;
   m.X_WC = frame->X_WC;
@@ -176,6 +195,8 @@ void CameraRig::Complete(const Developed& d, const Capture& c) {
   timings_.pose += d.pose_s;
   ++timings_.frames;
   if (!estimator_) return;  // record-only: no measurement, no region to plan
+  if (d.metered_grey)
+    gain_ = cam::NextGain(setup_.camera.realism.auto_exposure, c.gain, *d.metered_grey);
   const std::size_t mid = c.scenes.size() / 2;
   roi_.Remember(d.measurement.valid ? std::optional(d.measurement.X_WO) : std::nullopt,
                 c.X_WT[mid]);

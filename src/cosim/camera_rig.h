@@ -122,11 +122,13 @@ class CameraRig {
     std::vector<std::vector<Eigen::Isometry3d>> X_WT;  ///< fingertip frames
     std::size_t taken = 0;                             ///< sub-frames taken so far
     CapturePlan plan;
+    double gain = 1.0;  ///< auto-exposure: set from the capture before
   };
   // What developing a capture gives.
   struct Developed {
     CameraMeasurement measurement;
     double render_s = 0.0, detect_s = 0.0, pose_s = 0.0;
+    std::optional<double> metered_grey;  ///< auto-exposure: the tags used, if any
   };
 
   void StartCapture();
@@ -151,6 +153,7 @@ class CameraRig {
   RoiPlanner roi_;
   bool overlap_;
 
+  double gain_ = 1.0;  // auto-exposure: the gain of the next capture
   std::int64_t capture_index_ = 0;
   Capture capture_;     // being taken
   Capture developing_;  // on the second thread (overlap)

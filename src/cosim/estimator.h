@@ -30,8 +30,9 @@ struct CapturedFrame {
   /// rgb as the detector saw it (noise, blur, distortion applied): the whole image, or only the
   /// region of interest (image.region) when the estimator accepts regions (estimation.roi).
   cam::RenderedFrame image;
-  CaptureExtent extent = CaptureExtent::kOff;              ///< a region, or why the whole image
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();  ///< at mid-exposure
+  CaptureExtent extent = CaptureExtent::kOff;  ///< a region, or why the whole image
+  double gain = 1.0;  ///< the auto-exposure gain applied to the image (1: none)
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();       ///< at mid-exposure
   Eigen::Isometry3d X_WO_true = Eigen::Isometry3d::Identity();  ///< at mid-exposure
   cam::PoseResult result;
   std::vector<cam::TagDetection> detections;

@@ -647,6 +647,8 @@ void CommandLineCases(std::vector<Case>* cases) {
   set("huge_latency", "camera.timing.latency_s=1e300",
       {"key 'camera.timing.latency_s'", by + "camera.timing.latency_s=1e300'", "outside"});
   set("vision_directory", "estimation.vision=/tmp", {"key 'estimation.vision'", "is a directory"});
+  set("auto_exposure_speed", "camera.realism.auto_exposure.speed=2",
+      {"key 'camera.realism.auto_exposure.speed'", "must be in (0, 1]"});
   set("rig_missing", "cameras=/nonexistent/rig.yaml", {"key 'cameras'", "/nonexistent/rig.yaml"});
   set("rig_bad_role", "cameras=[{name: a, role: watch, model: x, tags: y}]",
       {"key 'cameras[0].role'", "watch"});
