@@ -47,6 +47,7 @@ struct Episode::Loop {
   std::vector<std::unique_ptr<CameraRig>> rigs;  // per camera of the rig (null: not run)
   std::unique_ptr<CameraVideo> video;
   std::unique_ptr<MeasurementGate> gate;
+  std::vector<std::string> trace_cameras;  // cameras with cam_NAME_* trace columns
   model::KinematicsData kin;
   control::ControllerState state;
   control::ControlOutput out;
@@ -65,10 +66,20 @@ struct Episode::Loop {
   EpisodeSummary s;
 };
 
-std::vector<std::string> Episode::TraceColumns(const Scenario& scenario) {
+namespace {
+
+// The cameras with columns of their own in the trace: the estimating ones of a rig of two or
+// more.
+std::vector<std::string> TraceCameras(const Scenario& scenario) {
   std::vector<std::string> names;
   for (const CameraSetup* c : scenario.estimating_cameras()) names.push_back(c->name);
-  return TraceColumnNames(names.size() > 1 ? names : std::vector<std::string>());
+  return names.size() > 1 ? names : std::vector<std::string>();
+}
+
+}  // namespace
+
+std::vector<std::string> Episode::TraceColumns(const Scenario& scenario) {
+  return TraceColumnNames(TraceCameras(scenario));
 }
 
 Episode::Episode(const Scenario& scenario, EpisodePlugins plugins)
@@ -118,6 +129,7 @@ void Episode::Reset(const EpisodeOutputs& outputs) {
   for (const std::unique_ptr<CameraRig>& rig : l.rigs)
     if (rig && rig->estimates()) estimating.push_back(rig.get());
   l.gate = std::make_unique<MeasurementGate>(sc, estimating, reads_truth);
+  l.trace_cameras = TraceCameras(sc);
   l.steps_per_control =
       static_cast<int>(std::lround(1.0 / (sc.controller.rate_hz * sc.physics.dt_s)));
   l.controls_per_trace =
@@ -356,17 +368,17 @@ bool Episode::ContactHealth(std::size_t tip) {
 }
 
 // Each estimating camera's own newest measurement and its share of the newest fused one (rigs
-// of two or more estimating cameras; none otherwise).
+// of two or more estimating cameras; none otherwise). With a controller that reads the true
+// pose and no frames asked for, the cameras do not run: their columns say "no measurement".
 std::vector<CameraTraceSample> Episode::CameraSamples() const {
   const Loop& l = *loop_;
   std::vector<CameraTraceSample> out;
-  const std::vector<const CameraSetup*> estimating = scenario_.estimating_cameras();
-  if (estimating.size() < 2 || !l.gate) return out;
   const std::optional<CameraMeasurement>& fused = l.gate->latest();
-  for (std::size_t k = 0; k < estimating.size(); ++k) {
+  for (std::size_t k = 0; k < l.trace_cameras.size(); ++k) {
     CameraTraceSample c;
-    c.name = estimating[k]->name;
-    c.latest = l.gate->camera_latest(k) ? &*l.gate->camera_latest(k) : nullptr;
+    c.name = l.trace_cameras[k];
+    const bool runs = k < l.gate->cameras();
+    c.latest = runs && l.gate->camera_latest(k) ? &*l.gate->camera_latest(k) : nullptr;
     if (fused && k < fused->contributions.size())
       c.tags_used = static_cast<int>(fused->contributions[k].tag_ids.size());
     out.push_back(c);

@@ -64,6 +64,8 @@ class MeasurementGate {
   const PoseAvailability& availability() const { return availability_; }
   /// The newest released measurement (valid or not; fused with several cameras).
   const std::optional<CameraMeasurement>& latest() const { return latest_; }
+  /// The estimating cameras it reads (none when the controller reads the true pose).
+  std::size_t cameras() const { return rigs_.size(); }
   /// The newest measurement released by estimating camera i itself (its own estimate).
   const std::optional<CameraMeasurement>& camera_latest(std::size_t i) const {
     return camera_latest_[i];

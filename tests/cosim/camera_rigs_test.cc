@@ -14,6 +14,7 @@
 #include "camera/vision/tag_detector.h"
 #include "cosim/camera_view.h"
 #include "cosim/episode.h"
+#include "cosim/measurement_gate.h"
 #include "cosim/scene_builder.h"
 #include "support/paper_fixture.h"
 
@@ -107,6 +108,23 @@ TEST(CameraRigs, ARecordOnlyCameraNeverGivesAMeasurementAndChangesNothing) {
   const EpisodeSummary s_quiet = quiet.Run();
   EXPECT_EQ(s_quiet.cameras[2].frames, 0);
   EXPECT_GT(s_quiet.cameras[0].frames, 0);
+}
+
+TEST(CameraRigs, AControllerThatReadsTheTruthRunsARigWithoutRenderingIt) {
+  Scenario s = Fig4WithRig("two.yaml", 0.5);
+  s.controller.variant = "oracle";
+  Trace trace(Episode::TraceColumns(s));
+  Episode episode(s);
+  EpisodeOutputs out;
+  out.trace = &trace;
+  const EpisodeSummary summary = episode.Run(out);
+  ASSERT_EQ(summary.status, RunStatus::kOk) << summary.status_detail;
+  EXPECT_EQ(summary.camera_frames, 0);
+  ASSERT_GT(trace.rows(), 0u);
+  // The cameras did not run: their columns say "no measurement yet".
+  const std::size_t column = trace.Column("cam_side_unavailable_reason");
+  for (std::size_t r = 0; r < trace.rows(); ++r)
+    EXPECT_EQ(trace.at(r, column), EnumCode(Availability::kNoMeasurementYet));
 }
 
 struct RigFrame {
