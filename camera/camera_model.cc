@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/config_file_cache.h"
 #include "core/rotation.h"
 
 namespace vfg::cam {
@@ -149,7 +150,9 @@ ImageRealism ParseImageRealism(const vfg::ConfigNode& r, const ImageRealism& bas
 }
 
 CameraConfig LoadCameraConfig(const std::filesystem::path& file) {
-  return ParseCameraConfig(vfg::ConfigNode::LoadFile(file));
+  return vfg::ConfigFileCache::Memo<CameraConfig>(file, [](const std::filesystem::path& f) {
+    return ParseCameraConfig(vfg::ConfigNode::LoadFile(f));
+  });
 }
 
 }  // namespace vfg::cam

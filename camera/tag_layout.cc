@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/config_file_cache.h"
 #include "core/config_node.h"
 
 namespace vfg::cam {
@@ -149,13 +150,15 @@ void TagLayout::Validate() const {
 }
 
 TagLayout LoadTagLayout(const std::filesystem::path& file) {
-  const vfg::ConfigNode root = vfg::ConfigNode::LoadFile(file);
-  TagLayout layout;
-  ReadListedFields(root, layout);
-  layout.Derive();
-  CheckFieldsAt(root, layout);
-  root.Finish();
-  return layout;
+  return vfg::ConfigFileCache::Memo<TagLayout>(file, [](const std::filesystem::path& f) {
+    const vfg::ConfigNode root = vfg::ConfigNode::LoadFile(f);
+    TagLayout layout;
+    ReadListedFields(root, layout);
+    layout.Derive();
+    CheckFieldsAt(root, layout);
+    root.Finish();
+    return layout;
+  });
 }
 
 }  // namespace vfg::cam

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <opencv2/imgproc.hpp>
 
+#include "core/config_file_cache.h"
 #include "core/error.h"
 
 namespace vfg::cam {
@@ -20,7 +21,9 @@ VisionConfig ParseVisionConfig(const vfg::ConfigNode& node) {
 }
 
 VisionConfig LoadVisionConfig(const std::filesystem::path& file) {
-  return ParseVisionConfig(vfg::ConfigNode::LoadFile(file));
+  return vfg::ConfigFileCache::Memo<VisionConfig>(file, [](const std::filesystem::path& f) {
+    return ParseVisionConfig(vfg::ConfigNode::LoadFile(f));
+  });
 }
 
 VisionPipeline::VisionPipeline(const VisionConfig& config, const CameraConfig& camera,

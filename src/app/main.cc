@@ -230,6 +230,18 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
+  vfg::app::BenchSweepCheckOptions bench_sweep_check;
+  bench_sweep_check.base = vfg::app::SourceRoot() / "experiments" / "fig4.yaml";
+  CLI::App* bench_sweep_check_cmd = bench_cmd->add_subcommand(
+      "sweep-check", "Time to load and check a 10000-episode sweep grid and to refuse 10^6");
+  bench_sweep_check_cmd->add_option("--base", bench_sweep_check.base, "Base scenario of the grid")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  bench_sweep_check_cmd
+      ->add_option("--episodes", bench_sweep_check.episodes, "Episodes of the grid checked")
+      ->check(CLI::Range(400, 100000))
+      ->capture_default_str();
+
   vfg::app::BenchDatasetOptions bench_dataset;
   bench_dataset.config = vfg::app::SourceRoot() / "experiments" / "dataset.yaml";
   std::string bench_dataset_out;
@@ -321,6 +333,7 @@ int main(int argc, char** argv) {
       return vfg::app::BenchDatasetCommand(bench_dataset);
     }
     if (*bench_sweep_cmd) return vfg::app::BenchSweepCommand(bench_sweep);
+    if (*bench_sweep_check_cmd) return vfg::app::BenchSweepCheckCommand(bench_sweep_check);
     if (*bench_loop_cmd) {
       if (bench_loop_cmd->count("--out") > 0) bench_loop.out = bench_loop_out;
       return vfg::app::BenchLoopCommand(bench_loop);

@@ -83,8 +83,10 @@ int SweepCommand(const SweepOptions& options) {
       throw vfg::Error("--slurm with --shard: the array's tasks are the shards; give one of them");
     ValidateSlurmOptions(options.slurm, static_cast<int>(episodes.size()), out);
   }
-  // Shared by shards and resumed in place, so never replaced.
+  // Shared by shards and resumed in place, so never replaced; a folder holding other episodes is
+  // refused before its sweep.json is rewritten.
   PrepareSharedOutputDir(out, kSweepOutput);
+  sweep::AdoptEpisodeFolders(out, episodes, options.slurm.enabled ? Shard{} : shard);
   sweep::WriteSweepManifest(out, config, episodes, VersionString());
   if (options.slurm.enabled) return SubmitSweep(options, config, episodes, out);
 
@@ -152,6 +154,68 @@ int BenchSweepCommand(const BenchSweepOptions& options) {
   return 0;
 }
 
+namespace {
+
+// A sweep file of one block over `base`: 4 controllers x `outages` outage lengths x `noises`
+// noise levels, every cell a distinct set of overrides (the outage a derived occluder).
+std::string GridSweep(const fs::path& base, int outages, int noises) {
+  std::string outage, noise;
+  for (int i = 0; i < outages; ++i) outage += fmt::format("{}{}", i ? ", " : "", 0.1 + 0.01 * i);
+  for (int i = 0; i < noises; ++i) noise += fmt::format("{}{}", i ? ", " : "", 0.05 * i);
+  return fmt::format(
+      "name: bench_sweep_check\nbase: {}\nfixed: {{occluders: []}}\nblocks:\n"
+      "  - name: grid\n    grid:\n      controller.variant: [paper, hold_last, grasp_only, "
+      "oracle]\n      outage.duration_s: [{}]\n      camera.realism.noise_sigma: [{}]\n",
+      fs::absolute(base).string(), outage, noise);
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+int BenchSweepCheckCommand(const BenchSweepCheckOptions& options) {
+  const int noises = 100, outages = std::max(1, options.episodes / (4 * noises));
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("vfgrasp_bench_sweep_check_{}", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // The folder goes however the benchmark ends.
+  struct RemoveOnExit {
+    fs::path dir;
+    ~RemoveOnExit() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{dir};
+  fmt::print("bench sweep-check: loading and checking sweeps over {} ({}, limit {} episodes)\n",
+             options.base.string(), MachineDescription(), sweep::kMaxSweepEpisodes);
+  const fs::path grid = dir / "grid.yaml";
+  std::ofstream(grid) << GridSweep(options.base, outages, noises);
+  auto start = std::chrono::steady_clock::now();
+  const sweep::SweepConfig config = sweep::LoadSweepConfig(grid);
+  const double check_s = SecondsSince(start);
+  const double episodes = sweep::CountEpisodes(config);
+  fmt::print(
+      "  a {:.0f}-episode grid (4 x {} x {}) loaded and checked in {:.2f} s ({:.3f} ms per "
+      "episode)\n",
+      episodes, outages, noises, check_s, 1e3 * check_s / episodes);
+  const fs::path huge = dir / "huge.yaml";
+  std::ofstream(huge) << GridSweep(options.base, 2500, 100);
+  start = std::chrono::steady_clock::now();
+  try {
+    sweep::LoadSweepConfig(huge);
+    fmt::print(stderr, "error: the 10^6-episode grid was accepted\n");
+    return 1;
+  } catch (const vfg::ConfigError& e) {
+    const double refuse_s = SecondsSince(start);
+    fmt::print("  a 1000000-episode grid (4 x 2500 x 100) refused in {:.3f} s: {}\n", refuse_s,
+               e.reason());
+  }
+  return 0;
+}
+
 int MergeCommand(const MergeOptions& options) {
   if (options.shards.empty()) throw vfg::Error("merge: give the shard folders");
   if (dataset::IsDatasetFolder(options.shards.front()))
@@ -171,6 +235,13 @@ int MergeCommand(const MergeOptions& options) {
   if (!episodes.empty() && !sweep::IsFinished(out, episodes.front())) {
     const std::vector<sweep::EpisodeSpec> smoke = sweep::SmokeEpisodes(config);
     if (!smoke.empty() && sweep::IsFinished(out, smoke.front())) episodes = smoke;
+  }
+  // Shards written before content ids: their episodes and sweep.json take the current ids (unless
+  // the folder holds episodes of neither list, which the results then count as missing).
+  try {
+    if (sweep::AdoptEpisodeFolders(out, episodes, Shard{}) > 0)
+      sweep::WriteSweepManifest(out, config, episodes, VersionString());
+  } catch (const vfg::Error&) {
   }
   return WriteResults(out, config, episodes, options.quiet) ? 0 : 1;
 }

@@ -46,4 +46,14 @@ struct BenchSweepOptions {
 /// Episodes per minute of a sweep with 1 and 2 workers (runs into temporary folders).
 int BenchSweepCommand(const BenchSweepOptions& options);
 
+struct BenchSweepCheckOptions {
+  std::filesystem::path base;  ///< default experiments/fig4.yaml
+  int episodes = 10000;        ///< the grid checked (4 controllers x outage lengths x noise)
+};
+
+/// How long loading and checking a sweep takes: a grid of `episodes` distinct episodes over
+/// `base` (every one checked), and the refusal of a 10^6-episode grid (over kMaxSweepEpisodes).
+/// Writes its sweep files into a temporary folder and removes it.
+int BenchSweepCheckCommand(const BenchSweepCheckOptions& options);
+
 }  // namespace vfg::app

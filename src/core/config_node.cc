@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/config_file_cache.h"
+
 namespace vfg {
 
 ConfigError::ConfigError(const std::string& file, int line, const std::string& key,
@@ -109,7 +111,8 @@ std::string RegularFileProblem(const std::filesystem::path& file) {
   return "";
 }
 
-ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file) {
+namespace {
+ConfigNode ParseFile(const std::filesystem::path& file) {
   const std::string name = file.string();
   if (const std::string problem = RegularFileProblem(file); !problem.empty())
     throw ConfigError(name, 0, "", problem);
@@ -117,7 +120,41 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file) {
   if (!in) throw ConfigError(name, 0, "", "file cannot be read");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw ConfigError(name, 0, "", "file cannot be read");
-  return LoadString(text, name);
+  return ConfigNode::LoadString(text, name);
+}
+
+thread_local ConfigFileCache* active_cache = nullptr;
+}  // namespace
+
+ConfigFileCache::ConfigFileCache() {
+  if (active_cache != nullptr) throw Error("internal error: a second ConfigFileCache on a thread");
+  active_cache = this;
+}
+
+ConfigFileCache::~ConfigFileCache() { active_cache = nullptr; }
+
+ConfigFileCache* ConfigFileCache::Active() { return active_cache; }
+
+const YAML::Node* ConfigFileCache::Find(const std::string& file) const {
+  const auto it = trees_.find(file);
+  return it == trees_.end() ? nullptr : &it->second;
+}
+
+const YAML::Node* ConfigFileCache::FindValue(const std::string& text) const {
+  const auto it = values_.find(text);
+  return it == values_.end() ? nullptr : &it->second;
+}
+
+// The file's parsed root: from the thread's ConfigFileCache if there is one (shared: read only).
+ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file) {
+  ConfigFileCache* cache = ConfigFileCache::Active();
+  if (cache == nullptr) return ParseFile(file);
+  const std::string name = file.string();
+  if (const YAML::Node* tree = cache->Find(name))
+    return ConfigNode(*tree, std::make_shared<const std::string>(name), "");
+  ConfigNode root = ParseFile(file);
+  cache->Add(name, root.node_);
+  return root;
 }
 
 ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& origin) {
@@ -145,7 +182,12 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file,
 
 ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file,
                                 const std::vector<ConfigOverride>& overrides) {
-  ConfigNode root = LoadFile(file);
+  // Its own tree, which the overrides change: parsed, or a copy of the cached one.
+  ConfigFileCache* cache = ConfigFileCache::Active();
+  const YAML::Node* cached = cache ? cache->Find(file.string()) : nullptr;
+  ConfigNode root = cached ? ConfigNode(YAML::Clone(*cached),
+                                        std::make_shared<const std::string>(file.string()), "")
+                           : ParseFile(file);
   auto set_by = std::make_shared<std::map<std::string, ConfigOverride>>();
   for (const ConfigOverride& given : overrides) {
     const std::string& o = given.assignment;
@@ -156,8 +198,15 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file,
     const std::string path = o.substr(0, eq);
     YAML::Node value;
     try {
-      value = ParseYaml(o.substr(eq + 1), file.string());
-      CheckStructure(value, file.string(), 1);
+      // A value parsed before under the cache is copied (later overrides may change the copy).
+      const std::string text = o.substr(eq + 1);
+      if (const YAML::Node* parsed = cache ? cache->FindValue(text) : nullptr) {
+        value = YAML::Clone(*parsed);
+      } else {
+        value = ParseYaml(text, file.string());
+        CheckStructure(value, file.string(), 1);
+        if (cache) cache->RememberValue(text, YAML::Clone(value));
+      }
     } catch (const YAML::Exception& e) {
       throw ConfigError(file.string(), path, fmt::format("the value is not YAML: {}", e.msg), o,
                         given.origin);

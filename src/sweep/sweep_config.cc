@@ -2,11 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
+#include <unordered_set>
 
+#include "core/config_file_cache.h"
 #include "cosim/scenario.h"
 
 namespace vfg::sweep {
@@ -155,15 +159,126 @@ std::vector<std::string> Overrides(const SweepConfig& c,
   return out;
 }
 
-std::string HashId(const std::string& base, const std::vector<std::string>& overrides) {
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
-  const auto mix = [&](const std::string& s) {
-    for (unsigned char ch : s) h = (h ^ ch) * 1099511628211ULL;
-    h = (h ^ 0xff) * 1099511628211ULL;
+// 64-bit FNV-1a over a list of strings (each ended by a byte no UTF-8 text holds).
+class Fnv {
+ public:
+  Fnv& Mix(const std::string& s) {
+    for (unsigned char ch : s) h_ = (h_ ^ ch) * 1099511628211ULL;
+    h_ = (h_ ^ 0xff) * 1099511628211ULL;
+    return *this;
+  }
+  std::string Hex() const { return fmt::format("{:016x}", h_); }
+
+ private:
+  std::uint64_t h_ = 1469598103934665603ULL;
+};
+
+// The id of vfgrasp before content ids: the base's path as spelled, then the overrides.
+std::string PathId(const std::string& base, const std::vector<std::string>& overrides) {
+  Fnv h;
+  h.Mix(base);
+  for (const std::string& o : overrides) h.Mix(o);
+  return h.Hex();
+}
+
+// The id of an episode: the scheme, a digest of the base scenario's content, the overrides.
+std::string ContentId(const std::string& base_digest, const std::vector<std::string>& overrides) {
+  Fnv h;
+  h.Mix(fmt::format("vfgrasp episode id {}", kEpisodeIdScheme)).Mix(base_digest);
+  for (const std::string& o : overrides) h.Mix(o);
+  return h.Hex();
+}
+
+void SetIds(const SweepConfig& c, const std::string& base_digest, EpisodeSpec* e) {
+  e->id = ContentId(base_digest, e->overrides);
+  e->legacy_ids.clear();
+  for (const std::string& base : c.legacy_bases)
+    e->legacy_ids.push_back(PathId(base, e->overrides));
+}
+
+// The spellings of the base's path that path-based ids hashed: the base beside the sweep file as
+// given, as absolute and normalised (a Slurm job script's), and relative to the current folder.
+std::vector<std::string> LegacyBases(const std::filesystem::path& file, const std::string& raw) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> sweep_files = {file};
+  std::error_code ec;
+  const fs::path cwd = fs::current_path(ec);
+  if (!ec) {
+    sweep_files.push_back(cwd / file);
+    sweep_files.push_back((cwd / file).lexically_normal());
+    sweep_files.push_back((cwd / file).lexically_normal().lexically_relative(cwd));
+  }
+  std::vector<std::string> out;
+  for (const fs::path& f : sweep_files) {
+    const std::string base = fs::path(raw).is_absolute() ? raw : (f.parent_path() / raw).string();
+    if (std::find(out.begin(), out.end(), base) == out.end()) out.push_back(base);
+  }
+  return out;
+}
+
+// A count of episodes: whole up to 1e15, then like 1.2e+20.
+std::string CountText(double n) {
+  return n < 1e15 ? fmt::format("{:.0f}", n) : fmt::format("{:.3g}", n);
+}
+
+// Refuses a sweep of more than kMaxSweepEpisodes, from the blocks' sizes alone.
+void CheckEpisodeCount(const vfg::ConfigNode& root, const SweepConfig& c) {
+  const double total = CountEpisodes(c);
+  if (total <= static_cast<double>(kMaxSweepEpisodes)) return;
+  std::string blocks;
+  for (const SweepBlock& b : c.blocks) {
+    double cells = 1.0;
+    for (const auto& [name, values] : b.grid)
+      cells = std::min(1e300, cells * static_cast<double>(values.size()));
+    blocks += fmt::format("{}'{}': {} grid cells x {} samples", blocks.empty() ? "" : ", ", b.name,
+                          CountText(cells), b.samples);
+  }
+  root.Fail("blocks", fmt::format("the sweep has {} episodes (block {}), more than the {} a sweep "
+                                  "may have: split it into several sweep files",
+                                  CountText(total), blocks, kMaxSweepEpisodes));
+}
+
+// Every distinct set of overrides must make a valid scenario: each is checked once, with the base
+// and its camera, tag and vision files parsed once (ConfigFileCache); a set that fails is loaded
+// again without the cache, for a message with its lines. Errors name the block's line and the
+// first episode with that set.
+void CheckEpisodes(const SweepConfig& c, const std::map<std::string, int>& block_lines) {
+  const auto check = [&](const EpisodeSpec& e) {
+    const int line = block_lines.at(e.block);
+    std::vector<vfg::ConfigOverride> overrides;
+    for (const std::string& o : e.overrides)
+      overrides.push_back({o, fmt::format("{}:{} (block '{}', episode {})", c.file.string(), line,
+                                          e.block, e.index)});
+    try {
+      cosim::LoadScenario(c.base_scenario, overrides);
+    } catch (const vfg::ConfigError& err) {
+      throw vfg::ConfigError(
+          c.file.string(), line, fmt::format("blocks.{}", e.block),
+          fmt::format("episode {} is not a valid scenario: {}", e.index, err.what()));
+    }
   };
-  mix(base);
-  for (const std::string& o : overrides) mix(o);
-  return fmt::format("{:016x}", h);
+  const std::vector<EpisodeSpec> episodes = EnumerateEpisodes(c);
+  std::unordered_set<std::string> checked;
+  for (std::size_t next = 0; next < episodes.size();) {
+    std::optional<std::size_t> failed;
+    {
+      const vfg::ConfigFileCache cache;
+      vfg::ConfigNode::LoadFile(c.base_scenario);  // into the cache
+      for (std::size_t i = next; i < episodes.size() && !failed; ++i) {
+        std::string key;
+        for (const std::string& o : episodes[i].overrides) key += o + '\0';
+        if (!checked.insert(key).second) continue;
+        try {
+          check(episodes[i]);
+        } catch (const vfg::ConfigError&) {
+          failed = i;
+        }
+      }
+    }
+    if (!failed) return;
+    check(episodes[*failed]);  // throws, with the lines (the same content as the cached copy)
+    next = *failed + 1;
+  }
 }
 
 }  // namespace
@@ -198,26 +313,29 @@ SweepConfig LoadSweepConfig(const std::filesystem::path& file) {
   }
   root.Finish();
 
-  // Every episode must be a valid scenario: check them all now, before anything runs. Its
-  // overrides come from the sweep file (the fixed ones and its block).
-  for (const EpisodeSpec& e : EnumerateEpisodes(c)) {
-    const int line = block_lines[e.block];
-    std::vector<vfg::ConfigOverride> overrides;
-    for (const std::string& o : e.overrides)
-      overrides.push_back({o, fmt::format("{}:{} (block '{}', episode {})", file.string(), line,
-                                          e.block, e.index)});
-    try {
-      cosim::LoadScenario(c.base_scenario, overrides);
-    } catch (const vfg::ConfigError& err) {
-      throw vfg::ConfigError(
-          file.string(), line, fmt::format("blocks.{}", e.block),
-          fmt::format("episode {} is not a valid scenario: {}", e.index, err.what()));
-    }
-  }
+  c.base_content = vfg::ConfigNode::ToFlowYaml(vfg::ConfigNode::LoadFile(c.base_scenario).yaml());
+  c.legacy_bases = LegacyBases(file, root.Get<std::string>("base"));
+  CheckEpisodeCount(root, c);
+  CheckEpisodes(c, block_lines);
   return c;
 }
 
+double CountEpisodes(const SweepConfig& config) {
+  double total = 0.0;
+  for (const SweepBlock& b : config.blocks) {
+    double cells = static_cast<double>(b.samples);
+    for (const auto& [name, values] : b.grid)
+      cells = std::min(1e300, cells * static_cast<double>(values.size()));
+    total = std::min(1e300, total + cells);
+  }
+  return total;
+}
+
 std::vector<EpisodeSpec> EnumerateEpisodes(const SweepConfig& config) {
+  if (CountEpisodes(config) > static_cast<double>(kMaxSweepEpisodes))
+    throw vfg::Error(
+        fmt::format("{}: more than {} episodes", config.file.string(), kMaxSweepEpisodes));
+  const std::string base_digest = Fnv().Mix(config.base_content).Hex();
   std::vector<EpisodeSpec> out;
   for (const SweepBlock& b : config.blocks) {
     std::mt19937_64 rng(b.seed);
@@ -256,7 +374,7 @@ std::vector<EpisodeSpec> EnumerateEpisodes(const SweepConfig& config) {
         e.parameters = grid_values;
         e.parameters.insert(e.parameters.end(), drawn.begin(), drawn.end());
         e.overrides = Overrides(config, e.parameters);
-        e.id = HashId(config.base_scenario.string(), e.overrides);
+        SetIds(config, base_digest, &e);
         out.push_back(std::move(e));
       }
     }
@@ -271,7 +389,7 @@ std::vector<EpisodeSpec> SmokeEpisodes(const SweepConfig& config) {
   for (int k = 0; k < n; ++k) {
     EpisodeSpec e = all[static_cast<std::size_t>(k) * all.size() / n];
     e.overrides.push_back(fmt::format("duration_s={}", Number(config.smoke.duration_s)));
-    e.id = HashId(config.base_scenario.string(), e.overrides);
+    SetIds(config, Fnv().Mix(config.base_content).Hex(), &e);
     out.push_back(std::move(e));
   }
   return out;

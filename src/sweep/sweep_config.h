@@ -86,10 +86,21 @@ struct SmokeOptions {
   }
 };
 
+/// Most episodes a sweep may have (checked before the list is built): the check takes about a
+/// millisecond per distinct episode and the list lives in memory; split larger studies into
+/// several sweep files (or shards of one).
+inline constexpr long kMaxSweepEpisodes = 100000;
+
 struct SweepConfig {
   std::filesystem::path file;
   std::string name;
   std::filesystem::path base_scenario;
+  /// The base scenario as parsed YAML in flow style (comments and layout dropped): what the
+  /// episode ids hash, with the overrides, so they name what an episode is, not where it was read.
+  std::string base_content;
+  /// Spellings of the base's path (as given, absolute, normalised, relative to the current
+  /// folder) that the ids of vfgrasp before content ids hashed: folders written then resume.
+  std::vector<std::string> legacy_bases;
   /// Overrides applied to every episode (e.g. duration_s), before the parameters.
   std::vector<std::pair<std::string, std::string>> fixed;
   OutageTemplate outage;
@@ -104,11 +115,24 @@ struct EpisodeSpec {
   std::string block;
   std::vector<std::pair<std::string, std::string>> parameters;  ///< name -> YAML value
   std::vector<std::string> overrides;  ///< "key.path=value" for `vfgrasp run --set`
-  std::string id;                      ///< 16 hex digits of a hash of the base and the overrides
+  /// 16 hex digits of a hash of the base scenario's content and the overrides (ContentId).
+  std::string id;
+  /// The ids the same episode had when ids hashed the base's path (one per legacy_bases spelling).
+  std::vector<std::string> legacy_ids;
 };
 
-/// Loads and validates a sweep file (ConfigError naming file, line and key).
+/// Version of the episode id scheme, written into each episode's params.json ("id_scheme");
+/// params.json without it holds a path-based id of an earlier vfgrasp.
+inline constexpr int kEpisodeIdScheme = 2;
+
+/// Loads and validates a sweep file (ConfigError naming file, line and key): the episode count
+/// (at most kMaxSweepEpisodes, counted before any episode is built), then every distinct set of
+/// overrides once as a scenario.
 SweepConfig LoadSweepConfig(const std::filesystem::path& file);
+
+/// Episodes the blocks describe (grid cells x samples, summed; saturates at 1e300), without
+/// building them.
+double CountEpisodes(const SweepConfig& config);
 
 /// Every episode, in a fixed order (blocks in file order; within a block the random samples
 /// outermost, then the grid in file order, last axis fastest).

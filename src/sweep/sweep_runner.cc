@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -41,11 +42,8 @@ void OnSignal(int) { InterruptFlag() = true; }
 nlohmann::json ParamsJson(const EpisodeSpec& e) {
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [name, value] : e.parameters) params[name] = value;
-  return {{"index", e.index},
-          {"id", e.id},
-          {"block", e.block},
-          {"parameters", params},
-          {"overrides", e.overrides}};
+  return {{"index", e.index}, {"id", e.id},           {"id_scheme", kEpisodeIdScheme},
+          {"block", e.block}, {"parameters", params}, {"overrides", e.overrides}};
 }
 
 std::string ReadText(const fs::path& file) {
@@ -144,15 +142,55 @@ bool FinishedWithError(const fs::path& out, const EpisodeSpec& e) {
   }
 }
 
-bool IsFinished(const fs::path& out, const EpisodeSpec& e) {
+namespace {
+
+enum class Recorded { kNone, kThis, kLegacy, kOther };
+
+// What the episode's folder holds: nothing finished, this episode (by its id, or by a legacy id
+// in a params.json of before content ids), or something else (another episode, or a params.json
+// without its summary.json, which the sweep never leaves).
+Recorded RecordedAs(const fs::path& out, const EpisodeSpec& e) {
   const fs::path dir = EpisodeDir(out, e.index);
-  if (!fs::exists(dir / "params.json") || !fs::exists(dir / "summary.json")) return false;
+  if (!fs::exists(dir / "params.json")) return Recorded::kNone;
   try {
     const nlohmann::json p = nlohmann::json::parse(ReadText(dir / "params.json"));
-    return p.value("id", std::string()) == e.id;
+    const std::string id = p.value("id", std::string());
+    Recorded r = Recorded::kOther;
+    if (id == e.id)
+      r = Recorded::kThis;
+    else if (!p.contains("id_scheme") &&
+             std::find(e.legacy_ids.begin(), e.legacy_ids.end(), id) != e.legacy_ids.end())
+      r = Recorded::kLegacy;
+    return fs::exists(dir / "summary.json") ? r : Recorded::kOther;
   } catch (const nlohmann::json::exception&) {
-    return false;
+    return Recorded::kOther;
   }
+}
+
+}  // namespace
+
+bool IsFinished(const fs::path& out, const EpisodeSpec& e) {
+  const Recorded r = RecordedAs(out, e);
+  return r == Recorded::kThis || r == Recorded::kLegacy;
+}
+
+int AdoptEpisodeFolders(const fs::path& out, const std::vector<EpisodeSpec>& episodes,
+                        const Shard& shard) {
+  std::vector<const EpisodeSpec*> legacy;
+  for (std::size_t position = 0; position < episodes.size(); ++position) {
+    const EpisodeSpec& e = episodes[position];
+    if (!shard.Owns(static_cast<int>(position))) continue;
+    const Recorded r = RecordedAs(out, e);
+    if (r == Recorded::kOther)
+      throw vfg::Error(fmt::format(
+          "{} holds episode {} of a different sweep (the sweep file or its base scenario "
+          "changed?): use a new --out",
+          EpisodeDir(out, e.index).string(), e.index));
+    if (r == Recorded::kLegacy) legacy.push_back(&e);
+  }
+  for (const EpisodeSpec* e : legacy)
+    WriteFileAtomically(EpisodeDir(out, e->index) / "params.json", ParamsJson(*e).dump(2) + "\n");
+  return static_cast<int>(legacy.size());
 }
 
 RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>& episodes,
@@ -161,9 +199,10 @@ RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>&
   if (options.shard.count < 1 || options.shard.index < 0 ||
       options.shard.index >= options.shard.count)
     throw vfg::Error(fmt::format("bad shard {}", options.shard.Text()));
+  // A folder holding another episode under this index means the sweep file changed.
+  AdoptEpisodeFolders(options.out, episodes, options.shard);
   fs::create_directories(options.out / "episodes");
 
-  // A folder holding another episode under this index means the sweep file changed.
   std::vector<const EpisodeSpec*> todo;
   std::set<int> owned;
   RunReport report;
@@ -172,11 +211,6 @@ RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>&
     if (!options.shard.Owns(static_cast<int>(position))) continue;
     owned.insert(e.index);
     ++report.progress.total;
-    const fs::path params = EpisodeDir(options.out, e.index) / "params.json";
-    if (fs::exists(params) && !IsFinished(options.out, e))
-      throw vfg::Error(fmt::format(
-          "{} holds episode {} of a different sweep (the sweep file changed?): use a new --out",
-          params.parent_path().string(), e.index));
     if (options.retry_errors && FinishedWithError(options.out, e)) {
       fs::remove_all(EpisodeDir(options.out, e.index));  // the sweep's own error record
       todo.push_back(&e);

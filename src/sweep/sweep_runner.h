@@ -52,8 +52,16 @@ RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>&
 /// Folder of episode `index` under `out`.
 std::filesystem::path EpisodeDir(const std::filesystem::path& out, int index);
 
-/// True if the episode's folder holds a finished run of exactly this episode.
+/// True if the episode's folder holds a finished run of exactly this episode: its params.json has
+/// the episode's id, or (written before content ids, without "id_scheme") one of its legacy ids.
 bool IsFinished(const std::filesystem::path& out, const EpisodeSpec& e);
+
+/// Checks the folders of the shard's episodes under `out` before anything is written: throws
+/// vfg::Error naming the first that holds another episode (the sweep file or base changed).
+/// Then rewrites the params.json of finished episodes recorded with a legacy id with the current
+/// id (the one migration of folders written before content ids). Returns how many it rewrote.
+int AdoptEpisodeFolders(const std::filesystem::path& out, const std::vector<EpisodeSpec>& episodes,
+                        const Shard& shard);
 /// True if the episode is finished with status "error" (the child failed or crashed).
 bool FinishedWithError(const std::filesystem::path& out, const EpisodeSpec& e);
 

@@ -708,6 +708,48 @@ void CommandLineCases(std::vector<Case>* cases) {
   arg("run.unknown_option", {"run", scenario, "--bogus"}, {"--bogus"});
 }
 
+// Issue 24, sweep ids and counts: grids too large to run, refused by their count before any
+// episode is built (the message names the blocks key and the count).
+void HugeSweepCases(std::vector<Case>* cases) {
+  const auto list = [](int n) {
+    std::string v;
+    for (int i = 0; i < n; ++i) v += (i ? ", " : "") + std::to_string(i);
+    return "[" + v + "]";
+  };
+  const std::string head = "name: huge\nbase: scenario.yaml\nblocks:\n";
+  const auto huge = [&](const std::string& name, const std::string& blocks,
+                        const std::string& count) {
+    cases->push_back({"sweep.count." + name,
+                      {{"sweep.yaml", head + blocks}},
+                      CommandFor("sweep.yaml"),
+                      {At("sweep.yaml", 3, "blocks"), "the sweep has " + count + " episodes",
+                       "more than the 100000"},
+                      true});
+  };
+  huge("grid_1e9",
+       "  - name: grid\n    grid:\n      seed: " + list(1000) +
+           "\n      camera.realism.noise_sigma: " + list(1000) +
+           "\n      camera.timing.latency_s: " + list(1000) + "\n",
+       "1000000000");
+  huge("cells_times_samples",
+       "  - name: cells\n    grid: {seed: " + list(40) +
+           "}\n    random: {samples: 100000, parameters: {outage.onset_s: {uniform: [1, 2]}}}\n",
+       "4000000");
+  huge("grid_1e6",
+       "  - name: grid\n    grid: {seed: " + list(1000) +
+           ", camera.realism.noise_sigma: " + list(1000) + "}\n",
+       "1000000");
+  huge("grid_overflow",
+       "  - name: grid\n    grid: {seed: " + list(1000) + ", a.b: " + list(1000) +
+           ", a.c: " + list(1000) + ", a.d: " + list(1000) + ", a.e: " + list(1000) +
+           ", a.f: " + list(1000) + "}\n",
+       "1e+18");
+  huge("over_two_blocks",
+       "  - {name: a, random: {samples: 100000, parameters: {seed: {choice: [1, 2]}}}}\n"
+       "  - {name: b, grid: {seed: [3]}}\n",
+       "100001");
+}
+
 std::vector<Case> AllCases() {
   const std::map<std::string, std::string> base = BaseFiles();
   std::vector<Mutation> mutations;
@@ -723,6 +765,7 @@ std::vector<Case> AllCases() {
   ReferencedFileCases(base, &cases);
   OverrideCases(base, &cases);
   CommandLineCases(&cases);
+  HugeSweepCases(&cases);
   return cases;
 }
 
@@ -911,6 +954,10 @@ TEST(BadInputCorpus, EveryCaseIsRefusedAsInputAndNothingIsWritten) {
     }
     ADD_FAILURE() << "case " << c.name << ": " << problems << "\n  command: " << command
                   << "\n  exit code: " << o.exit_code << "\n  stderr: " << o.stderr_text;
+  }
+  if (failed == 0 && keep == nullptr) {
+    std::error_code ec;
+    fs::remove_all(root, ec);  // every case's folder went with it passing
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   double child_seconds = 0.0;

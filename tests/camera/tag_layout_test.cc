@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "support/temp_dirs.h"
 
 namespace vfg::cam {
 namespace {
@@ -36,7 +37,7 @@ TEST(TagLayout, CornersAreOrderedAsTheDetectorReportsThem) {
 }
 
 TEST(TagLayout, RejectsDuplicateIdsAndTagsOffTheFace) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vfg_tag_layout";
+  const std::filesystem::path dir = vfg::testing::TempPath("vfg_tag_layout");
   std::filesystem::create_directories(dir);
   const auto write = [&](const std::string& text) {
     std::ofstream(dir / "layout.yaml") << text;

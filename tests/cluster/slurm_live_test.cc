@@ -39,6 +39,15 @@ CommandRun Vfgrasp(const std::vector<std::string>& args) {
   return {r.exit_code, r.out, r.err};
 }
 
+// vfgrasp with `args`, run in the folder `cwd`.
+CommandRun VfgraspIn(const fs::path& cwd, const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {"/bin/bash", "-c", "cd \"$0\" && exec \"$@\"", cwd.string(),
+                                   VFGRASP_EXECUTABLE};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const app::ProcessResult r = app::RunProcess(argv);
+  return {r.exit_code, r.out, r.err};
+}
+
 // results.csv without its last column (wall time, the one machine-dependent value).
 std::string Results(const fs::path& dir) {
   std::istringstream in(ReadFile(dir / "results.csv"));
@@ -116,6 +125,21 @@ TEST_F(LiveSlurmTest, SmokeSweepAsAFourTaskArrayMergesToTheLocalRun) {
   EXPECT_EQ(Results(out), Results(work_ / "local"));
   EXPECT_TRUE(fs::exists(out / "report.md"));
   EXPECT_EQ(Vfgrasp({"status", out.string()}).exit_code, 0);
+  // The sweep spelled relative to the source tree and run from there (the array's scripts name it
+  // by its absolute path) has the same ids, and resumes the array's folder running nothing again.
+  const std::vector<std::string> relative = {"sweep", "experiments/occlusion_sweep.yaml", "--smoke",
+                                             "--quiet", "--out"};
+  std::vector<std::string> args = relative;
+  args.push_back((work_ / "relative").string());
+  const CommandRun here = VfgraspIn(SourceRoot(), args);
+  EXPECT_EQ(here.exit_code, 0) << here.err;
+  EXPECT_EQ(Results(work_ / "relative"), Results(out));
+  const std::string summary = ReadFile(out / "episodes" / "000000" / "summary.json");
+  args = relative;
+  args.push_back(out.string());
+  const CommandRun resumed = VfgraspIn(SourceRoot(), args);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(ReadFile(out / "episodes" / "000000" / "summary.json"), summary);
 }
 
 TEST_F(LiveSlurmTest, ACancelledTaskIsResubmittedWithoutLostOrDuplicatedEpisodes) {

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/time.h"
+#include "support/temp_dirs.h"
 
 namespace vfg {
 namespace {
@@ -69,7 +70,7 @@ namespace vfg {
 namespace {
 
 TEST(ConfigNode, OverridesReplaceAndAddNestedKeys) {
-  const auto file = std::filesystem::temp_directory_path() / "vfg_override.yaml";
+  const auto file = vfg::testing::TempPath("vfg_override.yaml");
   { std::ofstream(file) << "a: 1\nsub:\n  k: 2\n"; }
   const ConfigNode n = ConfigNode::LoadFile(file, {"sub.k=5", "a=[1, 2]", "new.deep.key=true"});
   EXPECT_EQ(n.Child("sub").Get<int>("k"), 5);
@@ -138,7 +139,7 @@ TEST(ConfigNode, TimeFieldsAreRangeCheckedBeforeConversion) {
 }
 
 TEST(ConfigNode, FilesMustBeRegularAndOfASaneSize) {
-  const auto dir = std::filesystem::temp_directory_path() / "vfg_config_files";
+  const auto dir = vfg::testing::TempPath("vfg_config_files");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir / "sub");
   EXPECT_NE(ConfigErrorOf([&] { ConfigNode::LoadFile(dir / "sub"); }).find("is a directory"),
@@ -156,7 +157,7 @@ TEST(ConfigNode, FilesMustBeRegularAndOfASaneSize) {
 }
 
 TEST(ConfigNode, ErrorsAboutOverriddenKeysNameTheOverride) {
-  const auto file = std::filesystem::temp_directory_path() / "vfg_override_origin.yaml";
+  const auto file = vfg::testing::TempPath("vfg_override_origin.yaml");
   { std::ofstream(file) << "a: 1\noutput: {video: true}\n"; }
   const ConfigNode n = ConfigNode::LoadFile(
       file, std::vector<ConfigOverride>{{"output.vidoe=false", "dataset.yaml:7"}});

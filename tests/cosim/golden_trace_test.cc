@@ -62,7 +62,7 @@ void ExpectGolden(const std::string& scenario_file, const std::string& golden_na
   Trace trace(Episode::TraceColumns(Scenario{}));
   const EpisodeSummary s = Episode(sc).Run(TraceTo(&trace));
   ASSERT_EQ(s.status, RunStatus::kOk) << s.status_detail;
-  const fs::path got_file = fs::temp_directory_path() / ("vfgrasp_" + golden_name);
+  const fs::path got_file = vfg::testing::TempPath("vfgrasp_" + golden_name);
   trace.WriteCsv(got_file);
   const std::string got = Read(got_file);
   const fs::path golden = testing::SourceRoot() / "tests" / "cosim" / "golden" / golden_name;

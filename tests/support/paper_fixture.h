@@ -10,6 +10,7 @@
 
 #include "model/hand_arm_model.h"
 #include "model/object_model.h"
+#include "support/temp_dirs.h"
 
 namespace vfg::testing {
 
@@ -44,10 +45,11 @@ inline Eigen::VectorXd Table3Q() {
 inline Eigen::Vector3d Table3X() { return Eigen::Vector3d(0.158, 0.501, 0.681); }
 
 /// A fresh empty folder under the system temp dir, private to this process (ctest runs test cases
-/// of one fixture in processes of their own, two at a time: a shared name raced).
+/// of one fixture in processes of their own, two at a time: a shared name raced). Removed when the
+/// test passes, kept (and named on stdout) when it fails.
 inline std::filesystem::path FreshDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("vfgrasp_test_" + name + "_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      TempPath("vfgrasp_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+
 #include "sweep_test_support.h"
 
 namespace vfg::sweep {
@@ -67,6 +70,113 @@ TEST(SweepConfig, BadSweepFilesAreRejectedWithFileLineAndKey) {
   expect_error(
       "  - {name: a, grid: {seed: [1]}, random: {samples: 1, parameters: {seed: {choice: [2]}}}}\n",
       "both on the grid and random");
+}
+
+// Part of issue 24 (ids from content; counting and checking before expanding).
+
+// fig4.yaml with its asset paths made absolute (it can live anywhere), `extra` appended.
+std::string Fig4Anywhere(const std::string& extra = "") {
+  std::string text = testing::ReadFile(testing::SourceRoot() / "experiments" / "fig4.yaml");
+  const std::string from = "../assets/", to = (testing::SourceRoot() / "assets").string() + "/";
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at))
+    text.replace(at, from.size(), to);
+  return text + extra;
+}
+
+std::vector<std::string> Ids(const std::filesystem::path& sweep) {
+  std::vector<std::string> ids;
+  for (const EpisodeSpec& e : EnumerateEpisodes(LoadSweepConfig(sweep))) ids.push_back(e.id);
+  return ids;
+}
+
+TEST(SweepConfig, IdsNameTheBaseContentAndTheOverridesNotThePaths) {
+  const auto dir = testing::FreshDir("sweep_ids");
+  const std::string blocks = "  - {name: a, grid: {seed: [1, 2], controller.variant: [paper]}}\n";
+  const auto sweep_on = [&](const std::string& sub, const std::string& scenario) {
+    std::filesystem::create_directories(dir / sub);
+    testing::WriteFile(dir / sub / "base.yaml", scenario);
+    return testing::WriteFile(dir / sub / "sweep.yaml",
+                              "name: s\nbase: base.yaml\nblocks:\n" + blocks);
+  };
+  const auto a = sweep_on("a", Fig4Anywhere());
+  const std::vector<std::string> ids = Ids(a);
+  ASSERT_EQ(ids.size(), 2u);
+  EXPECT_NE(ids[0], ids[1]);
+  // The same files in another folder, named relative to the current folder or with "..".
+  EXPECT_EQ(Ids(sweep_on("moved/deeper", Fig4Anywhere())), ids);
+  EXPECT_EQ(Ids(std::filesystem::relative(a)), ids);
+  EXPECT_EQ(Ids(dir / "moved" / ".." / "a" / "sweep.yaml"), ids);
+  // Comments and layout are not content; a changed value is.
+  EXPECT_EQ(Ids(sweep_on("commented", Fig4Anywhere("# a comment\n\n"))), ids);
+  const std::vector<std::string> other = Ids(sweep_on("changed", Fig4Anywhere("scene: {}\n")));
+  EXPECT_NE(other[0], ids[0]);
+  // The ids of before (the base's path as spelled) are kept for reading old folders.
+  const SweepConfig c = LoadSweepConfig(a);
+  const std::vector<EpisodeSpec> e = EnumerateEpisodes(c);
+  EXPECT_NE(
+      std::find(c.legacy_bases.begin(), c.legacy_bases.end(), (dir / "a" / "base.yaml").string()),
+      c.legacy_bases.end());
+  EXPECT_EQ(e[0].legacy_ids.size(), c.legacy_bases.size());
+  EXPECT_NE(e[0].legacy_ids[0], e[0].id);
+}
+
+TEST(SweepConfig, HugeSweepsAreRefusedByTheirCountBeforeAnyEpisodeIsBuilt) {
+  const auto dir = testing::FreshDir("sweep_huge");
+  std::string values;
+  for (int i = 0; i < 1000; ++i) values += (i ? ", " : "") + std::to_string(i);
+  const auto refused = [&](const std::string& blocks, const std::string& count) {
+    try {
+      LoadSweepConfig(testing::WriteSweep(dir, blocks));
+      ADD_FAILURE() << "accepted " << count;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key(), "blocks") << e.what();
+      EXPECT_NE(e.reason().find("the sweep has " + count + " episodes"), std::string::npos)
+          << e.what();
+      EXPECT_NE(e.reason().find(std::to_string(kMaxSweepEpisodes)), std::string::npos);
+    }
+  };
+  refused("  - {name: a, grid: {seed: [" + values + "], camera.realism.noise_sigma: [" + values +
+              "], camera.timing.latency_s: [" + values + "]}}\n",
+          "1000000000");
+  std::string forty;
+  for (int i = 0; i < 40; ++i) forty += (i ? ", " : "") + std::to_string(i);
+  refused("  - {name: a, grid: {seed: [" + forty +
+              "]}, random: {samples: 100000, parameters: {camera.realism.noise_sigma: {uniform: "
+              "[0, 5]}}}}\n",
+          "4000000");
+  // The count is over all blocks.
+  refused(
+      "  - {name: a, random: {samples: 100000, parameters: {seed: {choice: [1, 2]}}}}\n"
+      "  - {name: b, grid: {seed: [3]}}\n",
+      "100001");
+}
+
+TEST(SweepConfig, EachDistinctCombinationIsCheckedNotEachAxisAlone) {
+  const auto dir = testing::FreshDir("sweep_combination");
+  // Each value is valid alone; a trace rate above the control rate is not (episode 2).
+  try {
+    LoadSweepConfig(testing::WriteSweep(
+        dir,
+        "  - {name: a, grid: {controller.rate_hz: [1000, 100], output.trace_rate_hz: [100, "
+        "500]}}\n"));
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("episode 3 is not a valid scenario"), std::string::npos)
+        << e.what();
+  }
+  // An error on a line of the base file names that line (not a copy's line 1).
+  try {
+    LoadSweepConfig(testing::WriteSweep(dir, "  - {name: a, grid: {controller.rate_hz: [300]}}\n"));
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    const std::string fig4 = (testing::SourceRoot() / "experiments" / "fig4.yaml").string();
+    const std::string text = testing::ReadFile(fig4);
+    const int line = 1 + static_cast<int>(std::count(
+                             text.begin(), text.begin() + text.find("controller:"), '\n'));
+    EXPECT_NE(std::string(e.what()).find(fig4 + ":" + std::to_string(line) + ": key 'controller'"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -8,9 +8,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
+#include "core/files.h"
 #include "sweep/sweep_config.h"
 #include "sweep/sweep_runner.h"
 #include "sweep_test_support.h"
@@ -32,9 +36,11 @@ const char* kBlocks = R"(
     grid: {camera.realism.noise_sigma: [8], seed: [1, 2]}
 )";
 
-// Runs vfgrasp with `args` in a process group of its own; returns its pid.
-pid_t Spawn(const std::vector<std::string>& args) {
-  std::vector<std::string> all = {VFGRASP_EXECUTABLE};
+// Runs vfgrasp with `args` (or `program` with them) in a process group of its own, in the folder
+// `cwd` (empty: this one); returns its pid.
+pid_t Spawn(const std::vector<std::string>& args, const fs::path& cwd = {},
+            const std::string& program = VFGRASP_EXECUTABLE) {
+  std::vector<std::string> all = {program};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : all) argv.push_back(a.data());
@@ -47,6 +53,7 @@ pid_t Spawn(const std::vector<std::string>& args) {
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
   pid_t pid = 0;
   EXPECT_EQ(posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
@@ -61,6 +68,9 @@ int Wait(pid_t pid) {
 }
 
 int Vfgrasp(const std::vector<std::string>& args) { return Wait(Spawn(args)); }
+int VfgraspIn(const fs::path& cwd, const std::vector<std::string>& args) {
+  return Wait(Spawn(args, cwd));
+}
 
 // results.csv without its last column (wall time, the one machine-dependent value).
 std::string Results(const fs::path& dir) {
@@ -255,6 +265,137 @@ TEST_F(SweepRun, AChangedSweepFileIsNotMixedIntoOldResults) {
   testing::WriteSweep(dir, kBlocks, 2.0);  // different fixed duration: different episodes
   EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--smoke", "--quiet", "--out", (dir / "a").string()}),
             2);
+}
+
+// Part of issue 24 (ids from content, not paths): the same sweep spelled differently, moved, run
+// from other folders, run as a Slurm array, and folders written with path-based ids.
+
+// The smoke sweep of kBlocks in `dir`, its base named relative to `dir` (as the shipped sweeps do).
+fs::path WriteRelativeSweep(const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path base = fs::relative(testing::SourceRoot() / "experiments" / "fig4.yaml", dir);
+  std::string text = testing::ReadFile(testing::WriteSweep(dir, kBlocks));
+  const std::size_t at = text.find("base: "), end = text.find('\n', at);
+  text.replace(at, end - at, "base: " + base.string());
+  return testing::WriteFile(dir / "sweep.yaml", text);
+}
+
+// The path-based id of vfgrasp before content ids (FNV-1a of the base as spelled, then each
+// override, each ended by 0xff), as an old folder holds it.
+std::string OldPathId(const std::string& base, const std::vector<std::string>& overrides) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const auto mix = [&](const std::string& s) {
+    for (unsigned char ch : s) h = (h ^ ch) * 1099511628211ULL;
+    h = (h ^ 0xff) * 1099511628211ULL;
+  };
+  mix(base);
+  for (const std::string& o : overrides) mix(o);
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+// Rewrites a finished sweep folder as vfgrasp before content ids wrote it: each params.json and
+// sweep.json with the path-based id of `base` (the spelling that run used), no id_scheme.
+void MakeOldSchemeFolder(const fs::path& out, const std::string& base) {
+  std::map<std::string, std::string> old_ids;  // id as written -> path-based id
+  for (const auto& entry : fs::directory_iterator(out / "episodes")) {
+    const fs::path file = entry.path() / "params.json";
+    nlohmann::json p = nlohmann::json::parse(testing::ReadFile(file));
+    p.erase("id_scheme");
+    const std::string old = OldPathId(base, p.at("overrides").get<std::vector<std::string>>());
+    old_ids[p.at("id")] = old;
+    p["id"] = old;
+    WriteFileAtomically(file, p.dump(2) + "\n");
+  }
+  nlohmann::json manifest = nlohmann::json::parse(testing::ReadFile(out / "sweep.json"));
+  for (auto& id : manifest["episodes"])
+    if (old_ids.count(id)) id = old_ids.at(id);
+  WriteFileAtomically(out / "sweep.json", manifest.dump(2) + "\n");
+}
+
+// Every summary.json of a sweep folder, by episode (a rerun episode gets a new wall time).
+std::map<std::string, std::string> Summaries(const fs::path& out) {
+  std::map<std::string, std::string> s;
+  for (const auto& entry : fs::directory_iterator(out / "episodes"))
+    s[entry.path().filename().string()] = testing::ReadFile(entry.path() / "summary.json");
+  return s;
+}
+
+TEST_F(SweepRun, TheSameSweepFromTwoFoldersWithRelativeAndAbsolutePathsHasTheSameIds) {
+  const fs::path a = dir / "project" / "a", other = dir / "elsewhere";
+  const fs::path relative_file = WriteRelativeSweep(a);
+  fs::create_directories(other);
+  // Relative paths from the sweep's folder; absolute ones from another folder.
+  ASSERT_EQ(VfgraspIn(a, {"sweep", "sweep.yaml", "--smoke", "--quiet", "--out", "out"}), 0);
+  ASSERT_EQ(VfgraspIn(other, {"sweep", relative_file.string(), "--smoke", "--quiet", "--out",
+                              (dir / "absolute").string()}),
+            0);
+  EXPECT_EQ(Results(a / "out"), Results(dir / "absolute"));
+  // The project moved: the same files elsewhere, the base named by its absolute path.
+  const std::vector<EpisodeSpec> here = SmokeEpisodes(LoadSweepConfig(relative_file));
+  const std::vector<EpisodeSpec> moved = SmokeEpisodes(LoadSweepConfig(file));
+  ASSERT_EQ(here.size(), moved.size());
+  for (std::size_t i = 0; i < here.size(); ++i) EXPECT_EQ(here[i].id, moved[i].id) << i;
+  // Each folder resumes from the other's spelling: nothing runs again.
+  const auto before = Summaries(a / "out");
+  EXPECT_EQ(VfgraspIn(other, {"sweep", relative_file.string(), "--smoke", "--quiet", "--out",
+                              (a / "out").string()}),
+            0);
+  EXPECT_EQ(Summaries(a / "out"), before);
+  EXPECT_EQ(
+      Vfgrasp({"sweep", file.string(), "--smoke", "--quiet", "--out", (dir / "absolute").string()}),
+      0);
+}
+
+TEST_F(SweepRun, AFolderWrittenWithPathBasedIdsResumesAndTakesTheContentIds) {
+  const fs::path a = dir / "a";
+  WriteRelativeSweep(a);
+  ASSERT_EQ(VfgraspIn(a, {"sweep", "sweep.yaml", "--smoke", "--quiet", "--out", "out"}), 0);
+  const std::string results = Results(a / "out");
+  const auto summaries = Summaries(a / "out");
+  const SweepConfig config = LoadSweepConfig(a / "sweep.yaml");
+  // As the earlier vfgrasp wrote it, run the same way: the base spelled as the sweep file's
+  // folder as given ("") joined with the file's relative base.
+  MakeOldSchemeFolder(
+      a / "out", fs::relative(testing::SourceRoot() / "experiments" / "fig4.yaml", a).string());
+  ASSERT_EQ(VfgraspIn(a, {"sweep", "sweep.yaml", "--smoke", "--quiet", "--out", "out"}), 0);
+  EXPECT_EQ(Summaries(a / "out"), summaries);  // nothing ran again
+  EXPECT_EQ(Results(a / "out"), results);      // with the content ids
+  for (const EpisodeSpec& e : SmokeEpisodes(config)) {
+    const nlohmann::json p =
+        nlohmann::json::parse(testing::ReadFile(EpisodeDir(a / "out", e.index) / "params.json"));
+    EXPECT_EQ(p.at("id"), e.id);
+    EXPECT_EQ(p.at("id_scheme"), kEpisodeIdScheme);
+  }
+  EXPECT_EQ(Vfgrasp({"status", (a / "out").string()}), 0);
+  // An old folder of another base (its ids hash another path) is refused; nothing changes.
+  MakeOldSchemeFolder(a / "out", "/elsewhere/fig4.yaml");
+  const std::string manifest = testing::ReadFile(a / "out" / "sweep.json");
+  EXPECT_EQ(VfgraspIn(a, {"sweep", "sweep.yaml", "--smoke", "--quiet", "--out", "out"}), 2);
+  EXPECT_EQ(testing::ReadFile(a / "out" / "sweep.json"), manifest);
+}
+
+TEST_F(SweepRun, ASlurmRunFolderResumesLocallyWithTheSameIds) {
+  const fs::path a = dir / "a";
+  WriteRelativeSweep(a);
+  ASSERT_EQ(VfgraspIn(a, {"sweep", "sweep.yaml", "--smoke", "--quiet", "--out", "local"}), 0);
+  // The array's scripts (absolute paths) run as their tasks, then the merge.
+  ASSERT_EQ(VfgraspIn(a, {"sweep", "sweep.yaml", "--smoke", "--out", "array", "--slurm", "--tasks",
+                          "2", "--dry-run"}),
+            0);
+  for (const char* task : {"0", "1"}) {
+    ::setenv("SLURM_ARRAY_TASK_ID", task, 1);
+    EXPECT_EQ(Wait(Spawn({(a / "array" / "slurm" / "array.sbatch").string()}, {}, "/bin/bash")), 0);
+    ::unsetenv("SLURM_ARRAY_TASK_ID");
+  }
+  EXPECT_EQ(Wait(Spawn({(a / "array" / "slurm" / "merge.sbatch").string()}, {}, "/bin/bash")), 0);
+  EXPECT_EQ(Results(a / "array"), Results(a / "local"));
+  // Resumed locally, with the relative spelling: nothing runs again.
+  const auto summaries = Summaries(a / "array");
+  EXPECT_EQ(VfgraspIn(a, {"sweep", "sweep.yaml", "--smoke", "--quiet", "--out", "array"}), 0);
+  EXPECT_EQ(Summaries(a / "array"), summaries);
+  EXPECT_EQ(Results(a / "array"), Results(a / "local"));
 }
 
 }  // namespace

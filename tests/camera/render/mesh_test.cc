@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "support/temp_dirs.h"
 
 namespace vfg::cam {
 namespace {
@@ -74,8 +75,7 @@ TEST(Mesh, LoadsThePrismFlatShadedAndOutward) {
 }
 
 TEST(Mesh, ObjErrorsNameFileAndLine) {
-  const std::filesystem::path file =
-      std::filesystem::temp_directory_path() / "vfgrasp_mesh_test_bad.obj";
+  const std::filesystem::path file = vfg::testing::TempPath("vfgrasp_mesh_test_bad.obj");
   {
     std::ofstream out(file);
     out << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n";

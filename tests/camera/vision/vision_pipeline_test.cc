@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "support/temp_dirs.h"
 #include "synthetic_scene.h"
 #include "vision_test_support.h"
 
@@ -83,7 +84,7 @@ TEST(VisionPipelineDeathTest, DetectorFailureIsReportedAsSuch) {
 }
 
 TEST(VisionConfig, LoadsAFileAndRejectsBadOnes) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vfg_vision_config";
+  const std::filesystem::path dir = vfg::testing::TempPath("vfg_vision_config");
   std::filesystem::create_directories(dir);
   const auto write = [&](const std::string& text) {
     std::ofstream(dir / "vision.yaml") << text;
