@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -193,14 +194,17 @@ int BenchSweepCheckCommand(const BenchSweepCheckOptions& options) {
              options.base.string(), MachineDescription(), sweep::kMaxSweepEpisodes);
   const fs::path grid = dir / "grid.yaml";
   std::ofstream(grid) << GridSweep(options.base, outages, noises);
+  // Wall and CPU time: on a busy machine the CPU time is the figure that compares.
   auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   const sweep::SweepConfig config = sweep::LoadSweepConfig(grid);
   const double check_s = SecondsSince(start);
+  const double cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const double episodes = sweep::CountEpisodes(config);
   fmt::print(
-      "  a {:.0f}-episode grid (4 x {} x {}) loaded and checked in {:.2f} s ({:.3f} ms per "
-      "episode)\n",
-      episodes, outages, noises, check_s, 1e3 * check_s / episodes);
+      "  a {:.0f}-episode grid (4 x {} x {}) loaded and checked in {:.2f} s, {:.2f} s CPU "
+      "({:.3f} ms CPU per episode)\n",
+      episodes, outages, noises, check_s, cpu_s, 1e3 * cpu_s / episodes);
   const fs::path huge = dir / "huge.yaml";
   std::ofstream(huge) << GridSweep(options.base, 2500, 100);
   start = std::chrono::steady_clock::now();

@@ -167,6 +167,16 @@ Recorded RecordedAs(const fs::path& out, const EpisodeSpec& e) {
   }
 }
 
+// Whether the episode's folder has a params.json of vfgrasp before content ids (no id_scheme).
+bool WrittenBeforeContentIds(const fs::path& out, const EpisodeSpec& e) {
+  try {
+    return !nlohmann::json::parse(ReadText(EpisodeDir(out, e.index) / "params.json"))
+                .contains("id_scheme");
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 bool IsFinished(const fs::path& out, const EpisodeSpec& e) {
@@ -181,6 +191,12 @@ int AdoptEpisodeFolders(const fs::path& out, const std::vector<EpisodeSpec>& epi
     const EpisodeSpec& e = episodes[position];
     if (!shard.Owns(static_cast<int>(position))) continue;
     const Recorded r = RecordedAs(out, e);
+    if (r == Recorded::kOther && WrittenBeforeContentIds(out, e))
+      throw vfg::Error(fmt::format(
+          "{} holds episode {} under an id of vfgrasp before content ids, which hashed the base "
+          "scenario's path as spelled: run with the sweep file's path spelled as that run did "
+          "(or absolute) once to convert the folder, or use a new --out",
+          EpisodeDir(out, e.index).string(), e.index));
     if (r == Recorded::kOther)
       throw vfg::Error(fmt::format(
           "{} holds episode {} of a different sweep (the sweep file or its base scenario "
