@@ -106,12 +106,12 @@ int RunDatasetShard(const DatasetOptions& options, const DatasetConfig& config, 
 }
 
 int SubmitDataset(const DatasetOptions& options, const DatasetConfig& config, const fs::path& out) {
-  ValidateSlurmOptions(options.slurm, config.episodes, out);
+  ArrayJob job = ShardedArrayJob("dataset", config.name, options.config, out, options.slurm);
+  job.episodes = config.episodes;
+  ValidateSlurmJob(job, options.slurm);
   PrepareSharedOutputDir(out, kDatasetOutput);
   // The shared files and the plan now, so that `vfgrasp status` and the tasks find them.
   const dataset::DatasetPlan plan = dataset::PrepareDataset(config, out, VersionString());
-  ArrayJob job = ShardedArrayJob("dataset", config.name, options.config, out, options.slurm);
-  job.episodes = config.episodes;
   job.finished = [&](int e) { return dataset::SceneCommitted(out, plan, e); };
   return SubmitArray(job, options.slurm);
 }
@@ -124,15 +124,15 @@ int DatasetCommand(const DatasetOptions& options) {
     throw vfg::Error(fmt::format("--workers {} must be in [1, 64]", options.workers));
   const fs::path out =
       NormalizeOutputPath(options.out ? *options.out : fs::path("results") / config.name);
-  const Shard shard = ParseShard(options.shard);
-  if ((options.slurm.enabled || !options.shard.empty()) && options.force)
+  const Shard shard = options.shard ? ParseShard(*options.shard) : Shard{};
+  if ((options.slurm.enabled || options.shard) && options.force)
     throw vfg::Error("--force replaces a whole dataset; shards and --slurm add to a shared folder");
   if (options.slurm.enabled) {
-    if (!options.shard.empty())
+    if (options.shard)
       throw vfg::Error("--slurm with --shard: the array's tasks are the shards; give one of them");
     return SubmitDataset(options, config, out);
   }
-  if (!options.shard.empty()) return RunDatasetShard(options, config, shard, out);
+  if (options.shard) return RunDatasetShard(options, config, shard, out);
 
   const double total_s = config.episodes * config.EpisodeDuration();
   StagedOutputDir staging(out, kDatasetOutput, options.force);
@@ -159,8 +159,9 @@ int DatasetCommand(const DatasetOptions& options) {
 int MergeDatasetCommand(const std::vector<fs::path>& shards, const std::optional<fs::path>& out_arg,
                         bool quiet) {
   const fs::path out = NormalizeOutputPath(out_arg ? *out_arg : shards.front());
-  PrepareSharedOutputDir(out, kDatasetOutput);
-  const dataset::DatasetFolderState state = dataset::MergeDatasetFolders(shards, out);
+  CheckOutputTarget(out, kDatasetOutput, false);
+  const dataset::DatasetFolderState state = dataset::MergeDatasetFolders(
+      shards, out, [&] { PrepareSharedOutputDir(out, kDatasetOutput); });
   if (!quiet) {
     if (state.complete)
       fmt::print("{}: complete dataset, {} episodes\n", out.string(), state.plan.episodes);

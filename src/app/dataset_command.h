@@ -22,7 +22,8 @@ struct DatasetOptions {
   int workers = 1;                           ///< episodes run in parallel (threads)
   bool quiet = false;                        ///< no progress line or final report
   bool force = false;  ///< replace an --out folder that is not a previous result of this command
-  std::string shard;   ///< "i/N": run the episodes with index i mod N into a shared folder
+  /// "i/N": run the episodes with index i mod N into a shared folder
+  std::optional<std::string> shard;
   SlurmOptions slurm;  ///< submit as a Slurm array instead of running here
 };
 

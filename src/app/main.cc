@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
                        "Replace an --out folder even if it does not hold a previous render");
 
   vfg::app::SweepOptions sweep;
-  std::string sweep_out;
+  std::string sweep_out, sweep_shard;
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "Run a sweep of episodes (parallel, resumable, shardable) and report on it");
   sweep_cmd->add_option("sweep", sweep.sweep, "Sweep YAML file")
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       sweep_cmd->add_option("--workers", sweep.workers, "Episodes run at once")
           ->check(CLI::Range(1, 64))
           ->capture_default_str();
-  sweep_cmd->add_option("--shard", sweep.shard, "Run every N-th episode: i/N with 0 <= i < N");
+  sweep_cmd->add_option("--shard", sweep_shard, "Run every N-th episode: i/N with 0 <= i < N");
   sweep_cmd->add_flag("--smoke", sweep.smoke,
                       "A few short episodes, to check the sweep end to end");
   sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "No progress display");
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
   sweep_workers->excludes("--slurm");
 
   vfg::app::DatasetOptions dataset;
-  std::string dataset_out;
+  std::string dataset_out, dataset_shard;
   CLI::App* dataset_cmd = app.add_subcommand(
       "dataset", "Generate a BOP dataset of randomised vision-in-the-loop episodes");
   dataset_cmd->add_option("dataset", dataset.config, "Dataset YAML file")
@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
       dataset_cmd->add_option("--workers", dataset.workers, "Episodes generated at once (threads)")
           ->check(CLI::Range(1, 64))
           ->capture_default_str();
-  dataset_cmd->add_option("--shard", dataset.shard,
+  dataset_cmd->add_option("--shard", dataset_shard,
                           "Generate the episodes with index i mod N into --out, shared with the "
                           "other shards: i/N with 0 <= i < N");
   dataset_cmd->add_flag("--quiet,-q", dataset.quiet, "No progress display or final report");
@@ -304,6 +304,7 @@ int main(int argc, char** argv) {
     }
     if (*sweep_cmd) {
       if (sweep_cmd->count("--out") > 0) sweep.out = sweep_out;
+      if (sweep_cmd->count("--shard") > 0) sweep.shard = sweep_shard;
       return vfg::app::SweepCommand(sweep);
     }
     if (*merge_cmd) {
@@ -313,6 +314,7 @@ int main(int argc, char** argv) {
     if (*status_cmd) return vfg::app::StatusCommand(status);
     if (*dataset_cmd) {
       if (dataset_cmd->count("--out") > 0) dataset.out = dataset_out;
+      if (dataset_cmd->count("--shard") > 0) dataset.shard = dataset_shard;
       return vfg::app::DatasetCommand(dataset);
     }
     if (*bench_dataset_cmd) {

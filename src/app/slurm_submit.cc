@@ -15,6 +15,7 @@
 #include "app/version.h"
 #include "core/error.h"
 #include "core/files.h"
+#include "core/path_name.h"
 
 namespace vfg::app {
 
@@ -24,7 +25,9 @@ namespace {
 
 constexpr int kDefaultMaxTasks = 64;
 
-// `text` as one word of a bash command line.
+// `text` as one word of a bash command line: as it is if it holds only characters no shell
+// reads specially, else in single quotes (inside which bash reads nothing specially), each
+// single quote of `text` written as '\'' (end the quotes, an escaped quote, quote again).
 std::string ShellQuote(const std::string& text) {
   if (!text.empty() && text.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
                                               "0123456789_-./=:,+@") == std::string::npos)
@@ -62,6 +65,68 @@ std::string CommonDirectives(const SlurmOptions& o) {
 }
 
 fs::path SlurmDir(const ArrayJob& job) { return job.dir / "slurm"; }
+
+// Refuses a value with a control character: a newline or CR in a job script would end its line
+// (even inside quotes, a comment or an #SBATCH line) and start another.
+void CheckOneLine(const std::string& what, const std::string& value) {
+  if (HasControlCharacter(value))
+    throw Error(
+        fmt::format("{} '{}' holds a control character (newline, CR, tab, ...): it cannot "
+                    "go into a job script",
+                    what, Printable(value)));
+}
+
+// An --sbatch-arg is one option as sbatch reads it from an #SBATCH line: a dash, a letter, then
+// letters, digits, '-' or '_', and a value after '=' (or attached to a one-letter option) with
+// no space, quote or backslash, so that sbatch reads it as exactly one word, unchanged.
+void CheckSbatchArg(const std::string& a) {
+  CheckOneLine("--sbatch-arg", a);
+  static const std::regex kOption(
+      R"((--[A-Za-z][A-Za-z0-9_-]*(=[^\s'"\\]+)?)|(-[A-Za-z][^\s'"\\]*))");
+  if (!std::regex_match(a, kOption))
+    throw Error(fmt::format(
+        "--sbatch-arg '{}': expected one sbatch option such as --mem=4G (one word: no spaces, "
+        "quotes or backslashes; give each option its own --sbatch-arg)",
+        a));
+  const std::string name = a.substr(0, a.find('='));
+  if (name == "--wrap" || name == "--array" || a.rfind("-a", 0) == 0)
+    throw Error(
+        fmt::format("--sbatch-arg '{}': vfgrasp writes the job's command and its array", a));
+}
+
+// Every value the options put into the scripts' #SBATCH lines.
+void CheckOptionValues(const SlurmOptions& o) {
+  if (o.cpus_per_task < 1 || o.cpus_per_task > 64)
+    throw Error(fmt::format("--cpus-per-task {}: must be in [1, 64]", o.cpus_per_task));
+  if (!o.partition.empty() && !std::regex_match(o.partition, std::regex("[A-Za-z0-9_.,-]+")))
+    throw Error(fmt::format("--partition '{}': not a partition name", Printable(o.partition)));
+  if (!o.time_limit.empty() &&
+      !std::regex_match(o.time_limit, std::regex(R"((\d+-)?\d+(:\d+){0,2}|UNLIMITED|INFINITE)")))
+    throw Error(
+        fmt::format("--time '{}': expected minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS",
+                    Printable(o.time_limit)));
+  for (const std::string& a : o.sbatch_args) CheckSbatchArg(a);
+}
+
+// The output folder goes unquoted into the #SBATCH --output lines (sbatch splits them at spaces,
+// reads quotes and backslashes, and expands '%').
+void CheckOutputFolder(const fs::path& dir) {
+  CheckOneLine("--out", dir.string());
+  if (dir.string().find_first_of(" '\"\\%") != std::string::npos)
+    throw Error(fmt::format(
+        "--out '{}': Slurm's #SBATCH lines take no spaces, quotes, backslashes or '%' in paths",
+        dir.string()));
+}
+
+// Every value of `job` and `o` that the scripts hold (throws vfg::Error naming it).
+void CheckScriptValues(const ArrayJob& job, const SlurmOptions& o) {
+  CheckOptionValues(o);
+  CheckOutputFolder(job.dir);
+  CheckOneLine(fmt::format("the {}'s kind", job.kind), job.kind);
+  CheckOneLine(fmt::format("the {}'s name", job.kind), job.name);
+  for (const auto* command : {&job.task_command, &job.merge_command})
+    for (const std::string& a : *command) CheckOneLine("the job's command argument", a);
+}
 
 // This process's command line, runnable from anywhere: "cd DIR && /abs/vfgrasp ARGS...".
 std::string ThisCommandLine() {
@@ -189,21 +254,14 @@ int ValidateSlurmOptions(const SlurmOptions& o, int episodes, const fs::path& di
   if (tasks < 1) throw Error(fmt::format("--tasks {}: must be at least 1", tasks));
   if (tasks > episodes)
     throw Error(fmt::format("--tasks {}: more tasks than the {} episodes", tasks, episodes));
-  if (o.cpus_per_task < 1 || o.cpus_per_task > 64)
-    throw Error(fmt::format("--cpus-per-task {}: must be in [1, 64]", o.cpus_per_task));
-  if (!o.partition.empty() && !std::regex_match(o.partition, std::regex("[A-Za-z0-9_.,-]+")))
-    throw Error(fmt::format("--partition '{}': not a partition name", o.partition));
-  if (!o.time_limit.empty() &&
-      !std::regex_match(o.time_limit, std::regex(R"((\d+-)?\d+(:\d+){0,2}|UNLIMITED|INFINITE)")))
-    throw Error(
-        fmt::format("--time '{}': expected minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS",
-                    o.time_limit));
-  for (const std::string& a : o.sbatch_args)
-    if (a.size() < 2 || a[0] != '-' || a.find('\n') != std::string::npos)
-      throw Error(fmt::format("--sbatch-arg '{}': expected one sbatch option such as --mem=4G", a));
-  if (dir.string().find_first_of(" \t\n%") != std::string::npos)
-    throw Error(fmt::format("--out '{}': Slurm's #SBATCH lines take no spaces or '%' in paths",
-                            dir.string()));
+  CheckOptionValues(o);
+  CheckOutputFolder(dir);
+  return tasks;
+}
+
+int ValidateSlurmJob(const ArrayJob& job, const SlurmOptions& options) {
+  const int tasks = ValidateSlurmOptions(options, job.episodes, job.dir);
+  CheckScriptValues(job, options);
   return tasks;
 }
 
@@ -228,6 +286,7 @@ std::string ArraySpec(const std::vector<int>& tasks) {
 
 SlurmScripts BuildSlurmScripts(const ArrayJob& job, const SlurmOptions& o, int task_count,
                                const std::vector<int>& tasks) {
+  CheckScriptValues(job, o);
   SlurmScripts s;
   s.array_spec = ArraySpec(tasks);
   const std::string name = JobName(job);
@@ -265,7 +324,7 @@ SlurmScripts BuildSlurmScripts(const ArrayJob& job, const SlurmOptions& o, int t
 }
 
 int SubmitArray(const ArrayJob& job, const SlurmOptions& o) {
-  const int task_count = ValidateSlurmOptions(o, job.episodes, job.dir);
+  const int task_count = ValidateSlurmJob(job, o);
   const std::vector<int> tasks = UnfinishedTasks(job, task_count);
   if (tasks.empty()) {
     fmt::print("{} '{}': all {} episodes in {} are finished; nothing to submit ({})\n", job.kind,

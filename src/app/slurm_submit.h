@@ -53,9 +53,14 @@ struct SlurmScripts {
   std::string array_script, merge_script;
 };
 
-/// Checks the options (throws vfg::Error naming the option) and returns the array size.
+/// Checks the options (throws vfg::Error naming the option) and returns the array size. Every
+/// value that goes into a job script is one line: no control characters; an --sbatch-arg is one
+/// word that sbatch reads unchanged; the output folder has no spaces, quotes, backslashes or '%'.
 int ValidateSlurmOptions(const SlurmOptions& options, int episodes,
                          const std::filesystem::path& dir);
+/// The same, and every value of `job` the scripts hold (its name, paths and command arguments),
+/// before anything is written. Returns the array size.
+int ValidateSlurmJob(const ArrayJob& job, const SlurmOptions& options);
 
 /// The tasks of an N-task array that own an unfinished episode.
 std::vector<int> UnfinishedTasks(const ArrayJob& job, int task_count);
@@ -63,7 +68,8 @@ std::vector<int> UnfinishedTasks(const ArrayJob& job, int task_count);
 /// "0-3", "1,3,5-7": Slurm's --array list of `tasks` (sorted, distinct).
 std::string ArraySpec(const std::vector<int>& tasks);
 
-/// The two job scripts for `tasks` of an array of `task_count`.
+/// The two job scripts for `tasks` of an array of `task_count`: every command argument quoted
+/// for bash, every other value checked as ValidateSlurmJob does (throws vfg::Error naming it).
 SlurmScripts BuildSlurmScripts(const ArrayJob& job, const SlurmOptions& options, int task_count,
                                const std::vector<int>& tasks);
 

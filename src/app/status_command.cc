@@ -24,6 +24,7 @@ struct ListState {
   std::string title;
   int episodes = 0;
   std::vector<int> done, failed, missing;
+  std::vector<std::string> unreadable;  ///< "FILE: why" of results that cannot be read
 };
 
 nlohmann::json ReadJson(const fs::path& file) {
@@ -38,20 +39,25 @@ nlohmann::json ReadJson(const fs::path& file) {
 ListState SweepState(const fs::path& dir) {
   const nlohmann::json manifest = ReadJson(dir / "sweep.json");
   std::map<std::string, bool> finished;  // id -> ended in "error"
+  std::vector<std::string> unreadable;
   if (fs::is_directory(dir / "episodes"))
     for (const auto& entry : fs::directory_iterator(dir / "episodes")) {
       const fs::path params = entry.path() / "params.json", summary = entry.path() / "summary.json";
       if (entry.path().filename().string()[0] == '.' || !fs::is_regular_file(params) ||
           !fs::is_regular_file(summary))
         continue;
+      // An unreadable episode is no result: counted as missing, and named.
       try {
-        finished[ReadJson(params).at("id").get<std::string>()] =
-            ReadJson(summary).value("status", std::string()) == "error";
-      } catch (const std::exception&) {
-        continue;  // an unreadable episode is no result
+        const std::string id = ReadJson(params).at("id").get<std::string>();
+        finished[id] = ReadJson(summary).value("status", std::string()) == "error";
+      } catch (const Error& e) {
+        unreadable.push_back(e.what());
+      } catch (const std::exception& e) {
+        unreadable.push_back(fmt::format("{}: {}", entry.path().string(), e.what()));
       }
     }
   ListState s;
+  s.unreadable = unreadable;
   s.title = fmt::format("sweep '{}'", manifest.value("name", std::string()));
   const nlohmann::json& ids = manifest.at("episodes");
   s.episodes = static_cast<int>(ids.size());
@@ -123,6 +129,8 @@ int StatusCommand(const StatusOptions& options) {
              s.episodes, s.done.size(), s.failed.size(), s.missing.size());
   if (!s.failed.empty()) fmt::print("  failed (list positions): {}\n", List(s.failed));
   if (!s.missing.empty()) fmt::print("  missing (list positions): {}\n", List(s.missing));
+  for (const std::string& why : s.unreadable)
+    fmt::print("  unreadable, counted as missing: {}\n", why);
   PrintSlurm(dir, s);
   return s.failed.empty() && s.missing.empty() ? 0 : 1;
 }

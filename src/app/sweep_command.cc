@@ -54,8 +54,9 @@ bool DoneForResubmission(const fs::path& out, const sweep::EpisodeSpec& e, bool 
   return sweep::IsFinished(out, e) && !(retry_errors && sweep::FinishedWithError(out, e));
 }
 
-int SubmitSweep(const SweepOptions& options, const sweep::SweepConfig& config,
-                const std::vector<sweep::EpisodeSpec>& episodes, const fs::path& out) {
+// The sweep as a Slurm array job into `out`.
+ArrayJob SweepJob(const SweepOptions& options, const sweep::SweepConfig& config,
+                  const std::vector<sweep::EpisodeSpec>& episodes, const fs::path& out) {
   ArrayJob job = ShardedArrayJob("sweep", config.name, options.sweep, out, options.slurm);
   if (options.smoke) job.task_command.push_back("--smoke");
   if (options.no_retry) job.task_command.push_back("--no-retry");
@@ -64,7 +65,7 @@ int SubmitSweep(const SweepOptions& options, const sweep::SweepConfig& config,
     return DoneForResubmission(out, episodes[static_cast<std::size_t>(position)],
                                !options.no_retry);
   };
-  return SubmitArray(job, options.slurm);
+  return job;
 }
 
 }  // namespace
@@ -76,17 +77,18 @@ int SweepCommand(const SweepOptions& options) {
   const fs::path out = NormalizeOutputPath(
       options.out ? *options.out
                   : fs::path("results") / (config.name + (options.smoke ? "_smoke" : "")));
-  const Shard shard = ParseShard(options.shard);
+  const Shard shard = options.shard ? ParseShard(*options.shard) : Shard{};
   if (options.workers < 1 || options.workers > 64) throw vfg::Error("--workers must be in [1, 64]");
   if (options.slurm.enabled) {
-    if (!options.shard.empty())
+    if (options.shard)
       throw vfg::Error("--slurm with --shard: the array's tasks are the shards; give one of them");
-    ValidateSlurmOptions(options.slurm, static_cast<int>(episodes.size()), out);
+    ValidateSlurmJob(SweepJob(options, config, episodes, out), options.slurm);
   }
   // Shared by shards and resumed in place, so never replaced.
   PrepareSharedOutputDir(out, kSweepOutput);
   sweep::WriteSweepManifest(out, config, episodes, VersionString());
-  if (options.slurm.enabled) return SubmitSweep(options, config, episodes, out);
+  if (options.slurm.enabled)
+    return SubmitArray(SweepJob(options, config, episodes, out), options.slurm);
 
   sweep::RunnerOptions runner;
   runner.executable = fs::read_symlink("/proc/self/exe");
@@ -162,6 +164,7 @@ int MergeCommand(const MergeOptions& options) {
                     "folder ({} or {})",
                     options.shards.front().string(), dataset::kManifestFile, dataset::kPlanFile));
   const fs::path out = NormalizeOutputPath(options.out ? *options.out : options.shards.front());
+  sweep::CheckShardEpisodes(options.shards);
   // Shared by shards and resumed in place, so never replaced.
   PrepareSharedOutputDir(out, kSweepOutput);
   const fs::path sweep_file = sweep::MergeShards(options.shards, out);

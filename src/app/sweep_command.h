@@ -15,7 +15,7 @@ struct SweepOptions {
   std::filesystem::path sweep;
   std::optional<std::filesystem::path> out;  ///< default results/<sweep name>[_smoke]/
   int workers = 1;
-  std::string shard;  ///< "i/N" (0-based i), empty for all
+  std::optional<std::string> shard;  ///< "i/N" (0-based i); none: all episodes
   bool smoke = false;
   bool quiet = false;
   bool no_retry = false;  ///< on resume, keep episodes that ended in "error"

@@ -16,7 +16,8 @@ struct Shard {
   std::string Text() const;
 };
 
-/// "i/N" with 0 <= i < N (empty: the whole list). Throws vfg::Error naming `option` otherwise.
+/// "i/N": two whole numbers (digits only, no sign or spaces) with 0 <= i < N. Throws vfg::Error
+/// naming `option` and the reason otherwise (an empty text too: no shard is no --shard).
 Shard ParseShard(const std::string& text, const std::string& option = "--shard");
 
 }  // namespace vfg

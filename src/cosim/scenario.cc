@@ -7,6 +7,7 @@
 
 #include "control/controller_registry.h"
 #include "core/error.h"
+#include "core/path_name.h"
 #include "core/time.h"
 #include "cosim/estimator.h"
 #include "model/joint_groups.h"
@@ -95,8 +96,8 @@ void EstimationOptions::Check(FieldChecker& c) const {
 }
 
 void Scenario::Check(FieldChecker& c) const {
-  c.Require(!name.empty() && name.find('/') == std::string::npos, "name",
-            "must be a non-empty name without '/' (it names the output folder)");
+  const std::string name_problem = PathNameProblem(name);
+  c.Require(name_problem.empty(), "name", name_problem + " (it names the output folder)");
   const double control_period = 1.0 / controller.rate_hz;
   const double ratio = control_period / physics.dt_s;
   c.Require(std::abs(ratio - std::round(ratio)) < 1e-6 && ratio >= 1.0 - 1e-9, "controller",

@@ -4,6 +4,8 @@
 
 #include <cctype>
 
+#include "core/path_name.h"
+
 namespace vfg::dataset {
 namespace {
 
@@ -58,8 +60,8 @@ void OccluderRandomization::Check(FieldChecker& c) const {
 }
 
 void DatasetConfig::Check(FieldChecker& c) const {
-  c.Require(!name.empty() && name.find('/') == std::string::npos, "name",
-            "must be a non-empty name without '/' (it names the output folder)");
+  const std::string name_problem = PathNameProblem(name);
+  c.Require(name_problem.empty(), "name", name_problem + " (it names the output folder)");
   for (const std::string& o : fixed_overrides)
     c.Require(IsAssignment(o), "set", fmt::format("'{}' is not key.path=value", o));
   c.Require(first_scene_id + episodes <= 1000000, "first_scene_id",

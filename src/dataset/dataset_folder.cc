@@ -3,8 +3,13 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <set>
+#include <sstream>
+
 #include "core/error.h"
 #include "core/files.h"
+#include "core/path_name.h"
+#include "dataset/scene_writer.h"
 
 namespace vfg::dataset {
 
@@ -35,6 +40,38 @@ nlohmann::json PlanJson(const DatasetPlan& p) {
 
 std::string PlanText(const DatasetPlan& p) { return PlanJson(p).dump(2) + "\n"; }
 
+// A JSON value as a message quotes it (a long one cut).
+std::string Quoted(const nlohmann::json& value) {
+  const std::string text = value.is_null() ? std::string("nothing") : value.dump();
+  return text.size() <= 80 ? text : text.substr(0, 77) + "...";
+}
+
+// The first field in which plan `a` (of `a_where`) differs from plan `b`, with both values, e.g.
+// "episodes: 4 in X, 6 in Y" ("" if they are the same).
+std::string PlanDifference(const DatasetPlan& a, const std::string& a_where, const DatasetPlan& b,
+                           const std::string& b_where) {
+  // The plan's fields and those of its manifest head, side by side.
+  const auto flat = [](const DatasetPlan& p) {
+    nlohmann::json j = PlanJson(p);
+    if (p.manifest_head.is_object()) {
+      j.erase("manifest_head");
+      j.update(p.manifest_head);
+    }
+    return j;
+  };
+  const nlohmann::json flat_a = flat(a), flat_b = flat(b);
+  std::set<std::string> keys;
+  for (const auto& [key, value] : flat_a.items()) keys.insert(key);
+  for (const auto& [key, value] : flat_b.items()) keys.insert(key);
+  for (const std::string& key : keys) {
+    const nlohmann::json va = flat_a.value(key, nlohmann::json()),
+                         vb = flat_b.value(key, nlohmann::json());
+    if (va != vb)
+      return fmt::format("{}: {} in {}, {} in {}", key, Quoted(va), a_where, Quoted(vb), b_where);
+  }
+  return "";
+}
+
 DatasetPlan PlanFromManifest(const nlohmann::json& m) {
   DatasetPlan p;
   p.episodes = static_cast<int>(m.at("episodes").size());
@@ -45,6 +82,26 @@ DatasetPlan PlanFromManifest(const nlohmann::json& m) {
   return p;
 }
 
+// "line N: 'A' there, 'B' in this one": the first line in which texts `there` and `here` differ.
+std::string FirstDifferentLine(const std::string& there, const std::string& here) {
+  std::istringstream a(there), b(here);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool more_a = static_cast<bool>(std::getline(a, la)),
+               more_b = static_cast<bool>(std::getline(b, lb));
+    if (!more_a && !more_b) return "the same lines, other bytes";
+    if (!more_a) la = "(end of file)";
+    if (!more_b) lb = "(end of file)";
+    if (la != lb || !more_a || !more_b) {
+      const auto cut = [](const std::string& l) {
+        return l.size() <= 60 ? l : l.substr(0, 57) + "...";
+      };
+      return fmt::format("line {}: '{}' there, '{}' in this one", line, Printable(cut(la)),
+                         Printable(cut(lb)));
+    }
+  }
+}
+
 // Moves every file under `from` to the same place under `to`, or checks that the one there
 // holds the same bytes.
 void InstallOrCheck(const fs::path& from, const fs::path& to) {
@@ -52,11 +109,12 @@ void InstallOrCheck(const fs::path& from, const fs::path& to) {
     if (!entry.is_regular_file()) continue;
     const fs::path target = to / fs::relative(entry.path(), from);
     if (fs::exists(target)) {
-      if (ReadFileBytes(target) != ReadFileBytes(entry.path()))
+      const std::string there = ReadFileBytes(target), here = ReadFileBytes(entry.path());
+      if (there != here)
         throw Error(fmt::format(
-            "{} differs from what this dataset file writes there: {} holds (shards of) "
+            "{} differs from what this dataset file writes there ({}): {} holds (shards of) "
             "another dataset or was written by another vfgrasp version; use a new --out",
-            target.string(), to.string()));
+            target.string(), FirstDifferentLine(there, here), to.string()));
       continue;
     }
     fs::create_directories(target.parent_path());
@@ -76,6 +134,38 @@ void CopySharedFiles(const fs::path& from, const fs::path& to) {
     fs::copy(from / "models", to / "models", fs::copy_options::recursive);
 }
 
+// Checks a committed scene as a merge and the manifest read it: scene_episode.json holds the
+// fields the manifest takes, and each image map is a JSON object with one entry per image ("0"
+// to "N-1", N the episode's images). Throws vfg::Error naming the file.
+void CheckScene(const fs::path& scene) {
+  const fs::path episode_file = scene / kSceneEpisodeFile;
+  const nlohmann::json episode = ReadJsonFile(episode_file);
+  std::int64_t images = -1;
+  try {
+    for (const char* key : kManifestEpisodeKeys) (void)episode.at(key);
+    (void)episode.at("truncated_images").get<std::int64_t>();
+    images = episode.at("images").get<std::int64_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(
+        fmt::format("{}: not a scene's episode record: {}", episode_file.string(), e.what()));
+  }
+  if (images < 0) throw Error(fmt::format("{}: images is negative", episode_file.string()));
+  for (const char* name : kSceneImageMaps) {
+    const fs::path file = scene / name;
+    if (!fs::is_regular_file(file)) throw Error(fmt::format("{}: missing", file.string()));
+    const nlohmann::json map = ReadJsonFile(file);
+    if (!map.is_object() || static_cast<std::int64_t>(map.size()) != images)
+      throw Error(fmt::format(
+          "{}: expected an object with one entry per image of the scene ({}, "
+          "from {}), found {}",
+          file.string(), images, kSceneEpisodeFile,
+          map.is_object() ? fmt::format("{} entries", map.size()) : std::string(map.type_name())));
+    for (std::int64_t id = 0; id < images; ++id)
+      if (!map.contains(std::to_string(id)))
+        throw Error(fmt::format("{}: no entry for image {}", file.string(), id));
+  }
+}
+
 }  // namespace
 
 bool IsDatasetFolder(const fs::path& dir) {
@@ -83,17 +173,27 @@ bool IsDatasetFolder(const fs::path& dir) {
 }
 
 DatasetPlan ReadDatasetPlan(const fs::path& dir) {
-  if (fs::is_regular_file(dir / kManifestFile))
-    return PlanFromManifest(ReadJsonFile(dir / kManifestFile));
+  if (fs::is_regular_file(dir / kManifestFile)) {
+    try {
+      return PlanFromManifest(ReadJsonFile(dir / kManifestFile));
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(
+          fmt::format("{}: not a dataset manifest: {}", (dir / kManifestFile).string(), e.what()));
+    }
+  }
   if (!fs::is_regular_file(dir / kPlanFile))
     throw Error(fmt::format("{}: not a dataset folder (no {} or {})", dir.string(), kManifestFile,
                             kPlanFile));
   const nlohmann::json j = ReadJsonFile(dir / kPlanFile);
   DatasetPlan p;
-  p.episodes = j.at("episodes").get<int>();
-  p.split = j.at("split").get<std::string>();
-  p.first_scene_id = j.at("first_scene_id").get<int>();
-  p.manifest_head = j.at("manifest_head");
+  try {
+    p.episodes = j.at("episodes").get<int>();
+    p.split = j.at("split").get<std::string>();
+    p.first_scene_id = j.at("first_scene_id").get<int>();
+    p.manifest_head = j.at("manifest_head");
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(fmt::format("{}: not a dataset plan: {}", (dir / kPlanFile).string(), e.what()));
+  }
   return p;
 }
 
@@ -114,15 +214,20 @@ void PrepareDatasetFolder(const fs::path& dir, const DatasetPlan& plan,
   }
   fs::remove_all(tmp);
   if (fs::is_regular_file(dir / kManifestFile)) {
-    if (PlanJson(ReadDatasetPlan(dir)) != PlanJson(plan))
-      throw Error(fmt::format("{} is a complete dataset of another dataset file: use a new --out",
-                              dir.string()));
-  } else if (fs::is_regular_file(dir / kPlanFile)) {
-    if (ReadFileBytes(dir / kPlanFile) != PlanText(plan))
+    if (const DatasetPlan there = ReadDatasetPlan(dir); PlanJson(there) != PlanJson(plan))
       throw Error(fmt::format(
-          "{} holds shards of another dataset file, or of another vfgrasp version ({}): use a "
-          "new --out",
-          dir.string(), (dir / kPlanFile).string()));
+          "{} is a complete dataset of another dataset file ({}): use a new --out", dir.string(),
+          PlanDifference(there, (dir / kManifestFile).string(), plan, "this dataset file")));
+  } else if (fs::is_regular_file(dir / kPlanFile)) {
+    if (ReadFileBytes(dir / kPlanFile) != PlanText(plan)) {
+      const DatasetPlan there = ReadDatasetPlan(dir);
+      const std::string difference =
+          PlanDifference(there, (dir / kPlanFile).string(), plan, "this dataset file");
+      throw Error(
+          fmt::format("{} holds shards of another dataset ({}): use a new --out", dir.string(),
+                      difference.empty() ? (dir / kPlanFile).string() + " is written differently"
+                                         : difference));
+    }
   } else {
     WriteFileAtomically(dir / kPlanFile, PlanText(plan));
   }
@@ -205,13 +310,36 @@ DatasetFolderState ReadDatasetFolder(const fs::path& dir) {
   return s;
 }
 
-DatasetFolderState MergeDatasetFolders(const std::vector<fs::path>& shards, const fs::path& out) {
+void CheckDatasetShards(const std::vector<fs::path>& shards, const fs::path& out) {
   if (shards.empty()) throw Error("merge: no dataset folders given");
   const DatasetPlan plan = ReadDatasetPlan(shards.front());
+  std::vector<fs::path> folders = shards;
+  if (IsDatasetFolder(out)) folders.push_back(out);
+  for (const fs::path& folder : folders) {
+    if (const DatasetPlan other = ReadDatasetPlan(folder); PlanJson(other) != PlanJson(plan))
+      throw Error(
+          fmt::format("merge: {} holds shards of another dataset than {} ({})", folder.string(),
+                      shards.front().string(),
+                      PlanDifference(other, folder.string(), plan, shards.front().string())));
+    for (int e = 0; e < plan.episodes; ++e) {
+      if (!SceneCommitted(folder, plan, e)) continue;
+      try {
+        CheckScene(SceneDir(folder, plan, e));
+      } catch (const Error& error) {
+        throw Error(fmt::format(
+            "merge: {}; nothing was merged (remove {} and run its shard again to regenerate it)",
+            error.what(), SceneDir(folder, plan, e).string()));
+      }
+    }
+  }
+}
+
+DatasetFolderState MergeDatasetFolders(const std::vector<fs::path>& shards, const fs::path& out,
+                                       const std::function<void()>& before_writing) {
+  CheckDatasetShards(shards, out);
+  if (before_writing) before_writing();
+  const DatasetPlan plan = ReadDatasetPlan(shards.front());
   for (const fs::path& shard : shards) {
-    if (PlanJson(ReadDatasetPlan(shard)) != PlanJson(plan))
-      throw Error(fmt::format("merge: {} holds shards of another dataset than {}", shard.string(),
-                              shards.front().string()));
     if (fs::exists(out) && fs::equivalent(shard, out)) continue;
     PrepareDatasetFolder(out, plan, [&](const fs::path& d) { CopySharedFiles(shard, d); });
   }

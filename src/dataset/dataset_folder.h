@@ -74,10 +74,18 @@ DatasetFolderState ReadDatasetFolder(const std::filesystem::path& dir);
 /// True if `dir` holds a dataset's plan or manifest.
 bool IsDatasetFolder(const std::filesystem::path& dir);
 
+/// Checks that every shard folder (and `out`, if it is a dataset folder) holds shards of the
+/// same dataset (else names the first field that differs, with both values) and that each of
+/// their committed scenes reads whole: every JSON file parses, scene_episode.json holds the
+/// manifest's fields and each image map one entry per image. Throws vfg::Error naming the file.
+void CheckDatasetShards(const std::vector<std::filesystem::path>& shards,
+                        const std::filesystem::path& out);
+
 /// Copies the committed scenes of each shard folder into `out` (which may be one of them) after
-/// checking that every folder holds shards of the same dataset, then finalizes `out` if it is
-/// complete. Returns its state.
+/// CheckDatasetShards, then finalizes `out` if it is complete. Returns its state.
+/// `before_writing` runs after the checks, before anything is written.
 DatasetFolderState MergeDatasetFolders(const std::vector<std::filesystem::path>& shards,
-                                       const std::filesystem::path& out);
+                                       const std::filesystem::path& out,
+                                       const std::function<void()>& before_writing = {});
 
 }  // namespace vfg::dataset

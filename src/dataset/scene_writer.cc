@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <iterator>
+#include <type_traits>
+
 #include "core/error.h"
 #include "dataset/bop_format.h"
 #include "dataset/extra_labels.h"
@@ -54,13 +57,12 @@ void SceneWriter::Add(const FrameLabels& l) {
 
 void SceneWriter::Finish(const nlohmann::json& episode) {
   images_->Flush();
-  WriteImageMap(dir_ / "scene_camera.json", camera_);
-  WriteImageMap(dir_ / "scene_gt.json", gt_);
-  WriteImageMap(dir_ / "scene_gt_info.json", gt_info_);
-  WriteImageMap(dir_ / "scene_tags.json", tags_);
-  WriteImageMap(dir_ / "scene_pose.json", pose_);
-  WriteImageMap(dir_ / "scene_robot.json", robot_);
-  WriteTextFile(dir_ / "scene_episode.json", episode.dump(2) + "\n");
+  const std::map<int, nlohmann::json>* maps[] = {&camera_, &gt_,   &gt_info_,
+                                                 &tags_,   &pose_, &robot_};
+  static_assert(std::extent_v<decltype(maps)> == std::extent_v<decltype(kSceneImageMaps)>);
+  for (std::size_t i = 0; i < std::size(maps); ++i)
+    WriteImageMap(dir_ / kSceneImageMaps[i], *maps[i]);
+  WriteTextFile(dir_ / kSceneEpisodeFile, episode.dump(2) + "\n");
 }
 
 }  // namespace vfg::dataset

@@ -20,6 +20,13 @@
 
 namespace vfg::dataset {
 
+/// The scene's JSON files that map each image id ("0", "1", ...) to its labels, as Finish writes
+/// them, and the one with the episode's result.
+inline constexpr const char* kSceneImageMaps[] = {"scene_camera.json",  "scene_gt.json",
+                                                  "scene_gt_info.json", "scene_tags.json",
+                                                  "scene_pose.json",    "scene_robot.json"};
+inline constexpr const char* kSceneEpisodeFile = "scene_episode.json";
+
 class SceneWriter {
  public:
   /// Creates the scene's folders (throws vfg::Error if it cannot). PNGs go through `images`.

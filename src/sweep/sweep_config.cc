@@ -7,6 +7,7 @@
 #include <random>
 #include <set>
 
+#include "core/path_name.h"
 #include "cosim/scenario.h"
 
 namespace vfg::sweep {
@@ -49,6 +50,8 @@ std::string Vec3(const Eigen::Vector3d& v) {
 SweepBlock ParseBlock(const vfg::ConfigNode& b, std::size_t index) {
   SweepBlock block;
   block.name = b.Get<std::string>("name", fmt::format("block{}", index));
+  const std::string name_problem = PathNameProblem(block.name);
+  b.Require(name_problem.empty(), "name", name_problem + " (it names the block's report figure)");
   if (auto grid = b.MaybeChild("grid")) {
     for (const std::string& name : grid->Keys()) {
       CheckParameterName(*grid, name);
@@ -173,8 +176,8 @@ SweepConfig LoadSweepConfig(const std::filesystem::path& file) {
   SweepConfig c;
   c.file = file;
   c.name = root.Get<std::string>("name");
-  root.Require(!c.name.empty() && c.name.find('/') == std::string::npos, "name",
-               "must be a non-empty name without '/'");
+  const std::string name_problem = PathNameProblem(c.name);
+  root.Require(name_problem.empty(), "name", name_problem + " (it names the output folder)");
   c.base_scenario = root.GetExistingFile("base");
   if (auto f = root.MaybeChild("fixed")) {
     for (const std::string& key : f->Keys()) {

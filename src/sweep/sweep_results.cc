@@ -103,6 +103,37 @@ void WriteSweepManifest(const fs::path& out, const SweepConfig& config,
   WriteFileAtomically(out / "sweep.json", j.dump(2) + "\n");
 }
 
+void CheckShardEpisodes(const std::vector<fs::path>& shards) {
+  for (const fs::path& shard : shards) {
+    if (!fs::is_directory(shard / "episodes")) continue;
+    for (const auto& entry : fs::directory_iterator(shard / "episodes")) {
+      // The folders MergeShards copies: not hidden (staging), with a params.json (committed).
+      const std::string name = entry.path().filename().string();
+      const fs::path params = entry.path() / "params.json", summary = entry.path() / "summary.json";
+      if (name.empty() || name[0] == '.' || !fs::exists(params)) continue;
+      const auto problem = [&](const fs::path& file, const std::string& why) {
+        return vfg::Error(
+            fmt::format("merge: {}: {}; nothing was merged (remove {} to run that episode again)",
+                        file.string(), why, entry.path().string()));
+      };
+      try {
+        const nlohmann::json p = nlohmann::json::parse(ReadFileBytes(params));
+        if (!p.is_object() || !p.contains("id") || !p.at("id").is_string())
+          throw problem(params, "not an episode's parameters (no id)");
+      } catch (const nlohmann::json::exception& e) {
+        throw problem(params, fmt::format("not valid JSON: {}", e.what()));
+      }
+      if (!fs::is_regular_file(summary)) throw problem(summary, "missing");
+      try {
+        if (!nlohmann::json::parse(ReadFileBytes(summary)).is_object())
+          throw problem(summary, "not an episode's summary (not a JSON object)");
+      } catch (const nlohmann::json::exception& e) {
+        throw problem(summary, fmt::format("not valid JSON: {}", e.what()));
+      }
+    }
+  }
+}
+
 fs::path MergeShards(const std::vector<fs::path>& shards, const fs::path& out) {
   if (shards.empty()) throw vfg::Error("merge: no shard folders given");
   nlohmann::json first;

@@ -34,6 +34,11 @@ void WriteResultsCsv(const std::filesystem::path& file, const std::vector<std::s
 void WriteSweepManifest(const std::filesystem::path& out, const SweepConfig& config,
                         const std::vector<EpisodeSpec>& episodes, const std::string& version);
 
+/// Checks that each episode folder of the shard folders that MergeShards would copy reads whole:
+/// its params.json is a JSON object with an id and its summary.json a JSON object. Throws
+/// vfg::Error naming the first file that is missing or not (call it before anything is written).
+void CheckShardEpisodes(const std::vector<std::filesystem::path>& shards);
+
 /// Copies the finished episodes of each shard folder into `out` (which may be one of them).
 /// Throws vfg::Error if the shards are of different sweeps or disagree about an episode.
 /// Returns the sweep file recorded in the shards.

@@ -30,6 +30,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 namespace {
@@ -52,6 +53,7 @@ struct Case {
   std::vector<std::string> expect;           // substrings of stderr
   bool line_and_key = false;                 // stderr has "FILE:LINE: key '...'"
   std::vector<std::string> reject = {};      // substrings stderr must not have
+  std::string cwd = {};                      // where it runs, relative to the case folder
 };
 
 std::string ReadFile(const fs::path& file) {
@@ -708,6 +710,207 @@ void CommandLineCases(std::vector<Case>* cases) {
   arg("run.unknown_option", {"run", scenario, "--bogus"}, {"--bogus"});
 }
 
+// ---------------------------------------------------------------------------------------------
+// Issue 24, names, job scripts and shards: names that would leave the output folder (run with
+// --force and no --out from a sandbox folder, so the snapshot of the case folder covers the
+// current folder, its results/ and their parent), values that would add a line to a Slurm job
+// script, --shard texts that are not i/N, and shard folders whose files do not read whole.
+void NameScriptAndShardCases(const std::map<std::string, std::string>& base,
+                             std::vector<Case>* cases) {
+  const std::map<std::string, std::string> sandbox = {
+      {"sandbox/mine.txt", "the user's file in the current folder\n"},
+      {"sandbox/results/earlier/.vfgrasp-result", "run\n"},
+      {"sandbox/results/earlier/trace.csv", "an earlier result\n"},
+      {"keep/precious.png", "the user's figure\n"}};
+  const std::string scenario = kDir + "/scenario.yaml";
+  // --set name=... with --force and no --out, from the sandbox.
+  const std::pair<std::string, std::string> set_names[] = {
+      {"dotdot", ".."},        {"dot", "."},
+      {"parent_path", "../x"}, {"absolute", "/tmp/x"},
+      {"backslash", "'a\\b'"}, {"newline", "\"x\\nexec touch PWNED_name #\""},
+      {"cr", "\"a\\rb\""},     {"tab", "\"a\\tb\""},
+      {"empty", "\"\""},       {"hidden", ".results"},
+      {"dash", "-rf"},         {"long", std::string(201, 'n')}};
+  for (const auto& [word, value] : set_names) {
+    Case c{"names.run_set_" + word + "_force",
+           sandbox,
+           {"run", scenario, "--set", "name=" + value, "--force"},
+           {kDir + "/scenario.yaml", "key 'name'", "set by override 'name="},
+           false};
+    c.cwd = "sandbox";
+    cases->push_back(c);
+  }
+  // The same names in the files themselves (FILE:LINE: key 'name').
+  const auto named = [&](const std::string& file, const std::string& name_line,
+                         const std::string& reason) {
+    const Edited e = Edit(base.at(file), {"", file, R, "name:", name_line, "", ""});
+    return std::pair{e.text, std::vector<std::string>{At(file, e.line, "name"), reason}};
+  };
+  {
+    auto [text, expect] = named("scenario.yaml", "name: ..", "'..' is the parent folder");
+    std::map<std::string, std::string> files = sandbox;
+    files["scenario.yaml"] = text;
+    Case c{"names.scenario_dotdot_force", files, {"run", scenario, "--force"}, expect, true};
+    c.cwd = "sandbox";
+    cases->push_back(c);
+  }
+  for (const auto& [word, line, reason] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"dotdot", "name: \"..\"", "'..' is the parent folder"},
+           {"dot", "name: .", "'.' is the current folder"},
+           {"slash", "name: a/b", "holds '/'"}}) {
+    auto [text, expect] = named("dataset.yaml", line, reason);
+    std::map<std::string, std::string> files = sandbox;
+    files["dataset.yaml"] = text;
+    Case c{"names.dataset_" + word + "_force",
+           files,
+           {"dataset", kDir + "/dataset.yaml", "--force"},
+           expect,
+           true};
+    c.cwd = "sandbox";
+    cases->push_back(c);
+  }
+  {
+    auto [text, expect] =
+        named("sweep.yaml", "name: \"x\\nexec touch PWNED_name #\"", "holds a control character");
+    cases->push_back(
+        {"names.sweep_newline_slurm",
+         {{"sweep.yaml", text}},
+         {"sweep", kDir + "/sweep.yaml", "--out", kDir + "/slurm_out", "--slurm", "--dry-run"},
+         expect,
+         true});
+  }
+  // A sweep block's name becomes NAME.png in the report.
+  for (const auto& [word, name, reason] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"escape", "../keep/precious", "holds '/'"},
+           {"dotdot", "..", "'..' is the parent folder"},
+           {"newline", "\"a\\nb\"", "control character"},
+           {"hidden", ".x", "starts with '.'"}}) {
+    const Edited e = Edit(base.at("sweep.yaml"),
+                          {"", "sweep.yaml", R, "  - name: outage", "  - name: " + name, "", ""});
+    std::map<std::string, std::string> files = sandbox;
+    files["sweep.yaml"] = e.text;
+    cases->push_back({"names.sweep_block_" + word,
+                      files,
+                      CommandFor("sweep.yaml"),
+                      {At("sweep.yaml", e.line, "blocks[0].name"), reason},
+                      true});
+  }
+
+  // Values that would add a line or a word to a Slurm job script (--dry-run writes the scripts
+  // and submits nothing: refused before either).
+  const auto slurm = [&](const std::string& name, const std::string& command,
+                         std::vector<std::string> more, std::vector<std::string> expect,
+                         std::map<std::string, std::string> files = {}) {
+    std::vector<std::string> args = {command,   kDir + "/" + command + ".yaml",
+                                     "--out",   kDir + "/slurm_out",
+                                     "--slurm", "--dry-run"};
+    args.insert(args.end(), more.begin(), more.end());
+    cases->push_back({"slurm." + name, files, args, expect});
+  };
+  for (const char* command : {"sweep", "dataset"}) {
+    const std::string c = command;
+    slurm(c + ".sbatch_arg_cr", c, {"--sbatch-arg=--mem=4G\r"},
+          {"--sbatch-arg '--mem=4G\\r'", "control character"});
+    slurm(c + ".sbatch_arg_newline", c, {"--sbatch-arg=--mem=4G\nhostname"},
+          {"--sbatch-arg", "control character"});
+    slurm(c + ".sbatch_arg_two_words", c, {"--sbatch-arg=--mem=4G --wrap=evil"},
+          {"--sbatch-arg '--mem=4G --wrap=evil'", "one word"});
+    slurm(c + ".sbatch_arg_quoted", c, {"--sbatch-arg=--comment=\"a b\""},
+          {"--sbatch-arg", "one word"});
+    slurm(c + ".sbatch_arg_wrap", c, {"--sbatch-arg=--wrap=evil"},
+          {"--sbatch-arg '--wrap=evil'", "vfgrasp writes"});
+    slurm(c + ".partition_newline", c, {"--partition=short\n#SBATCH --wrap=x"},
+          {"--partition 'short\\n#SBATCH --wrap=x'"});
+    slurm(c + ".time_semicolon", c, {"--time=10;hostname"}, {"--time '10;hostname'"});
+  }
+  slurm("sweep.out_quote", "sweep", {}, {"--out", "quotes"});
+  cases->back().args[3] = kDir + "/o'ut";
+  // A sweep file whose path holds a newline: quoted in the command line, still a new line.
+  slurm("sweep.file_newline", "sweep", {}, {"control character"},
+        {{"sw\neep/sweep.yaml",
+          Swap(base.at("sweep.yaml"), "base: scenario.yaml", "base: ../scenario.yaml")}});
+  cases->back().args[1] = kDir + "/sw\neep/sweep.yaml";
+
+  // --shard is two whole numbers i/N with i < N, and nothing else.
+  for (const auto& [word, text] :
+       std::vector<std::pair<std::string, std::string>>{{"empty", ""},
+                                                        {"space_after_slash", "0/ 2"},
+                                                        {"plus", "+1/2"},
+                                                        {"space_before_slash", "1 /4"},
+
+                                                        {"zero_count", "0/0"},
+                                                        {"hex", "0x1/2"},
+                                                        {"huge", "99999999999/1"},
+                                                        {"newline", "0/2\n"}}) {
+    cases->push_back({"shards.sweep_" + word,
+                      {},
+                      {"sweep", kDir + "/sweep.yaml", "--out", kOut, "--shard", text},
+                      {"--shard '"}});
+    cases->push_back({"shards.dataset_" + word,
+                      {},
+                      {"dataset", kDir + "/dataset.yaml", "--out", kOut, "--shard", text},
+                      {"--shard '"}});
+  }
+
+  // Shard folders whose files do not read whole are refused by merge, the file named.
+  const std::string plan =
+      R"({"episodes": 1, "first_scene_id": 0, "manifest_head": {"name": "d"}, "split": "train"})";
+  const std::string episode =
+      R"({"episode": 0, "scene_id": 0, "status": "ok", "images": 1, "camera_frames": 1,
+          "sim_time_s": 1.0, "truncated_images": 0})";
+  std::map<std::string, std::string> dataset_shard = {
+      {"d0/.vfgrasp-result", "dataset\n"},
+      {"d0/.vfgrasp-dataset-plan.json", plan},
+      {"d0/train/000000/scene_episode.json", episode}};
+  for (const char* map : {"scene_camera.json", "scene_gt.json", "scene_gt_info.json",
+                          "scene_tags.json", "scene_pose.json", "scene_robot.json"})
+    dataset_shard[std::string("d0/train/000000/") + map] = "{\"0\": {}}";
+  {
+    std::map<std::string, std::string> files = dataset_shard;
+    files["d0/train/000000/scene_gt.json"] = "{";
+    cases->push_back({"merge.dataset_scene_gt_truncated",
+                      files,
+                      {"merge", kDir + "/d0", "--out", kDir + "/merged"},
+                      {kDir + "/d0/train/000000/scene_gt.json", "not valid JSON"}});
+    files["d0/train/000000/scene_gt.json"] = "{}";
+    cases->push_back({"merge.dataset_scene_gt_missing_image",
+                      files,
+                      {"merge", kDir + "/d0", "--out", kDir + "/merged"},
+                      {kDir + "/d0/train/000000/scene_gt.json", "one entry per image"}});
+    files = dataset_shard;
+    files.erase("d0/train/000000/scene_tags.json");
+    cases->push_back({"merge.dataset_scene_tags_missing",
+                      files,
+                      {"merge", kDir + "/d0", "--out", kDir + "/merged"},
+                      {kDir + "/d0/train/000000/scene_tags.json", "missing"}});
+    files = dataset_shard;
+    for (const auto& [name, text] : dataset_shard) files["d1" + name.substr(2)] = text;
+    files["d1/.vfgrasp-dataset-plan.json"] = Swap(plan, "\"episodes\": 1", "\"episodes\": 2");
+    cases->push_back({"merge.dataset_other_episode_count",
+                      files,
+                      {"merge", kDir + "/d0", kDir + "/d1", "--out", kDir + "/merged"},
+                      {"episodes: 2 in " + kDir + "/d1, 1 in " + kDir + "/d0"}});
+  }
+  const std::map<std::string, std::string> sweep_shard = {
+      {"s0/sweep.json", R"({"name": "s", "episodes": ["a"], "sweep_file": "x.yaml"})"},
+      {"s0/episodes/000000/params.json", R"({"id": "a", "index": 0})"},
+      {"s0/episodes/000000/summary.json", R"({"status": "ok"})"}};
+  for (const auto& [word, file, text, reason] :
+       std::vector<std::tuple<std::string, std::string, std::string, std::string>>{
+           {"params_truncated", "params.json", R"({"id": "a", "ind)", "not valid JSON"},
+           {"params_without_id", "params.json", R"({"index": 0})", "no id"},
+           {"summary_truncated", "summary.json", R"({"stat)", "not valid JSON"}}) {
+    std::map<std::string, std::string> files = sweep_shard;
+    files["s0/episodes/000000/" + file] = text;
+    cases->push_back({"merge.sweep_" + word,
+                      files,
+                      {"merge", kDir + "/s0", "--out", kDir + "/merged"},
+                      {kDir + "/s0/episodes/000000/" + file, reason}});
+  }
+}
+
 std::vector<Case> AllCases() {
   const std::map<std::string, std::string> base = BaseFiles();
   std::vector<Mutation> mutations;
@@ -723,6 +926,7 @@ std::vector<Case> AllCases() {
   ReferencedFileCases(base, &cases);
   OverrideCases(base, &cases);
   CommandLineCases(&cases);
+  NameScriptAndShardCases(base, &cases);
   return cases;
 }
 
@@ -785,7 +989,7 @@ Outcome RunCase(const std::map<std::string, std::string>& base, const Case& c,
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    const std::string err_file = dir.string() + ".stderr", cwd = dir.string();
+    const std::string err_file = dir.string() + ".stderr", cwd = (dir / c.cwd).string();
     const auto start = Clock::now();
     const pid_t pid = ::fork();
     if (pid < 0) throw std::runtime_error("fork failed");

@@ -6,11 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <sstream>
 
 #include "app/subprocess.h"
 #include "core/error.h"
+#include "core/path_name.h"
 #include "sweep/sweep_test_support.h"
 
 namespace vfg::app {
@@ -94,6 +97,197 @@ TEST(SlurmSubmit, BadOptionsAreRefusedNamingTheOption) {
   refused(o, "--sbatch-arg 'mem=4G'");
   o.sbatch_args.clear();
   refused(o, "--out '/data/my out'", "/data/my out");
+}
+
+// ---------------------------------------------------------------------------------------------
+// No value can add a line or a command to a job script: each value of a fuzz list, put into one
+// place of the scripts at a time (the name, the output folder, the binary's and the sweep file's
+// paths, --partition, --time, --sbatch-arg), is refused with the place named, or the scripts
+// pass `bash -n`, have the lines of the plain scripts (one word after each #SBATCH), and, run by
+// bash, start the binary with exactly the arguments of the job, nothing else run.
+
+// Values that a shell or sbatch reads specially.
+const std::vector<std::string>& FuzzValues() {
+  static const std::vector<std::string> values = {"plain",
+                                                  "x\nexec touch PWNED #",
+                                                  "a\rb",
+                                                  "a\tb",
+                                                  "\n",
+                                                  "a;touch PWNED",
+                                                  "$(touch PWNED)",
+                                                  "`touch PWNED`",
+                                                  "a'b",
+                                                  "'",
+                                                  "a\"b",
+                                                  "\"$(touch PWNED)\"",
+                                                  "a\\b",
+                                                  "a b",
+                                                  "$HOME",
+                                                  "a&&touch PWNED",
+                                                  "a|touch PWNED",
+                                                  "#x",
+                                                  "%x",
+                                                  "*",
+                                                  "a\177b",
+                                                  "a'$(touch PWNED)'b",
+                                                  "!x",
+                                                  "a>PWNED",
+                                                  "-x"};
+  return values;
+}
+
+enum class Slot { kName, kOut, kBinary, kSweepFile, kPartition, kTime, kSbatchArg };
+const std::pair<Slot, const char*> kSlots[] = {
+    {Slot::kName, "name"},           {Slot::kOut, "out"},
+    {Slot::kBinary, "binary"},       {Slot::kSweepFile, "sweep file"},
+    {Slot::kPartition, "partition"}, {Slot::kTime, "time"},
+    {Slot::kSbatchArg, "sbatch-arg"}};
+
+struct FuzzedJob {
+  ArrayJob job;
+  SlurmOptions options;
+};
+
+// The job of a 3-task sweep array with `value` in `slot`. The binary is a script under `root`
+// that writes its arguments to $ARGV_FILE.
+FuzzedJob Fuzzed(Slot slot, const std::string& value, const fs::path& root) {
+  FuzzedJob f;
+  fs::path exe = root / "bin" / "printargs";
+  fs::path sweep = root / "sweeps" / "s.yaml";
+  fs::path out = root / "out";
+  std::string name = "my sweep";
+  if (slot == Slot::kName) name = value;
+  if (slot == Slot::kOut) out = root / ("out" + value);
+  if (slot == Slot::kBinary) exe = root / ("bin" + value) / "printargs";
+  if (slot == Slot::kSweepFile) sweep = root / ("sweeps" + value) / "s.yaml";
+  f.options.time_limit = "10";
+  f.options.sbatch_args = {"--mem=4G"};
+  if (slot == Slot::kPartition) f.options.partition = value;
+  if (slot == Slot::kTime) f.options.time_limit = value;
+  if (slot == Slot::kSbatchArg) f.options.sbatch_args = {"--comment=" + value};
+  f.job.kind = "sweep";
+  f.job.name = name;
+  f.job.dir = out;
+  f.job.task_command = {exe.string(), "sweep",   sweep.string(), "--out",
+                        out.string(), "--shard", kShardArgument, "--quiet"};
+  f.job.merge_command = {exe.string(), "merge", out.string()};
+  f.job.episodes = 3;
+  f.job.finished = [](int) { return false; };
+  return f;
+}
+
+// What each line of a script is: "#!", "#", "#SBATCH --OPTION" or "exec".
+std::vector<std::string> LineShapes(const std::string& script) {
+  std::vector<std::string> shapes;
+  std::istringstream lines(script);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("#SBATCH ", 0) == 0)
+      shapes.push_back(line.substr(0, line.find_first_of("= ", 8)));
+    else if (line.rfind("#!", 0) == 0 || line.rfind("# ", 0) == 0)
+      shapes.push_back(line.substr(0, 2));
+    else
+      shapes.push_back(line.substr(0, line.find(' ')));
+  }
+  return shapes;
+}
+
+// The NUL-separated words of `text`.
+std::vector<std::string> Words(const std::string& text) {
+  std::vector<std::string> words;
+  std::string word;
+  for (char c : text) {
+    if (c == '\0') {
+      words.push_back(word);
+      word.clear();
+    } else {
+      word += c;
+    }
+  }
+  return words;
+}
+
+// Runs `script` with bash in `cwd` as array task 1; returns the arguments the binary got.
+std::vector<std::string> ArgumentsWhenRun(const fs::path& script, const fs::path& cwd) {
+  const fs::path argv_file = cwd / "argv";
+  fs::remove(argv_file);
+  const ProcessResult r =
+      RunProcess({"env", "SLURM_ARRAY_TASK_ID=1", "ARGV_FILE=" + argv_file.string(), "bash", "-c",
+                  "cd \"$1\" && exec bash \"$2\"", "bash", cwd.string(), script.string()});
+  EXPECT_EQ(r.exit_code, 0) << script << ": " << r.err;
+  return Words(testing::ReadFile(argv_file));
+}
+
+TEST(SlurmSubmit, NoValueCanAddALineOrACommandToTheJobScripts) {
+  const fs::path root = testing::FreshDir("slurm_fuzz");
+  const fs::path cwd = root / "cwd";
+  fs::create_directories(cwd);
+  const FuzzedJob plain = Fuzzed(Slot::kName, "plain", root);
+  const SlurmScripts baseline = BuildSlurmScripts(plain.job, plain.options, 3, {0, 1, 2});
+  int accepted = 0, refused = 0;
+  for (const auto& [slot, slot_name] : kSlots) {
+    for (const std::string& value : FuzzValues()) {
+      const std::string what = std::string(slot_name) + " '" + Printable(value) + "'";
+      const FuzzedJob f = Fuzzed(slot, value, root);
+      SlurmScripts s;
+      try {
+        ValidateSlurmJob(f.job, f.options);
+        s = BuildSlurmScripts(f.job, f.options, 3, {0, 1, 2});
+      } catch (const vfg::Error& e) {
+        ++refused;
+        const std::string message = e.what();
+        EXPECT_FALSE(HasControlCharacter(message)) << what << ": " << Printable(message);
+        if (HasControlCharacter(value))
+          EXPECT_NE(message.find("control character"), std::string::npos)
+              << what << ": " << message;
+        const std::map<Slot, std::string> option = {{Slot::kOut, "--out"},
+                                                    {Slot::kPartition, "--partition"},
+                                                    {Slot::kTime, "--time"},
+                                                    {Slot::kSbatchArg, "--sbatch-arg"}};
+        if (option.count(slot))
+          EXPECT_NE(message.find(option.at(slot)), std::string::npos) << what << ": " << message;
+        continue;
+      }
+      ++accepted;
+      EXPECT_FALSE(HasControlCharacter(value)) << what << " accepted";
+      // The lines of the plain scripts, one word after each #SBATCH.
+      for (const auto& [script, plain_script] :
+           {std::pair{s.array_script, baseline.array_script},
+            std::pair{s.merge_script, baseline.merge_script}}) {
+        EXPECT_EQ(LineShapes(script), LineShapes(plain_script)) << what << "\n" << script;
+        std::istringstream lines(script);
+        for (std::string line; std::getline(lines, line);)
+          if (line.rfind("#SBATCH ", 0) == 0)
+            EXPECT_EQ(line.find_first_of(" \t", 8), std::string::npos) << what << ": " << line;
+      }
+      // Written, checked by bash, and run: the binary gets exactly the job's arguments.
+      const fs::path exe = f.job.task_command.front();
+      fs::create_directories(exe.parent_path());
+      testing::WriteFile(exe, "#!/bin/sh\nprintf '%s\\0' \"$@\" > \"$ARGV_FILE\"\n");
+      fs::permissions(exe, fs::perms::owner_all);
+      const fs::path array = root / "array.sbatch", merge = root / "merge.sbatch";
+      testing::WriteFile(array, s.array_script);
+      testing::WriteFile(merge, s.merge_script);
+      for (const fs::path& script : {array, merge})
+        EXPECT_EQ(RunProcess({"bash", "-n", script.string()}).exit_code, 0) << what;
+      std::vector<std::string> task(f.job.task_command.begin() + 1, f.job.task_command.end());
+      for (std::string& a : task)
+        if (a == kShardArgument) a = "1/3";
+      EXPECT_EQ(ArgumentsWhenRun(array, cwd), task) << what << "\n" << s.array_script;
+      EXPECT_EQ(
+          ArgumentsWhenRun(merge, cwd),
+          std::vector<std::string>(f.job.merge_command.begin() + 1, f.job.merge_command.end()))
+          << what << "\n"
+          << s.merge_script;
+      fs::remove(exe);
+      // Nothing else ran: the folder holds only what the scripts' binary wrote.
+      for (const auto& entry : fs::directory_iterator(cwd))
+        EXPECT_EQ(entry.path().filename(), "argv") << what;
+    }
+  }
+  std::printf("[  FUZZ    ] %d values accepted and checked, %d refused\n", accepted, refused);
+  EXPECT_GT(accepted, 40);
+  EXPECT_GT(refused, 20);
+  fs::remove_all(root);
 }
 
 // Runs `script` with bash as array task `task` would run.

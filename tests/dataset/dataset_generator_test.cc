@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
 
 #include "app/dataset_command.h"
@@ -141,6 +142,21 @@ TEST(ShardedDataset, ShardsInOneFolderOrMergedAreByteIdenticalAndAnotherFileIsRe
       EXPECT_TRUE(tree.at(path) == bytes) << other << "/" << path << " differs";
     }
   }
+
+  // A shard whose scene does not read whole (a truncated scene_gt.json) is refused with the file
+  // named, and nothing is merged.
+  fs::copy(dir / "s1", dir / "s1_bad", fs::copy_options::recursive);
+  const fs::path gt =
+      SceneDir(dir / "s1_bad", ReadDatasetPlan(dir / "s1_bad"), 1) / "scene_gt.json";
+  std::ofstream(gt, std::ios::trunc) << "{";
+  try {
+    MergeDatasetFolders({dir / "s0", dir / "s1_bad"}, dir / "merged_bad");
+    ADD_FAILURE() << "a shard with a truncated scene_gt.json was merged";
+  } catch (const vfg::Error& e) {
+    EXPECT_NE(std::string(e.what()).find(gt.string() + ": not valid JSON"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "merged_bad"));
 
   // A shard of another dataset file is refused and changes nothing.
   const DatasetConfig other = LoadDatasetConfig(testing::WriteDatasetFile(
