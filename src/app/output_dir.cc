@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <fstream>
 #include <sstream>
@@ -131,6 +132,16 @@ StagedOutputDir::StagedOutputDir(const fs::path& target, const OutputKind& kind,
     : target_(NormalizeOutputPath(target)), kind_(kind), force_(force) {
   CheckOutputTarget(target_, kind_, force_);
   std::error_code ec;
+  // The current folder and those above it hold the user's files (and this process): a result
+  // replaces neither, --force or not (--out . or .. once replaced the current folder).
+  const fs::path here = fs::weakly_canonical(fs::current_path(ec), ec);
+  const fs::path there = fs::weakly_canonical(target_, ec);
+  if (!ec &&
+      std::mismatch(there.begin(), there.end(), here.begin(), here.end()).first == there.end())
+    throw vfg::Error(fmt::format(
+        "--out '{}' is the current folder or one above it: a result would replace it; name a "
+        "folder of results, e.g. --out results/NAME",
+        target.string()));
   fs::create_directories(target_.parent_path(), ec);
   if (ec)
     throw vfg::Error(

@@ -96,6 +96,8 @@ void CheckSbatchArg(const std::string& a) {
 
 // Every value the options put into the scripts' #SBATCH lines.
 void CheckOptionValues(const SlurmOptions& o) {
+  CheckOneLine("--partition", o.partition);
+  CheckOneLine("--time", o.time_limit);
   if (o.cpus_per_task < 1 || o.cpus_per_task > 64)
     throw Error(fmt::format("--cpus-per-task {}: must be in [1, 64]", o.cpus_per_task));
   if (!o.partition.empty() && !std::regex_match(o.partition, std::regex("[A-Za-z0-9_.,-]+")))

@@ -740,6 +740,23 @@ void NameScriptAndShardCases(const std::map<std::string, std::string>& base,
     c.cwd = "sandbox";
     cases->push_back(c);
   }
+  // --out naming the current folder or one above it, with --force.
+  for (const auto& [word, command, out] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"run_dot", "run", "."},
+           {"run_dotdot", "run", ".."},
+           {"run_dotdot_slash", "run", "../"},
+           {"run_absolute_parent", "run", kDir},
+           {"render_dot", "render", "."},
+           {"dataset_dotdot", "dataset", ".."}}) {
+    const std::string file = command == "dataset" ? kDir + "/dataset.yaml" : scenario;
+    Case c{"names.out_" + word + "_force",
+           sandbox,
+           {command, file, "--out", out, "--force"},
+           {"--out '" + out + "' is the current folder or one above it"}};
+    c.cwd = "sandbox";
+    cases->push_back(c);
+  }
   // The same names in the files themselves (FILE:LINE: key 'name').
   const auto named = [&](const std::string& file, const std::string& name_line,
                          const std::string& reason) {

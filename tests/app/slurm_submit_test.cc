@@ -221,10 +221,10 @@ TEST(SlurmSubmit, NoValueCanAddALineOrACommandToTheJobScripts) {
   const fs::path root = testing::FreshDir("slurm_fuzz");
   const fs::path cwd = root / "cwd";
   fs::create_directories(cwd);
-  const FuzzedJob plain = Fuzzed(Slot::kName, "plain", root);
-  const SlurmScripts baseline = BuildSlurmScripts(plain.job, plain.options, 3, {0, 1, 2});
   int accepted = 0, refused = 0;
   for (const auto& [slot, slot_name] : kSlots) {
+    const FuzzedJob plain = Fuzzed(slot, slot == Slot::kTime ? "10" : "plain", root);
+    const SlurmScripts baseline = BuildSlurmScripts(plain.job, plain.options, 3, {0, 1, 2});
     for (const std::string& value : FuzzValues()) {
       const std::string what = std::string(slot_name) + " '" + Printable(value) + "'";
       const FuzzedJob f = Fuzzed(slot, value, root);
@@ -236,15 +236,17 @@ TEST(SlurmSubmit, NoValueCanAddALineOrACommandToTheJobScripts) {
         ++refused;
         const std::string message = e.what();
         EXPECT_FALSE(HasControlCharacter(message)) << what << ": " << Printable(message);
-        if (HasControlCharacter(value))
+        if (HasControlCharacter(value)) {
           EXPECT_NE(message.find("control character"), std::string::npos)
               << what << ": " << message;
+        }
         const std::map<Slot, std::string> option = {{Slot::kOut, "--out"},
                                                     {Slot::kPartition, "--partition"},
                                                     {Slot::kTime, "--time"},
                                                     {Slot::kSbatchArg, "--sbatch-arg"}};
-        if (option.count(slot))
+        if (option.count(slot)) {
           EXPECT_NE(message.find(option.at(slot)), std::string::npos) << what << ": " << message;
+        }
         continue;
       }
       ++accepted;
@@ -256,13 +258,14 @@ TEST(SlurmSubmit, NoValueCanAddALineOrACommandToTheJobScripts) {
         EXPECT_EQ(LineShapes(script), LineShapes(plain_script)) << what << "\n" << script;
         std::istringstream lines(script);
         for (std::string line; std::getline(lines, line);)
-          if (line.rfind("#SBATCH ", 0) == 0)
+          if (line.rfind("#SBATCH ", 0) == 0) {
             EXPECT_EQ(line.find_first_of(" \t", 8), std::string::npos) << what << ": " << line;
+          }
       }
       // Written, checked by bash, and run: the binary gets exactly the job's arguments.
       const fs::path exe = f.job.task_command.front();
       fs::create_directories(exe.parent_path());
-      testing::WriteFile(exe, "#!/bin/sh\nprintf '%s\\0' \"$@\" > \"$ARGV_FILE\"\n");
+      testing::WriteFile(exe, "#!/bin/bash\nprintf '%s\\0' \"$@\" > \"$ARGV_FILE\"\n");
       fs::permissions(exe, fs::perms::owner_all);
       const fs::path array = root / "array.sbatch", merge = root / "merge.sbatch";
       testing::WriteFile(array, s.array_script);
@@ -281,7 +284,7 @@ TEST(SlurmSubmit, NoValueCanAddALineOrACommandToTheJobScripts) {
       fs::remove(exe);
       // Nothing else ran: the folder holds only what the scripts' binary wrote.
       for (const auto& entry : fs::directory_iterator(cwd))
-        EXPECT_EQ(entry.path().filename(), "argv") << what;
+        EXPECT_EQ(entry.path().filename().string(), "argv") << what;
     }
   }
   std::printf("[  FUZZ    ] %d values accepted and checked, %d refused\n", accepted, refused);
