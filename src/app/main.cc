@@ -1,14 +1,25 @@
 // vfgrasp: the command-line front end. Each subcommand lives in its own file; this one only
 // parses arguments and turns errors into messages and exit codes (0 ok, 1 run failed, 2 input).
 
+#include <fmt/format.h>
 #include <malloc.h>
+#include <signal.h>
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "app/bench_command.h"
 #include "app/dataset_command.h"
+#include "app/output_dir.h"
 #include "app/plot.h"
 #include "app/render_command.h"
 #include "app/run_command.h"
@@ -18,6 +29,81 @@
 #include "core/error.h"
 
 namespace {
+
+// Why `text` cannot be used as an existing file (or folder), or "" if it can.
+std::string PathProblem(const std::string& text, bool folder) {
+  struct stat st = {};
+  if (::stat(text.c_str(), &st) == 0) {
+    if (folder == static_cast<bool>(S_ISDIR(st.st_mode))) return "";
+    return fmt::format("'{}' is {}", text, folder ? "not a folder" : "a folder, not a file");
+  }
+  const int error = errno;
+  char cwd[4096];
+  if (error == ENOENT && !text.empty() && text[0] != '/' && ::getcwd(cwd, sizeof(cwd)) == nullptr)
+    return fmt::format(
+        "'{}' is relative, and the current folder was deleted or moved: change to an existing "
+        "folder, or give an absolute path",
+        text);
+  if (error == ENOENT) return fmt::format("'{}' does not exist", text);
+  if (error == ELOOP)
+    return fmt::format("'{}' goes through a symbolic link that leads round in a loop", text);
+  if (error == ENOTDIR)
+    return fmt::format("'{}': a part of the path is a file, not a folder", text);
+  return fmt::format("'{}' cannot be used: {}", text, std::strerror(error));
+}
+
+const CLI::Validator kExistingFile([](std::string& text) { return PathProblem(text, false); },
+                                   "FILE");
+const CLI::Validator kExistingFolder([](std::string& text) { return PathProblem(text, true); },
+                                     "DIR");
+
+// Edits needed to turn `a` into `b` (Levenshtein distance).
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// "unknown subcommand 'runn' (did you mean 'run'?)" for the first word of `args` where a
+// subcommand is expected that names none, or "" (CLI11 would only say one is required).
+std::string UnknownSubcommand(CLI::App* app, const std::vector<std::string>& args) {
+  CLI::App* at = app;
+  for (const std::string& word : args) {
+    if (!word.empty() && word[0] == '-') continue;  // --help, --version
+    const std::vector<CLI::App*> subs = at->get_subcommands([](CLI::App*) { return true; });
+    if (subs.empty()) return "";  // the positional arguments of a command
+    CLI::App* next = nullptr;
+    for (CLI::App* sub : subs)
+      if (sub->get_name() == word) next = sub;
+    if (next != nullptr) {
+      at = next;
+      continue;
+    }
+    std::string names, closest;
+    std::size_t best = 3;  // suggest only a name within 2 edits
+    for (CLI::App* sub : subs) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      if (const std::size_t d = EditDistance(word, sub->get_name()); d < best) {
+        best = d;
+        closest = sub->get_name();
+      }
+    }
+    const std::string where = at == app ? "" : at->get_name() + " ";
+    return fmt::format(
+        "unknown subcommand '{}{}'{}; the subcommands are: {}", where, word,
+        closest.empty() ? "" : fmt::format(" (did you mean '{}{}'?)", where, closest), names);
+  }
+  return "";
+}
 
 // --slurm and the options of its submission, shared by `sweep` and `dataset`.
 void AddSlurmOptions(CLI::App* cmd, vfg::app::SlurmOptions* slurm) {
@@ -53,6 +139,10 @@ int main(int argc, char** argv) {
   // instead of 1.0 ms per detection).
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  // Ctrl-C, kill and a closed terminal remove the staging folders; a file size limit (ulimit -f)
+  // makes a write fail (EFBIG, reported with the file) instead of killing the process.
+  vfg::app::RemoveStagingOnStopSignals();
+  ::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "vfgrasp: vision-in-the-loop grasping and manipulation simulator\n"
       "(Kawamura, Tahara, Kurazume, Hasegawa: robust grasping against lack of real-time "
@@ -65,7 +155,7 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand("run", "Run one scenario and write its results");
   run_cmd->add_option("scenario", run.scenario, "Scenario YAML file")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   run_cmd->add_option("--out", run_out, "Output folder (default results/<scenario name>/)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress display or final report");
   run_cmd->add_flag("--no-video", run.no_video, "Do not write camera.mp4");
@@ -81,7 +171,7 @@ int main(int argc, char** argv) {
       app.add_subcommand("render", "Render the camera's view of a scenario at one instant");
   render_cmd->add_option("scenario", render.scenario, "Scenario YAML file (needs a camera)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   render_cmd->add_option("--at", render.at_s, "Simulated time to render [s], in [0, duration_s]")
       ->capture_default_str();
   render_cmd->add_option("--out", render_out,
@@ -95,9 +185,7 @@ int main(int argc, char** argv) {
   std::string sweep_out;
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep", "Run a sweep of episodes (parallel, resumable, shardable) and report on it");
-  sweep_cmd->add_option("sweep", sweep.sweep, "Sweep YAML file")
-      ->required()
-      ->check(CLI::ExistingFile);
+  sweep_cmd->add_option("sweep", sweep.sweep, "Sweep YAML file")->required()->check(kExistingFile);
   sweep_cmd->add_option("--out", sweep_out, "Output folder (default results/<sweep name>/)");
   CLI::Option* sweep_workers =
       sweep_cmd->add_option("--workers", sweep.workers, "Episodes run at once")
@@ -119,7 +207,7 @@ int main(int argc, char** argv) {
       "dataset", "Generate a BOP dataset of randomised vision-in-the-loop episodes");
   dataset_cmd->add_option("dataset", dataset.config, "Dataset YAML file")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   dataset_cmd->add_option("--out", dataset_out, "Output folder (default results/<dataset name>/)");
   CLI::Option* dataset_workers =
       dataset_cmd->add_option("--workers", dataset.workers, "Episodes generated at once (threads)")
@@ -141,7 +229,7 @@ int main(int argc, char** argv) {
       "Join the shard folders of one sweep or one dataset (exit 1 while some are missing)");
   merge_cmd->add_option("shards", merge.shards, "Shard folders")
       ->required()
-      ->check(CLI::ExistingDirectory);
+      ->check(kExistingFolder);
   merge_cmd->add_option("--out", merge_out, "Merged folder (default: the first shard folder)");
   merge_cmd->add_flag("--quiet,-q", merge.quiet, "No summary line");
 
@@ -152,7 +240,7 @@ int main(int argc, char** argv) {
       "to resubmit (exit 1 while some are not done)");
   status_cmd->add_option("dir", status.dir, "Sweep or dataset folder")
       ->required()
-      ->check(CLI::ExistingDirectory);
+      ->check(kExistingFolder);
 
   CLI::App* bench_cmd = app.add_subcommand("bench", "Benchmarks that print their figures");
   bench_cmd->require_subcommand(1);
@@ -162,7 +250,7 @@ int main(int argc, char** argv) {
   CLI::App* bench_sim_cmd =
       bench_cmd->add_subcommand("sim", "Physics + control steps per second and real-time factor");
   bench_sim_cmd->add_option("--scenario", bench_sim.scenario, "Scenario to time")
-      ->check(CLI::ExistingFile)
+      ->check(kExistingFile)
       ->capture_default_str();
   bench_sim_cmd->add_option("--duration", bench_sim.duration_s, "Simulated seconds per repeat")
       ->check(CLI::PositiveNumber)
@@ -178,7 +266,7 @@ int main(int argc, char** argv) {
   CLI::App* bench_render_cmd = bench_cmd->add_subcommand(
       "render", "Frames per second of the camera's view of a scenario (640x480, 1280x720)");
   bench_render_cmd->add_option("--scenario", bench_render.scenario, "Scenario with a camera")
-      ->check(CLI::ExistingFile)
+      ->check(kExistingFile)
       ->capture_default_str();
   bench_render_cmd->add_option("--frames", bench_render.frames, "Frames timed per mode")
       ->check(CLI::Range(1, 100000))
@@ -194,13 +282,13 @@ int main(int argc, char** argv) {
   CLI::App* bench_loop_cmd = bench_cmd->add_subcommand(
       "loop", "Real-time factor of the closed vision loop, split by stage");
   bench_loop_cmd->add_option("--scenario", bench_loop.scenario, "Scenario with a camera")
-      ->check(CLI::ExistingFile)
+      ->check(kExistingFile)
       ->capture_default_str();
   bench_loop.sim_scenario = vfg::app::SourceRoot() / "experiments" / "paper_ground_truth.yaml";
   bench_loop_cmd
       ->add_option("--sim-scenario", bench_loop.sim_scenario,
                    "Camera-less scenario timed in the same run as the baseline (bench sim)")
-      ->check(CLI::ExistingFile)
+      ->check(kExistingFile)
       ->capture_default_str();
   bench_loop_cmd->add_option("--duration", bench_loop.duration_s, "Simulated seconds")
       ->check(CLI::PositiveNumber)
@@ -213,7 +301,7 @@ int main(int argc, char** argv) {
       ->add_option("--rig", bench_loop.rig,
                    "Camera rig file replacing the scenario's cameras (e.g. assets/rigs/two.yaml); "
                    "its record-only cameras render every frame")
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   bench_loop_cmd->add_option("--out", bench_loop_out, "Folder for bench_loop.json");
 
   vfg::app::BenchSweepOptions bench_sweep;
@@ -221,7 +309,7 @@ int main(int argc, char** argv) {
   CLI::App* bench_sweep_cmd =
       bench_cmd->add_subcommand("sweep", "Episodes per minute of a sweep with 1 and 2 workers");
   bench_sweep_cmd->add_option("--sweep", bench_sweep.sweep, "Sweep file")
-      ->check(CLI::ExistingFile)
+      ->check(kExistingFile)
       ->capture_default_str();
   bench_sweep_cmd->add_option("--episodes", bench_sweep.episodes, "Episodes per run")
       ->check(CLI::Range(1, 1000))
@@ -237,7 +325,7 @@ int main(int argc, char** argv) {
   CLI::App* bench_dataset_cmd = bench_cmd->add_subcommand(
       "dataset", "Dataset frames written per second (RGB, depth, masks, labels), 1 and 2 workers");
   bench_dataset_cmd->add_option("--config", bench_dataset.config, "Dataset file")
-      ->check(CLI::ExistingFile)
+      ->check(kExistingFile)
       ->capture_default_str();
   bench_dataset_cmd->add_option("--episodes", bench_dataset.episodes, "Episodes per timing")
       ->check(CLI::Range(1, 1000))
@@ -266,16 +354,16 @@ int main(int argc, char** argv) {
   CLI::App* bench_vision_cmd = bench_cmd->add_subcommand(
       "vision", "Pose accuracy, occlusion/noise/blur robustness and speed on renders");
   bench_vision_cmd->add_option("--camera", bench_vision.camera, "Camera YAML")
-      ->check(CLI::ExistingFile)
+      ->check(kExistingFile)
       ->capture_default_str();
   bench_vision_cmd->add_option("--vision", bench_vision.vision, "Detector and gates YAML")
-      ->check(CLI::ExistingFile)
+      ->check(kExistingFile)
       ->capture_default_str();
   bench_vision_cmd->add_option("--object", bench_vision.object, "Object URDF")
-      ->check(CLI::ExistingFile)
+      ->check(kExistingFile)
       ->capture_default_str();
   bench_vision_cmd->add_option("--tags", bench_vision.tags, "Tag layout YAML")
-      ->check(CLI::ExistingFile)
+      ->check(kExistingFile)
       ->capture_default_str();
   bench_vision_cmd
       ->add_option("--poses", bench_vision.poses_per_distance, "Object orientations per distance")
@@ -285,6 +373,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bench_vision_cmd->add_flag("--quiet,-q", bench_vision.quiet, "No progress lines");
 
+  if (const std::string unknown =
+          UnknownSubcommand(&app, std::vector<std::string>(argv + 1, argv + argc));
+      !unknown.empty()) {
+    std::fprintf(stderr, "error: %s\nRun with --help for the subcommands and options.\n",
+                 unknown.c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -341,6 +436,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   } catch (const vfg::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A folder or file the system refused (its message names the path and the reason).
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -25,8 +25,11 @@ struct OutputKind {
   std::string signature_file;  ///< e.g. "manifest.json"
 };
 
-/// `out` as an absolute, normalised folder path (a trailing '/' is dropped). Throws vfg::Error
-/// for an empty path or one without a folder name ("/", ".." at the root).
+/// `out` as an absolute, normalised folder path (a trailing '/' is dropped); a symbolic link to a
+/// folder is followed (results go into the folder it leads to, the link stays). Throws
+/// vfg::Error for an empty path, one without a folder name ("/", ".." at the root), a relative
+/// path when the current folder was deleted, and a link that leads nowhere, to a file or round
+/// in a loop.
 std::filesystem::path NormalizeOutputPath(const std::filesystem::path& out);
 
 /// Throws vfg::Error unless `target` may be (re)written as a `kind` result: it does not exist,
@@ -41,8 +44,16 @@ void CheckOutputTarget(const std::filesystem::path& target, const OutputKind& ki
 void PrepareSharedOutputDir(const std::filesystem::path& target, const OutputKind& kind);
 
 /// Removes `.NAME.partial-HOST-PID` / `.NAME.old-HOST-PID` folders beside `target` left by
-/// processes of this host that no longer exist. Returns how many were removed.
+/// processes of this host that no longer exist. Returns how many were removed. NAME is the
+/// folder's name, or where a side name would pass NAME_MAX (255 bytes) its start, '~' and a hash
+/// of the whole name.
 int RemoveStaleStaging(const std::filesystem::path& target);
+
+/// Makes SIGINT, SIGTERM and SIGHUP remove this process's staging folders before it dies of the
+/// signal (exit status 130, 143, 129 in a shell); a signal during Commit() waits for the result
+/// to be whole in its place. The CLI calls it at start; without it (Python), the next run into
+/// the same folder removes them.
+void RemoveStagingOnStopSignals();
 
 class StagedOutputDir {
  public:
@@ -66,6 +77,7 @@ class StagedOutputDir {
   bool force_ = false;
   std::filesystem::path staging_;
   bool committed_ = false;
+  int signal_slot_ = -1;  // where a stop signal finds the staging folder
 };
 
 }  // namespace vfg::app

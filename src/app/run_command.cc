@@ -9,6 +9,7 @@
 #include "app/plot.h"
 #include "app/progress.h"
 #include "app/version.h"
+#include "core/files.h"
 #include "cosim/episode.h"
 #include "cosim/summary_json.h"
 
@@ -19,7 +20,8 @@ namespace {
 void WriteJson(const std::filesystem::path& file, const nlohmann::json& j) {
   std::ofstream out(file);
   out << j.dump(2) << '\n';
-  if (!out) throw vfg::Error(fmt::format("{}: cannot be written", file.string()));
+  out.close();
+  if (!out) throw vfg::Error(vfg::WriteFailure(file));
 }
 
 // summary.json's links to the plots (each written by a script; a failed plot is noted).
@@ -58,6 +60,7 @@ ScenarioRun RunScenarioInto(const cosim::Scenario& scenario, const std::filesyst
   if (video) outputs.video_file = staging.path() / "camera.mp4";
   run.summary = episode.Run(outputs);
   progress.Finish();
+  if (video) CheckBelowFileSizeLimit(outputs.video_file);
 
   run.trace.WriteCsv(staging.path() / "trace.csv");
   const nlohmann::json manifest = {{"vfgrasp_version", VersionString()},
@@ -88,7 +91,7 @@ int RunCommand(const RunOptions& options) {
   const cosim::EpisodeSummary& summary = run.summary;
 
   const bool ok = summary.status == cosim::RunStatus::kOk;
-  if (!options.quiet || !ok) {
+  if (!options.quiet) {  // quiet is quiet: the status is in the exit code and summary.json
     fmt::print(
         "{}: status {}{}; grasp kept: {}; final error {:.2f} mm / {:.3f} deg; "
         "dr in [{:.2f}, {:.2f}] mm; {:.1f} s simulated in {:.1f} s ({:.1f}x real time)\n",

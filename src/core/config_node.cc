@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 namespace vfg {
 
@@ -86,6 +88,80 @@ std::string Describe(const YAML::Node& node) {
   return "a mapping";
 }
 
+// "name" or "name[i]" (one or more indices) of one part of an override's key path.
+struct KeyPart {
+  std::string name;
+  std::vector<std::size_t> indices;
+};
+
+// The part of `text` ("name" or "name[2]"); nullopt if its brackets are malformed.
+std::optional<KeyPart> ParseKeyPart(const std::string& text) {
+  KeyPart part;
+  const std::size_t open = text.find('[');
+  part.name = text.substr(0, open);
+  for (std::size_t at = open; at != std::string::npos && at < text.size();) {
+    const std::size_t close = text.find(']', at);
+    if (text[at] != '[' || close == std::string::npos || close == at + 1 || close - at > 7)
+      return std::nullopt;
+    const std::string digits = text.substr(at + 1, close - at - 1);
+    if (digits.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+    part.indices.push_back(std::stoul(digits));
+    at = close + 1;
+  }
+  return part;
+}
+
+// Sets the key path `path` ("a.b.c", "cameras[1].role") of `root` to `value`: mappings along
+// the way are created, list items must exist (an override changes an item, it adds none).
+// (Nodes are only ever appended to `chain`: assigning one YAML::Node to another would change
+// the tree.)
+template <typename Fail>
+void SetOverride(const YAML::Node& root, const std::string& path, const YAML::Node& value,
+                 const Fail& fail) {
+  std::vector<YAML::Node> chain = {root};
+  for (std::size_t start = 0;;) {
+    const std::size_t dot = path.find('.', start);
+    const std::string text = path.substr(start, dot == std::string::npos ? dot : dot - start);
+    const std::optional<KeyPart> part = ParseKeyPart(text);
+    if (part && part->name.empty()) throw fail("has an empty key");
+    if (!part) throw fail(fmt::format("'{}' is not NAME or NAME[INDEX]", text));
+    const bool last = dot == std::string::npos;
+    if (last && part->indices.empty()) {
+      chain.back()[part->name] = value;
+      return;
+    }
+    std::string shown = part->name;
+    YAML::Node parent = chain.back();
+    if (!parent[part->name].IsDefined() || parent[part->name].IsNull()) {
+      if (!part->indices.empty())
+        throw fail(fmt::format("'{}' is not a list here, so '{}[{}]' names nothing", shown, shown,
+                               part->indices[0]));
+      parent[part->name] = YAML::Node(YAML::NodeType::Map);
+    }
+    chain.push_back(parent[part->name]);
+    for (std::size_t k = 0; k < part->indices.size(); ++k) {
+      const std::size_t i = part->indices[k];
+      YAML::Node list = chain.back();
+      if (!list.IsSequence())
+        throw fail(
+            fmt::format("'{}' is not a list here, so '{}[{}]' names nothing", shown, shown, i));
+      if (i >= list.size())
+        throw fail(fmt::format(
+            "'{}' has {} items (from 0): '{}[{}]' does not exist (an override changes a list "
+            "item; to add one, override the whole list '{}')",
+            shown, list.size(), shown, i, shown));
+      shown = fmt::format("{}[{}]", shown, i);
+      if (last && k + 1 == part->indices.size()) {
+        list[i] = value;
+        return;
+      }
+      chain.push_back(list[i]);
+    }
+    if (!chain.back().IsMap()) throw fail(fmt::format("'{}' is not a mapping", shown));
+    start = dot + 1;
+  }
+}
+
 }  // namespace
 
 ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string path)
@@ -97,6 +173,10 @@ ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file,
 std::string RegularFileProblem(const std::filesystem::path& file) {
   std::error_code ec;
   const std::filesystem::file_status status = std::filesystem::status(file, ec);
+  if (ec == std::errc::too_many_symbolic_link_levels)
+    return "goes through a symbolic link that leads round in a loop";
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    return fmt::format("cannot be read: {}", ec.message());
   if (ec || !std::filesystem::exists(status)) return "file does not exist";
   if (std::filesystem::is_directory(status)) return "is a directory, not a file";
   if (!std::filesystem::is_regular_file(status))
@@ -170,25 +250,9 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& file,
                         "keep the file's",
                         o, given.origin);
     (*set_by)[path] = given;
-    // Walk (and create) the mappings along a.b.c, then set the last key.
-    std::vector<YAML::Node> chain = {root.node_};
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t dot = path.find('.', start);
-      const std::string key = path.substr(start, dot == std::string::npos ? dot : dot - start);
-      if (key.empty()) throw ConfigError(file.string(), path, "has an empty key", o, given.origin);
-      if (dot == std::string::npos) {
-        chain.back()[key] = value;
-        break;
-      }
-      YAML::Node next = chain.back()[key];
-      if (next.IsDefined() && !next.IsNull() && !next.IsMap())
-        throw ConfigError(file.string(), path, fmt::format("'{}' is not a mapping", key), o,
-                          given.origin);
-      if (!next.IsDefined() || next.IsNull()) chain.back()[key] = YAML::Node(YAML::NodeType::Map);
-      chain.push_back(chain.back()[key]);
-      start = dot + 1;
-    }
+    SetOverride(root.node_, path, value, [&](const std::string& reason) {
+      return ConfigError(file.string(), path, reason, o, given.origin);
+    });
   }
   root.overrides_ = set_by;
   return root;
@@ -253,6 +317,20 @@ const ConfigOverride* ConfigNode::OverrideOf(const std::string& key_path) const 
     if (cut == std::string::npos) return nullptr;
     p.resize(cut);
   }
+}
+
+ConfigError ConfigPlace::Error(const std::string& reason) const {
+  if (!assignment.empty()) return ConfigError(file, key, reason, assignment, origin);
+  return ConfigError(file, line, key, reason);
+}
+
+ConfigPlace ConfigNode::Place(std::string_view key) const {
+  ConfigPlace place{*file_, LineOf(key), KeyPath(key), "", ""};
+  if (const ConfigOverride* o = OverrideOf(place.key)) {
+    place.assignment = o->assignment;
+    place.origin = o->origin;
+  }
+  return place;
 }
 
 void ConfigNode::FailAt(int line, const std::string& key_path, const std::string& reason) const {

@@ -43,6 +43,18 @@ struct ConfigOverride {
   std::string origin = "--set";
 };
 
+/// Where a key's value was given, to name it in an error found after loading (a check against a
+/// model loaded later).
+struct ConfigPlace {
+  std::string file;
+  int line = 0;
+  std::string key;         ///< the key path, e.g. "cameras[1].mount.link"
+  std::string assignment;  ///< the override that set it, if any, and where that was given
+  std::string origin;
+  /// The ConfigError that ConfigNode::Fail at this place would throw.
+  ConfigError Error(const std::string& reason) const;
+};
+
 class ConfigNode {
  public:
   /// Parses `file`; throws ConfigError if it is missing, unreadable, not YAML or not a mapping.
@@ -128,6 +140,9 @@ class ConfigNode {
 
   /// Throws ConfigError for the first key that no Get/Child call has used.
   void Finish() const;
+
+  /// Where `key` (of this node) was given, for an error found later.
+  ConfigPlace Place(std::string_view key) const;
 
   /// Throws ConfigError naming `key` (with its line if present) and `reason`.
   [[noreturn]] void Fail(std::string_view key, const std::string& reason) const;

@@ -8,6 +8,14 @@
 
 namespace vfg {
 
+/// "FILE: cannot be written: REASON" for a write that just failed, the reason from errno (a file
+/// size limit, ulimit -f, is named with its size; SIGXFSZ must be ignored for writes to fail).
+std::string WriteFailure(const std::filesystem::path& file);
+
+/// Throws vfg::Error if `file` reached the file size limit (ulimit -f): it was cut off there by a
+/// writer that does not report failed writes (OpenCV's video writer).
+void CheckBelowFileSizeLimit(const std::filesystem::path& file);
+
 /// The file's bytes. Throws vfg::Error naming the file if it cannot be read.
 std::string ReadFileBytes(const std::filesystem::path& file);
 

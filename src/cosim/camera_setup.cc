@@ -88,7 +88,9 @@ CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
   if (auto r = node.MaybeChild("realism"))
     s.camera.realism = cam::ParseImageRealism(*r, s.camera.realism, s.camera.timing.exposure_us);
   // ... and where the camera is (datasets jitter it).
-  if (auto m = node.MaybeChild("mount")) s.camera.mount = cam::ParseCameraMount(*m, s.camera.mount);
+  const std::optional<vfg::ConfigNode> mount = node.MaybeChild("mount");
+  if (mount) s.camera.mount = cam::ParseCameraMount(*mount, s.camera.mount);
+  s.mount_link_place = mount && mount->Has("link") ? mount->Place("link") : node.Place("model");
   s.tags = cam::LoadTagLayout(s.tags_file);
   if (node.Has("look_at_path")) s.look_at_path = ParseKeyframePath(node, "look_at_path", "look_at");
   CheckFieldsAt(node, s);

@@ -72,6 +72,9 @@ struct CameraSetup {
   cam::TagLayout tags;
   /// When not empty, the camera keeps its position and turns to look at this moving point.
   KeyframePath look_at_path;
+  /// Where the mount link was given (the entry's mount.link, or its model whose file gives it),
+  /// for the error when the hand-arm has no such link.
+  vfg::ConfigPlace mount_link_place;
 
   /// The field list; the camera file's `timing`, `realism` and `mount` overrides and the
   /// `look_at_path` are read beside it.

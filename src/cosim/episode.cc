@@ -92,10 +92,17 @@ Episode::Episode(const Scenario& scenario, EpisodePlugins plugins)
   for (const CameraSetup& camera : scenario.cameras) {
     const std::string& link = camera.camera.mount.link;
     camera_mount_bodies_.push_back(link.empty() ? -1 : hand_.BodyIndex(link));
-    if (camera_mount_bodies_.back() < 0 && !link.empty())
-      throw vfg::Error(fmt::format("{}: camera mount link '{}' is not a moving link of {}",
-                                   camera.model_file.string(), link,
-                                   scenario.model.hand_arm_urdf.string()));
+    if (camera_mount_bodies_.back() < 0 && !link.empty()) {
+      const vfg::ConfigPlace& place = camera.mount_link_place;
+      const std::string reason = fmt::format(
+          "camera mount link '{}'{} is not a moving link of {}", link,
+          place.key.ends_with(".link")
+              ? ""
+              : fmt::format(" (given by the camera file {})", camera.model_file.string()),
+          scenario.model.hand_arm_urdf.string());
+      if (place.file.empty()) throw vfg::Error(reason);  // a camera built in code
+      throw place.Error(reason);
+    }
   }
 }
 

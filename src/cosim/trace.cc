@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/files.h"
 
 namespace vfg::cosim {
 
@@ -26,7 +27,7 @@ void Trace::AddRow(const std::vector<double>& values) {
 
 void Trace::WriteCsv(const std::filesystem::path& file) const {
   std::ofstream out(file);
-  if (!out) throw vfg::Error(fmt::format("{}: cannot be written", file.string()));
+  if (!out) throw vfg::Error(vfg::WriteFailure(file));
   for (std::size_t c = 0; c < columns_.size(); ++c) out << (c ? "," : "") << columns_[c];
   out << '\n';
   fmt::memory_buffer line;
@@ -43,7 +44,8 @@ void Trace::WriteCsv(const std::filesystem::path& file) const {
     line.push_back('\n');
     out.write(line.data(), static_cast<std::streamsize>(line.size()));
   }
-  if (!out) throw vfg::Error(fmt::format("{}: write failed", file.string()));
+  out.close();
+  if (!out) throw vfg::Error(vfg::WriteFailure(file));
 }
 
 }  // namespace vfg::cosim

@@ -218,7 +218,11 @@ RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>&
         if (WIFSIGNALED(status) && (WTERMSIG(status) == SIGTERM || WTERMSIG(status) == SIGINT ||
                                     WTERMSIG(status) == SIGHUP))
           InterruptFlag() = true;
-        if (InterruptFlag()) return;  // stopped with the sweep: leave it unfinished
+        if (InterruptFlag()) {  // stopped with the sweep: leave it unfinished, without its log
+          std::error_code ignored;
+          fs::remove(log, ignored);
+          return;
+        }
         const bool exited = WIFEXITED(status);
         const int code = exited ? WEXITSTATUS(status) : -1;
         const bool has_summary = fs::exists(EpisodeDir(options.out, e.index) / "summary.json");
@@ -241,6 +245,8 @@ RunReport RunEpisodes(const SweepConfig& config, const std::vector<EpisodeSpec>&
         if (failed) ++report.progress.failed;
         if (on_progress) on_progress(report.progress);
       } catch (...) {
+        std::error_code ignored;
+        fs::remove(log, ignored);
         std::lock_guard<std::mutex> lock(mutex);
         failure = std::current_exception();
         InterruptFlag() = true;

@@ -708,6 +708,80 @@ void CommandLineCases(std::vector<Case>* cases) {
   arg("run.unknown_option", {"run", scenario, "--bogus"}, {"--bogus"});
 }
 
+// Part "Paths and messages" of issue 24: unknown subcommands, overrides of list items, camera
+// mount links named where the scenario gives them, --out paths the system refuses.
+void PathsAndMessagesCases(const std::map<std::string, std::string>& base,
+                           std::vector<Case>* cases) {
+  const std::string scenario = kDir + "/scenario.yaml";
+  const auto add = [&](const std::string& name, std::map<std::string, std::string> files,
+                       std::vector<std::string> args, std::vector<std::string> expect,
+                       std::vector<std::string> reject = {}) {
+    cases->push_back({"paths." + name, std::move(files), std::move(args), std::move(expect), false,
+                      std::move(reject)});
+  };
+  add("unknown_subcommand", {}, {"runn", scenario, "--out", kOut},
+      {"unknown subcommand 'runn' (did you mean 'run'?)", "render, sweep"});
+  add("unknown_bench_subcommand", {}, {"bench", "simm"},
+      {"unknown subcommand 'bench simm' (did you mean 'bench sim'?)"});
+  add("unknown_subcommand_far", {}, {"frobnicate", scenario}, {"unknown subcommand 'frobnicate'"},
+      {"did you mean"});
+
+  // A scenario with a rig of two cameras; the second one's file, or its entry, mounts it on a
+  // link the hand-arm does not have.
+  const std::string one_camera = "camera:\n  model: camera.yaml\n  tags: tags.yaml\n";
+  const std::string rig = Swap(base.at("scenario.yaml"), one_camera,
+                               "cameras:\n  - name: front\n    model: camera.yaml\n    tags: "
+                               "tags.yaml\n  - name: side\n    model: camera2.yaml\n    tags: "
+                               "tags.yaml\n");
+  const std::string pose =
+      "pose: {position: [0.49, -0.38, 0.14], look_at: [0.13, 0.50, 0.69], up: [0, 0, 1]}";
+  const std::string linked =
+      Swap(base.at("camera.yaml"), "mount:\n  pose:", "mount:\n  link: no_such_link\n  pose:");
+  const std::string link_reason = "camera mount link 'no_such_link'";
+  add("mount_link_in_camera_file", {{"scenario.yaml", rig}, {"camera2.yaml", linked}},
+      {"run", scenario, "--out", kOut},
+      {At("scenario.yaml", LineOf(rig, "    model: camera2.yaml"), "cameras[1].model"), link_reason,
+       "camera2.yaml", "is not a moving link"});
+  add("mount_link_in_one_camera_file", {{"camera.yaml", linked}}, {"run", scenario, "--out", kOut},
+      {At("scenario.yaml", LineOf(base.at("scenario.yaml"), "  model: camera.yaml"),
+          "camera.model"),
+       link_reason});
+  const std::string rig_mount =
+      Swap(rig, "    model: camera2.yaml\n",
+           "    model: camera2.yaml\n    mount: {link: no_such_link, " + pose + "}\n");
+  add("mount_link_in_scenario",
+      {{"scenario.yaml", rig_mount}, {"camera2.yaml", base.at("camera.yaml")}},
+      {"run", scenario, "--out", kOut},
+      {At("scenario.yaml", LineOf(rig_mount, "    mount: {link"), "cameras[1].mount.link"),
+       link_reason});
+  add("mount_link_by_override", {{"scenario.yaml", rig}, {"camera2.yaml", base.at("camera.yaml")}},
+      {"run", scenario, "--out", kOut, "--set",
+       "cameras[1].mount={link: no_such_link, " + pose + "}"},
+      {"key 'cameras[1].mount.link' (set by override 'cameras[1].mount=", link_reason});
+
+  // --set of list items: the item must exist; a bad value names the item's key.
+  const std::map<std::string, std::string> rig_files = {{"scenario.yaml", rig},
+                                                        {"camera2.yaml", base.at("camera.yaml")}};
+  add("set_item_bad_value", rig_files,
+      {"run", scenario, "--out", kOut, "--set", "cameras[1].role=watch"},
+      {"key 'cameras[1].role' (set by override 'cameras[1].role=watch' from --set)", "watch"});
+  add("set_item_missing", rig_files,
+      {"run", scenario, "--out", kOut, "--set", "cameras[2].role=record"},
+      {"'cameras' has 2 items (from 0): 'cameras[2]' does not exist",
+       "override the whole list 'cameras'"});
+  add("set_item_of_no_list", {}, {"run", scenario, "--out", kOut, "--set", "camera[0].role=record"},
+      {"key 'camera[0].role'", "'camera' is not a list here"});
+  add("set_item_bad_index", rig_files,
+      {"run", scenario, "--out", kOut, "--set", "cameras[-1].role=record"},
+      {"'cameras[-1]' is not NAME or NAME[INDEX]"});
+
+  // --out the system refuses: a name longer than 255 bytes, a path through a file.
+  add("out_name_too_long", {}, {"run", scenario, "--out", kDir + "/" + std::string(256, 'n')},
+      {"cannot be used: File name too long"});
+  add("out_through_a_file", {}, {"run", scenario, "--out", kDir + "/sentinel/keep.txt/out"},
+      {"sentinel/keep.txt/out' cannot be used: Not a directory"});
+}
+
 std::vector<Case> AllCases() {
   const std::map<std::string, std::string> base = BaseFiles();
   std::vector<Mutation> mutations;
@@ -723,6 +797,7 @@ std::vector<Case> AllCases() {
   ReferencedFileCases(base, &cases);
   OverrideCases(base, &cases);
   CommandLineCases(&cases);
+  PathsAndMessagesCases(base, &cases);
   return cases;
 }
 

@@ -5,7 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <climits>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "core/error.h"
@@ -171,6 +173,101 @@ TEST(StagedOutputDir, RemovesStagingFoldersOfDeadProcessesOnly) {
   EXPECT_EQ(RemoveStaleStaging(target), 1);
   EXPECT_FALSE(fs::exists(dir / dead_name));
   EXPECT_TRUE(fs::exists(live.path()));
+}
+
+// Part "Paths and messages" of issue 24: long names, symbolic links.
+
+// Removes a test's folder unless the test failed (then it says where it is).
+void CleanUp(const fs::path& dir) {
+  if (::testing::Test::HasFailure()) {
+    std::printf("kept %s\n", dir.c_str());
+    return;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(StagedOutputDir, ALegalLongNameFitsItsSideFoldersAndTheirCleanUp) {
+  const auto dir = testing::FreshDir("staging_long");
+  for (const std::size_t length : {std::size_t{200}, std::size_t{250}, std::size_t{NAME_MAX}}) {
+    // ASCII, and UTF-8 whose characters must not be cut in half.
+    for (const std::string unit : {std::string("n"), std::string("\xc3\xa9")}) {
+      std::string name;
+      while (name.size() + unit.size() <= length) name += unit;
+      const fs::path target = dir / name;
+      {
+        StagedOutputDir staging(target, kRun);
+        EXPECT_LE(staging.path().filename().string().size(), std::size_t{NAME_MAX});
+        testing::WriteFile(staging.path() / "summary.json", "first");
+        // A dead process's staging folder beside it is found by the same short name.
+        const std::string own = staging.path().filename().string();
+        const std::string dead = own.substr(0, own.rfind('-') + 1) + "999999999";
+        fs::create_directories(dir / dead);
+        EXPECT_EQ(RemoveStaleStaging(target), 1) << name.size();
+        EXPECT_FALSE(fs::exists(dir / dead));
+        staging.Commit();
+      }
+      {
+        StagedOutputDir staging(target, kRun);  // replaces it through the ".old" side folder
+        testing::WriteFile(staging.path() / "summary.json", "second");
+        staging.Commit();
+      }
+      EXPECT_EQ(testing::ReadFile(target / "summary.json"), "second");
+      PrepareSharedOutputDir(dir / ("s" + name.substr(unit.size())), {"sweep", ""});
+    }
+  }
+  int entries = 0;  // the folders, nothing beside them
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
+    ++entries;
+  }
+  EXPECT_EQ(entries, 12);
+  CleanUp(dir);
+}
+
+TEST(StagedOutputDir, FollowsALinkToAFolderAndRefusesOtherLinks) {
+  const auto dir = testing::FreshDir("staging_links");
+  // A link to a folder: the results go into the folder, the link stays a link.
+  fs::create_directories(dir / "real");
+  fs::create_directory_symlink("real", dir / "link");
+  {
+    StagedOutputDir staging(dir / "link", kRun);
+    EXPECT_EQ(staging.target(), dir / "real");
+    testing::WriteFile(staging.path() / "summary.json", "via link");
+    staging.Commit();
+  }
+  EXPECT_TRUE(fs::is_symlink(dir / "link"));
+  EXPECT_EQ(testing::ReadFile(dir / "real" / "summary.json"), "via link");
+  {
+    StagedOutputDir again(dir / "link", kRun);  // a previous result, through the link
+    again.Commit();
+  }
+  EXPECT_TRUE(fs::is_symlink(dir / "link"));
+  // A link to a folder vfgrasp did not write is refused like the folder.
+  fs::create_directories(dir / "mine");
+  testing::WriteFile(dir / "mine" / "keep.txt", "keep");
+  fs::create_directory_symlink(dir / "mine", dir / "to_mine");
+  EXPECT_NE(ErrorOf([&] { StagedOutputDir s(dir / "to_mine", kRun); }).find("did not write"),
+            std::string::npos);
+  // Links that lead nowhere, to a file, or round in a loop.
+  testing::WriteFile(dir / "file.txt", "precious");
+  fs::create_symlink("file.txt", dir / "to_file");
+  fs::create_symlink("nothing", dir / "dangling");
+  fs::create_symlink("loop", dir / "loop");
+  const struct {
+    std::string out, expect;
+  } cases[] = {{"to_file", "is a symbolic link to 'file.txt', which is not a folder"},
+               {"dangling", "is a symbolic link to 'nothing', which does not exist"},
+               {"loop", "is a symbolic link that leads round in a loop"},
+               {"loop/x", "symbolic link on the way leads round in a loop"},
+               {"file.txt/x", "Not a directory"}};
+  for (const auto& c : cases) {
+    const std::string error = ErrorOf([&] { StagedOutputDir s(dir / c.out, kRun, true); });
+    EXPECT_NE(error.find(c.expect), std::string::npos) << c.out << ": " << error;
+    EXPECT_NE(error.find("--out '" + (dir / c.out).string() + "'"), std::string::npos) << error;
+  }
+  EXPECT_EQ(testing::ReadFile(dir / "file.txt"), "precious");
+  EXPECT_EQ(testing::ReadFile(dir / "mine" / "keep.txt"), "keep");
+  CleanUp(dir);
 }
 
 }  // namespace

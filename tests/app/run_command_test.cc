@@ -2,12 +2,15 @@
 
 #include "app/run_command.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <thread>
@@ -143,6 +146,138 @@ TEST(RunCommand, OutputPathsAreCheckedBeforeTheRun) {
                             .c_str()),
             0);
   EXPECT_TRUE(fs::exists(dir / "rel" / "out" / "summary.json"));
+}
+
+// Part "Paths and messages" of issue 24: stop signals, a file size limit, --quiet, a deleted
+// current folder.
+
+// Removes a test's folder unless the test failed (then it says where it is).
+void CleanUp(const fs::path& dir) {
+  if (::testing::Test::HasFailure()) {
+    std::printf("kept %s\n", dir.c_str());
+    return;
+  }
+  fs::remove_all(dir);
+}
+
+// Starts `vfgrasp ARGS` with stdout and stderr into `log`, under a file size limit (0: none).
+pid_t Start(const std::vector<std::string>& args, const fs::path& log, rlim_t file_limit = 0) {
+  std::vector<std::string> all = {VFGRASP_EXECUTABLE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string log_path = log.string();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0 || dup2(fd, 1) < 0 || dup2(fd, 2) < 0) _exit(126);
+    const struct rlimit limit = {file_limit, file_limit};
+    if (file_limit > 0 && setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(126);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// The wait status of `pid`, or -1 if it is still running at the deadline (then it is killed).
+int WaitUntil(pid_t pid, std::chrono::steady_clock::time_point deadline) {
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return status;
+}
+
+TEST(RunCommand, AStopSignalRemovesTheStagingFolderAndEndsByTheSignal) {
+  const auto dir = testing::FreshDir("run_signal");
+  const auto scenario = ShortScenario(dir, "paper_ground_truth.yaml", 60.0);
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const fs::path out = dir / ("out" + std::to_string(sig));
+    const pid_t pid =
+        Start({"run", scenario.string(), "--quiet", "--out", out.string()}, dir / "log.txt");
+    ASSERT_GT(pid, 0);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (StagingFolders(out).empty() && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_EQ(StagingFolders(out).size(), 1u) << "no staging folder appeared";
+    kill(pid, sig);
+    const int status = WaitUntil(pid, deadline);
+    ASSERT_NE(status, -1) << "still running after the signal";
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "wait status " << status;
+    EXPECT_TRUE(StagingFolders(out).empty()) << "signal " << sig;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  CleanUp(dir);
+}
+
+TEST(RunCommand, AFileSizeLimitIsAWriteErrorThatNamesTheFileAndLeavesNothing) {
+  const auto dir = testing::FreshDir("run_fsize");
+  const auto scenario = ShortScenario(dir, "paper_ground_truth.yaml", 3.0);
+  const fs::path out = dir / "out", log = dir / "log.txt";
+  // trace.csv of 3 s passes 64 KiB; the log stays below it.
+  const pid_t pid =
+      Start({"run", scenario.string(), "--quiet", "--out", out.string()}, log, 64 << 10);
+  const int status = WaitUntil(pid, std::chrono::steady_clock::now() + std::chrono::seconds(120));
+  ASSERT_TRUE(WIFEXITED(status)) << "wait status " << status << ": " << testing::ReadFile(log);
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::string text = testing::ReadFile(log);
+  EXPECT_NE(text.find("error: "), std::string::npos) << text;
+  EXPECT_NE(text.find("trace.csv: cannot be written: File too large"), std::string::npos) << text;
+  EXPECT_NE(text.find("ulimit -f"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(StagingFolders(out).empty());
+  CleanUp(dir);
+}
+
+TEST(RunCommand, QuietPrintsNothingEvenForADroppedRun) {
+  const auto dir = testing::FreshDir("run_quiet");
+  const auto scenario = ShortScenario(dir, "paper_table2.yaml", 4.0);
+  const fs::path log = dir / "log.txt";
+  const pid_t pid =
+      Start({"run", scenario.string(), "--quiet", "--out", (dir / "out").string()}, log);
+  const int status = WaitUntil(pid, std::chrono::steady_clock::now() + std::chrono::seconds(120));
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);  // dropped: the exit code and summary.json say so
+  EXPECT_EQ(testing::ReadFile(log), "");
+  EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+  CleanUp(dir);
+}
+
+TEST(RunCommand, ADeletedCurrentFolderOrALinkAsOutIsClear) {
+  const auto dir = testing::FreshDir("run_gone_cwd");
+  const auto scenario = ShortScenario(dir, "paper_ground_truth.yaml", 0.05);
+  const std::string run = std::string(VFGRASP_EXECUTABLE) + " run " + scenario.string();
+  const auto shell = [&](const std::string& command) {
+    const int status = std::system(
+        ("cd " + dir.string() + " && " + command + " 2>" + dir.string() + "/err.txt").c_str());
+    return std::pair{WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+                     testing::ReadFile(dir / "err.txt")};
+  };
+  // Relative --out (or the default results/NAME) and a relative scenario, from a deleted folder.
+  for (const std::string& args :
+       {std::string(" --out rel"), std::string(""), std::string(" --out ../x")}) {
+    const auto [code, err] = shell("mkdir gone && cd gone && rmdir ../gone && " + run + args);
+    EXPECT_EQ(code, 2) << args << ": " << err;
+    EXPECT_EQ(err.rfind("error: ", 0), 0u) << err;
+    EXPECT_NE(err.find("the current folder cannot be found"), std::string::npos) << err;
+  }
+  const auto [code, err] = shell("mkdir gone && cd gone && rmdir ../gone && " +
+                                 std::string(VFGRASP_EXECUTABLE) + " run s.yaml");
+  EXPECT_EQ(code, 2) << err;
+  EXPECT_NE(err.find("current folder was deleted or moved"), std::string::npos) << err;
+  // A link to a folder as --out: the run goes into the folder.
+  fs::create_directories(dir / "real");
+  fs::create_directory_symlink("real", dir / "link");
+  EXPECT_EQ(shell(run + " --quiet --out link").first, 0);
+  EXPECT_TRUE(fs::exists(dir / "real" / "summary.json"));
+  EXPECT_TRUE(fs::is_symlink(dir / "link"));
+  CleanUp(dir);
 }
 
 }  // namespace

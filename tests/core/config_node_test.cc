@@ -1,6 +1,7 @@
 #include "core/config_node.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -170,6 +171,64 @@ TEST(ConfigNode, ErrorsAboutOverriddenKeysNameTheOverride) {
       << e;
   EXPECT_NE(ConfigErrorOf([&] { ConfigNode::LoadFile(file, {"a="}); }).find("has no value"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace vfg
+
+// Part "Paths and messages" of issue 24: overrides of list items ("cameras[1].role=record").
+namespace vfg {
+namespace {
+
+TEST(ConfigNode, OverridesChangeListItemsByIndex) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("vfg_override_items_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "rig.yaml";
+  {
+    std::ofstream(file) << "cameras:\n  - {name: a, role: estimate}\n  - name: b\n    role: "
+                           "estimate\n    mount: {link: base}\nm: [[1, 2], [3, 4]]\none: {k: 1}\n";
+  }
+  const ConfigNode n =
+      ConfigNode::LoadFile(file, {"cameras[1].role=record", "cameras[1].mount.link=palm",
+                                  "m[1][0]=9", "cameras[0]={name: z}"});
+  const std::vector<ConfigNode> cameras = n.Children("cameras");
+  ASSERT_EQ(cameras.size(), 2u);
+  EXPECT_EQ(cameras[0].Get<std::string>("name"), "z");
+  EXPECT_FALSE(cameras[0].Has("role"));
+  EXPECT_EQ(cameras[1].Get<std::string>("name"), "b");
+  EXPECT_EQ(cameras[1].Get<std::string>("role"), "record");
+  EXPECT_EQ(cameras[1].Child("mount").Get<std::string>("link"), "palm");
+  EXPECT_EQ(ConfigNode::ToFlowYaml(n.GetRaw("m")), "[[1, 2], [9, 4]]");
+  // An error about an overridden item names the override.
+  const std::string bad = ConfigErrorOf([&] {
+    ConfigNode::LoadFile(file, {"cameras[1].role=watch"}).Children("cameras")[1].Fail("role", "x");
+  });
+  EXPECT_NE(bad.find("key 'cameras[1].role' (set by override 'cameras[1].role=watch'"),
+            std::string::npos)
+      << bad;
+  // Items that do not exist, names that are no lists, malformed indices.
+  const struct {
+    std::string assignment, expect;
+  } refused[] = {
+      {"cameras[2].role=record", "'cameras' has 2 items (from 0): 'cameras[2]' does not exist"},
+      {"one[0].k=2", "'one' is not a list here"},
+      {"missing[0]=2", "'missing' is not a list here"},
+      {"m[0][5]=1", "'m[0]' has 2 items"},
+      {"m[0][0].x=1", "'m[0][0]' is not a mapping"},
+      {"cameras[x].role=1", "'cameras[x]' is not NAME or NAME[INDEX]"},
+      {"cameras[].role=1", "is not NAME or NAME[INDEX]"},
+      {"cameras[1.role=1", "is not NAME or NAME[INDEX]"},
+      {"cameras[-1].role=1", "is not NAME or NAME[INDEX]"},
+      {"cameras[99999999999].role=1", "is not NAME or NAME[INDEX]"},
+      {"[0].role=1", "has an empty key"},
+  };
+  for (const auto& r : refused) {
+    const std::string e = ConfigErrorOf([&] { ConfigNode::LoadFile(file, {r.assignment}); });
+    EXPECT_NE(e.find(r.expect), std::string::npos) << r.assignment << ": " << e;
+    EXPECT_NE(e.find("(set by override '" + r.assignment + "'"), std::string::npos) << e;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

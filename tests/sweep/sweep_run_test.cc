@@ -54,6 +54,15 @@ pid_t Spawn(const std::vector<std::string>& args) {
   return pid;
 }
 
+// The hidden entries of out/episodes (logs, staging folders), separated by spaces.
+std::string HiddenEntries(const fs::path& out) {
+  std::string hidden;
+  for (const auto& entry : fs::directory_iterator(out / "episodes"))
+    if (entry.path().filename().string()[0] == '.')
+      hidden += entry.path().filename().string() + " ";
+  return hidden;
+}
+
 int Wait(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
@@ -203,10 +212,11 @@ TEST_F(SweepRun, SweepKilledWithSigkillLeavesNoChildAndResumes) {
     if (entry.path().filename().string()[0] == '.') continue;
     EXPECT_TRUE(fs::exists(entry.path() / "params.json")) << entry.path();
   }
-  // The rerun completes: every episode once.
+  // The rerun completes: every episode once, and the killed run's logs are gone.
   EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--out", out.string()}), 0);
   EXPECT_EQ(Rows(out), 6);
   EXPECT_EQ(Results(out).find(",error,"), std::string::npos);
+  EXPECT_EQ(HiddenEntries(out), "");
 }
 
 // Slurm's scancel and Ctrl-C signal the children too, maybe before the sweep: a child ended by
@@ -225,6 +235,7 @@ TEST_F(SweepRun, AChildEndedBySigtermStopsTheSweepAndItsEpisodeStaysUnfinished) 
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ::kill(child, SIGTERM);
   EXPECT_EQ(Wait(pid), 130);
+  EXPECT_EQ(HiddenEntries(out), "");  // the stopped episode's log is not left behind
   EXPECT_LT(Rows(out), 6);
   EXPECT_EQ(Results(out).find(",error,"), std::string::npos);
   EXPECT_EQ(Vfgrasp({"sweep", file.string(), "--quiet", "--out", out.string()}), 0);
