@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """An object-pose estimator on OpenCV's own AprilTag detector (cv2.aruco, Debian's
 python3-opencv), used in place of vfgrasp's built-in pipeline.
 
@@ -7,9 +7,9 @@ all of them (object-frame corners from camera.tag_corners) gives X_CO. A frame w
 tag is (None, "no_tag"); a fit whose RMS reprojection error exceeds MAX_RMS_PX is
 (None, "reprojection_error").
 
-Run it:  PYTHONPATH=build/python python3 experiments/python/aruco_estimator.py [SCENARIO]
+Run it:  PYTHONPATH=build/python /usr/bin/python3 experiments/python/aruco_estimator.py [SCENARIO] [--duration S]
 """
-import sys
+import argparse
 
 import cv2
 import numpy as np
@@ -54,8 +54,13 @@ class ArucoEstimator:
 def main():
     import vfgrasp
 
-    scenario = sys.argv[1] if len(sys.argv) > 1 else "experiments/fig4.yaml"
-    sc = vfgrasp.load_scenario(scenario)
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenario", nargs="?", default="experiments/fig4.yaml")
+    parser.add_argument("--duration", type=float,
+                        help="simulated seconds (default: the scenario's duration_s)")
+    args = parser.parse_args()
+    overrides = {} if args.duration is None else {"duration_s": args.duration}
+    sc = vfgrasp.load_scenario(args.scenario, overrides=overrides)
     for name, estimator in (("built-in apriltag", None), ("cv2.aruco", ArucoEstimator())):
         s = vfgrasp.run(sc, estimator=estimator)["summary"]
         print(f"{name:17s}: status {s['status']}, grasp kept {s['grasp_kept']}, switches "

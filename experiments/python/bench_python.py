@@ -1,9 +1,9 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Benchmarks of Python in the loop: the real-time factor of paper_ground_truth with the numpy
 controller against the C++ one, and the cost per call of Python estimators on the camera's
 640x480 frames (fig4), against the built-in AprilTag pipeline.
 
-Run it:  PYTHONPATH=build/python:experiments/python python3 experiments/python/bench_python.py \
+Run it:  PYTHONPATH=build/python:experiments/python /usr/bin/python3 experiments/python/bench_python.py \
              [--controller-seconds 10] [--estimator-seconds 3] [--repeats 3] [--json FILE]
 """
 import argparse

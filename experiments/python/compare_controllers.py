@@ -1,8 +1,8 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Runs one scenario with each built-in controller and plots their errors from the arrays that
 vfgrasp.run returns (no CSV files involved).
 
-Run it:  PYTHONPATH=build/python python3 experiments/python/compare_controllers.py \
+Run it:  PYTHONPATH=build/python /usr/bin/python3 experiments/python/compare_controllers.py \
              [--scenario experiments/fig4.yaml] [--duration 20] [--out results/python_compare]
 """
 import argparse

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The paper's controller (Kawamura et al., eqs. 11-20) in numpy, as a vfgrasp controller.
 
     u   = u_s + u_p + u_o                                             (11), (16)
@@ -11,9 +11,9 @@ While the pose is available x, R are the measured object's; while it is lost, th
 (x_c, inp.R_vir) with the goals latched at the loss (eq. 18: x_d,vir = x_c + x_d - x; eq. 20:
 R_d,vir = R_vir R^T R_d). Before the first measurement only u_s acts.
 
-Run it:  PYTHONPATH=build/python python3 experiments/python/paper_controller.py [SCENARIO]
+Run it:  PYTHONPATH=build/python /usr/bin/python3 experiments/python/paper_controller.py [SCENARIO] [--duration S]
 """
-import sys
+import argparse
 
 import numpy as np
 
@@ -68,8 +68,13 @@ class PaperController:
 def main():
     import vfgrasp
 
-    scenario = sys.argv[1] if len(sys.argv) > 1 else "experiments/fig4.yaml"
-    sc = vfgrasp.load_scenario(scenario)
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenario", nargs="?", default="experiments/fig4.yaml")
+    parser.add_argument("--duration", type=float,
+                        help="simulated seconds (default: the scenario's duration_s)")
+    args = parser.parse_args()
+    overrides = {} if args.duration is None else {"duration_s": args.duration}
+    sc = vfgrasp.load_scenario(args.scenario, overrides=overrides)
     for name, controller in (("C++ paper", None), ("numpy paper", PaperController())):
         s = vfgrasp.run(sc, controller=controller)["summary"]
         print(f"{name:12s}: status {s['status']}, grasp kept {s['grasp_kept']}, "

@@ -1,10 +1,10 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The region of interest of one loop frame (README figure): left, the whole image that
 `vfgrasp.render` gives at the frame's capture time with the loop's region outlined; right, what
 the loop rendered and the detector searched (the region on a flat grey canvas). Checks that the
 region's pixels are the whole image's, byte for byte.
 
-Run it:  PYTHONPATH=build/python python3 experiments/python/roi_figure.py \
+Run it:  PYTHONPATH=build/python /usr/bin/python3 experiments/python/roi_figure.py \
              [--scenario experiments/fig4.yaml] [--at 20] [--out experiments/figures/roi_frame.png]
 """
 import argparse
@@ -22,7 +22,7 @@ def main():
     p.add_argument("--out", default="experiments/figures/roi_frame.png")
     a = p.parse_args()
     sc = vfgrasp.load_scenario(a.scenario)
-    ep = vfgrasp.Episode(sc)
+    ep = vfgrasp.Episode(sc, regions=True)  # capture regions of interest, as `vfgrasp run` does
     ep.step_until(a.at)
     frame = ep.frame
     x, y, w, h = frame.region
@@ -35,7 +35,7 @@ def main():
     canvas[y:y + h, x:x + w] = frame.bgr
     cv2.imwrite(a.out, np.hstack([outlined, canvas]))
     share = w * h / (whole.shape[0] * whole.shape[1])
-    print(f"frame {frame.index} ({frame.extent}): region {w}x{h} at ({x}, {y}), "
+    print(f"frame {frame.index} ({frame.extent}, {frame.whole_reason}): region {w}x{h} at ({x}, {y}), "
           f"{100 * share:.0f} % of the image; wrote {a.out}")
 
 

@@ -97,6 +97,11 @@ Episode::Episode(const Scenario& scenario, EpisodePlugins plugins)
                                    camera.model_file.string(), link,
                                    scenario.model.hand_arm_urdf.string()));
   }
+  // A controller given in code must get its pose, as Scenario::Check asks of the variant.
+  if (const std::optional<control::ControllerEntry>& c = plugins_.controller)
+    if (const std::string problem = PoseSourceProblem(scenario_, c->name, c->pose_source);
+        !problem.empty())
+      throw vfg::ConfigError(scenario_.file.string(), 0, "controller", problem);
 }
 
 int Episode::camera_mount_body(int camera) const {
@@ -167,9 +172,10 @@ void Episode::MakeCameras(const EpisodeOutputs& outputs, bool reads_truth) {
     }
     const bool overlap = sc.estimation.overlap_camera && !whole_images && estimator &&
                          estimator->may_run_on_another_thread;
-    l.rigs[i] = std::make_unique<CameraRig>(camera, static_cast<int>(i), std::move(made), *l.scenes,
-                                            hand_, camera_mount_bodies_[i], outputs.depth_and_mask,
-                                            sc.estimation.roi, whole_images || !estimates, overlap);
+    l.rigs[i] = std::make_unique<CameraRig>(
+        camera, static_cast<int>(i), std::move(made), *l.scenes, hand_, camera_mount_bodies_[i],
+        outputs.depth_and_mask, sc.estimation.roi,
+        whole_images || outputs.whole_images || !estimates, overlap);
   }
   if (!outputs.video_file.empty() && l.scenes) {
     std::vector<bool> shown;

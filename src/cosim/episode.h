@@ -97,6 +97,9 @@ struct EpisodeOutputs {
   bool depth_and_mask = false;
   /// Render the record-only cameras too (they run anyway for a video or frame callbacks).
   bool record_cameras = false;
+  /// Capture whole images where regions of interest (estimation.roi) would do: for a reader of
+  /// the frames between steps (the Python module's Episode.frame). The trace is the same.
+  bool whole_images = false;
 };
 
 /// A controller and an estimator given in code instead of the ones the scenario names (e.g. the

@@ -36,7 +36,7 @@ inline constexpr EnumTable<Availability, 5> kAvailabilityNames = {
      {Availability::kNoMeasurementYet, "no_measurement_yet"},
      {Availability::kStale, "stale"},
      {Availability::kRecovering, "recovering"},
-     {Availability::kVisionUnavailable, "vision"}}};
+     {Availability::kVisionUnavailable, "invalid_measurement"}}};
 constexpr const auto& NamesOf(Availability) { return kAvailabilityNames; }
 
 /// Why the pose is (un)available, as the trace's `unavailable_reason` column codes it.

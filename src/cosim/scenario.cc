@@ -68,6 +68,13 @@ bool ControllerReadsTruth(const Scenario& sc) {
   return entry && entry->pose_source == control::PoseSource::kTruth;
 }
 
+std::string PoseSourceProblem(const Scenario& sc, const std::string& controller,
+                              control::PoseSource source) {
+  if (source == control::PoseSource::kTruth || !sc.estimating_cameras().empty()) return "";
+  return fmt::format("variant '{}' needs the pose from a camera: add a camera: section",
+                     controller);
+}
+
 void ModelFiles::Check(FieldChecker& c) const {
   c.Require(fingertip_links.size() == 3, "fingertips",
             "the paper's controller needs exactly three fingertips");
@@ -106,9 +113,10 @@ void Scenario::Check(FieldChecker& c) const {
   c.Require(output.trace_rate_hz <= controller.rate_hz, "output.trace_rate_hz",
             "must be in (0, controller.rate_hz]");
   c.Require(occluders.empty() || has_camera(), "occluders", "need a camera");
-  c.Require(!estimating_cameras().empty() || ControllerReadsTruth(*this), "controller",
-            fmt::format("variant '{}' needs the pose from a camera: add a camera: section",
-                        controller.variant));
+  const std::string pose_problem = PoseSourceProblem(
+      *this, controller.variant,
+      ControllerReadsTruth(*this) ? control::PoseSource::kTruth : control::PoseSource::kEstimator);
+  c.Require(pose_problem.empty(), "controller", pose_problem);
 }
 
 const CameraSetup& Scenario::main_camera() const {

@@ -10,6 +10,7 @@
 
 #include "camera/vision/vision_pipeline.h"
 #include "control/controller_config.h"
+#include "control/controller_registry.h"
 #include "core/config_node.h"
 #include "core/field_list.h"
 #include "cosim/camera_setup.h"
@@ -180,6 +181,11 @@ Scenario LoadScenario(const std::filesystem::path& file,
 /// True when the scenario's controller reads the simulation's true pose (the oracle): it needs no
 /// camera and its pose is always available.
 bool ControllerReadsTruth(const Scenario& scenario);
+/// Why the controller `controller`, reading its pose from `source`, cannot run in `scenario` (it
+/// needs an estimating camera and the scenario has none), or "" when it can. Scenario::Check
+/// asks it of the variant, Episode of a controller given in code (EpisodePlugins).
+std::string PoseSourceProblem(const Scenario& scenario, const std::string& controller,
+                              control::PoseSource source);
 
 /// Parses an already loaded scenario node (tests, sweeps).
 Scenario ParseScenario(const vfg::ConfigNode& root);

@@ -22,12 +22,11 @@ class CallbackError : public std::runtime_error {
   py::error_already_set error_;
 };
 
-/// Raises (as a CallbackError) a Python exception of type `type` with `message`, from C++ code
-/// that runs with the GIL held inside a callback.
-[[noreturn]] inline void RaiseInCallback(const std::string& where, PyObject* type,
-                                         const std::string& message) {
-  PyErr_SetString(type, message.c_str());
-  throw CallbackError(where, py::error_already_set());
+/// A Python exception thrown from C++ inside a callback (py::type_error, py::value_error: a bad
+/// return value), as a CallbackError; the GIL must be held.
+inline CallbackError AsCallbackError(const std::string& where, const py::builtin_exception& e) {
+  e.set_error();
+  return CallbackError(where, py::error_already_set());
 }
 
 /// "python:" + the callable's __name__ (its type's name for an object with __call__): the name

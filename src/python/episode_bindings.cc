@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "app/run_command.h"
 #include "callback.h"
 #include "cosim/camera_view.h"
@@ -16,25 +18,42 @@
 namespace vfg::python {
 namespace {
 
+// A callback argument: None or a callable; throws py::type_error naming `what` otherwise.
+void RequireCallable(const py::object& fn, const char* what, const char* signature) {
+  if (!fn.is_none() && !PyCallable_Check(fn.ptr()))
+    throw py::type_error(
+        fmt::format("{} must be a callable {} (or None); got {}", what, signature, Describe(fn)));
+}
+
 // The plug-ins of a run: Python functions in place of the scenario's controller / estimator.
 cosim::EpisodePlugins Plugins(const cosim::Scenario& sc, const py::object& controller,
                               const py::object& estimator, const py::object& pose_source) {
+  RequireCallable(controller, "controller", "f(vfgrasp.ControlInput) -> torques");
+  RequireCallable(estimator, "estimator", "f(vfgrasp.Frame, vfgrasp.Camera) -> X_CO");
   cosim::EpisodePlugins plugins;
+  if (!pose_source.is_none() && controller.is_none())
+    throw py::value_error(
+        "pose_source says where a Python controller's pose comes from: pass "
+        "controller= too (or leave pose_source out)");
   if (!controller.is_none()) {
     control::PoseSource source = control::FindController(sc.controller.variant)->pose_source;
     if (!pose_source.is_none()) {
+      const std::string names = EnumNameList<control::PoseSource>();
+      if (!py::isinstance<py::str>(pose_source))
+        throw py::type_error(
+            fmt::format("pose_source must be one of {}; got {}", names, Describe(pose_source)));
       const std::string name = pose_source.cast<std::string>();
       const std::optional<control::PoseSource> parsed = ParseEnum<control::PoseSource>(name);
       if (!parsed)
-        throw py::value_error(fmt::format("pose_source must be one of {}, got '{}'",
-                                          EnumNameList<control::PoseSource>(), name));
+        throw py::value_error(fmt::format("pose_source must be one of {}, got '{}'", names, name));
       source = *parsed;
     }
     plugins.controller = PythonControllerEntry(controller, source);
   }
   if (!estimator.is_none()) {
-    if (!sc.has_camera())
-      throw vfg::Error(sc.file.string() + ": an estimator needs a camera, the scenario has none");
+    if (sc.estimating_cameras().empty())
+      throw vfg::Error(sc.file.string() +
+                       ": an estimator needs an estimating camera, the scenario has none");
     plugins.estimator = PythonEstimatorEntry(estimator);
   }
   return plugins;
@@ -77,26 +96,34 @@ py::dict ContactDict(const sim::ContactState& c) {
 class PyEpisode {
  public:
   PyEpisode(const ScenarioHandle& sc, const py::object& controller, const py::object& estimator,
-            const py::object& pose_source, bool depth_and_mask)
+            const py::object& pose_source, bool depth_and_mask, bool regions)
       : episode_(sc.scenario, Plugins(sc.scenario, controller, estimator, pose_source)),
-        depth_and_mask_(depth_and_mask) {
+        depth_and_mask_(depth_and_mask),
+        regions_(regions) {
     Reset();
   }
 
   void Reset() {
+    const Stepping stepping(this, "reset()");
     trace_ = std::make_unique<cosim::Trace>(cosim::Episode::TraceColumns(episode_.scenario()));
     cosim::EpisodeOutputs outputs;
     outputs.trace = trace_.get();
     outputs.depth_and_mask = depth_and_mask_;
+    outputs.whole_images = !regions_;
     episode_.Reset(outputs);
   }
   bool Step() {
+    const Stepping stepping(this, "step()");
     return WithoutGil([&] { return episode_.Step(); }, Abort());
   }
   bool StepUntil(double t) {
+    const Stepping stepping(this, "step_until()");
+    if (!std::isfinite(t))
+      throw py::value_error(fmt::format("step_until(t): t must be a finite time [s]; got {}", t));
     return WithoutGil([&] { return episode_.StepUntil(t); }, Abort());
   }
   py::dict Run() {
+    const Stepping stepping(this, "run()");
     WithoutGil(
         [&] {
           while (episode_.Step()) {
@@ -128,12 +155,36 @@ class PyEpisode {
   }
 
  private:
+  // Marks the episode busy for one call of `method` (the GIL is held when it is checked and
+  // set); a call while busy comes from one of the episode's own callbacks (controller,
+  // estimator), which would re-enter the loop mid-step, or from another thread: refused.
+  class Stepping {
+   public:
+    Stepping(PyEpisode* e, const char* method) : e_(e) {
+      if (e_->busy_)
+        throw vfg::Error(fmt::format(
+            "Episode.{} called while the episode is inside {}: from one of its own callbacks "
+            "(controller, estimator) or from another thread; an episode cannot be stepped or "
+            "reset from inside its own loop (return from the callback first)",
+            method, e_->busy_));
+      e_->busy_ = method;
+    }
+    ~Stepping() { e_->busy_ = nullptr; }
+    Stepping(const Stepping&) = delete;
+    Stepping& operator=(const Stepping&) = delete;
+
+   private:
+    PyEpisode* e_;
+  };
+
   std::function<void(const std::string&)> Abort() {
     return [this](const std::string& detail) { episode_.Abort(detail); };
   }
 
   cosim::Episode episode_;
   bool depth_and_mask_ = false;
+  bool regions_ = false;
+  const char* busy_ = nullptr;  // the method running now ("step()", ...), or null
   std::unique_ptr<cosim::Trace> trace_;
 };
 
@@ -186,7 +237,7 @@ py::dict Run(const ScenarioHandle& sc, const py::object& out, const py::object& 
     const cosim::EpisodeSummary summary = WithoutGil([&] { return episode.Run(outputs); }, ignore);
     return RunResult(summary, trace);
   }
-  const std::string dir = py::str(out).cast<std::string>();
+  const std::string dir = PathFromPython(out, "run(out)");
   app::RunWriteOptions options;
   options.progress = false;
   options.no_video = !video;
@@ -204,15 +255,20 @@ void BindEpisode(py::module_& m) {
                         "A run you can step: physics, camera, estimator and controller in one "
                         "loop. Starts reset (t = 0).")
       .def(py::init<const ScenarioHandle&, const py::object&, const py::object&, const py::object&,
-                    bool>(),
+                    bool, bool>(),
            py::arg("scenario"), py::arg("controller") = py::none(),
            py::arg("estimator") = py::none(), py::arg("pose_source") = py::none(),
-           py::arg("depth_and_mask") = false,
-           "controller: f(vfgrasp.ControlInput) -> torques (18) or (torques, mode), called at the "
-           "controller's rate; estimator: f(vfgrasp.Frame, vfgrasp.Camera) -> X_CO (4x4 or (R, "
-           "t)), None, or (None, reason[, detail]), called at every capture; pose_source "
-           "('estimator' | 'truth'): where a Python controller's pose comes from (default: as "
-           "the scenario's controller); depth_and_mask: render them for every frame.")
+           py::arg("depth_and_mask") = false, py::arg("regions") = false,
+           "controller: f(vfgrasp.ControlInput) -> 18 finite torques or (torques, mode), called "
+           "at the controller's rate; estimator: f(vfgrasp.Frame, vfgrasp.Camera) -> X_CO (a 4x4 "
+           "rigid transform, bottom row 0 0 0 1, or (R, t)), None, or (None, reason[, detail]), "
+           "called at every capture (any other return value raises TypeError / ValueError "
+           "saying what was expected); pose_source ('estimator' | 'truth'): where a Python "
+           "controller's pose comes from (default: as the scenario's controller); "
+           "depth_and_mask: render them for every frame; regions: capture only the regions of "
+           "interest (estimation.roi) as `vfgrasp run` does -- faster, but ep.frame is then a "
+           "crop (frame.region says where); default False: whole camera images (the trace is "
+           "the same either way). The callbacks may read the episode but not step or reset it.")
       .def("reset", &PyEpisode::Reset, "back to t = 0 (a new trace)")
       .def("step", &PyEpisode::Step, "one physics step; False once the run has ended")
       .def("step_until", &PyEpisode::StepUntil, py::arg("t"),
@@ -240,7 +296,8 @@ void BindEpisode(py::module_& m) {
             if (!f) return py::none();
             return py::cast(std::make_shared<Frame>(CopiedFrame(*f)));
           },
-          "the last camera frame (a copy), or None")
+          "the last camera frame (a copy), or None; the whole camera image unless the episode "
+          "was made with regions=True")
       .def_property_readonly("measurement", &PyEpisode::Measurement,
                              "the newest released pose {position, rotation, frame, t_capture, "
                              "t_release, tag_ids} (world frame), or None when it is invalid")
@@ -249,7 +306,9 @@ void BindEpisode(py::module_& m) {
       .def_property_readonly(
           "availability",
           [](const PyEpisode& e) { return EnumName(e.episode().availability().state); },
-          "whether the controller had a pose at the last update, or why not")
+          "whether the controller had a pose at the last update, or why not: 'available', "
+          "'no_measurement_yet', 'stale', 'recovering', 'invalid_measurement' (the newest "
+          "measurement is invalid: measurement_reason says why)")
       .def_property_readonly(
           "mode", [](const PyEpisode& e) { return EnumName(e.episode().controller_state().mode); })
       .def_property_readonly(
@@ -269,8 +328,8 @@ void BindEpisode(py::module_& m) {
         py::arg("controller") = py::none(), py::arg("estimator") = py::none(),
         py::arg("pose_source") = py::none(), py::arg("video") = true, py::arg("force") = false,
         "Runs a scenario to the end: {'summary': dict, 'trace': {column: array}}. out: a folder "
-        "to write as `vfgrasp run --out` does (None: nothing written). controller, estimator, "
-        "pose_source: as for Episode.");
+        "(a str or os.PathLike) to write as `vfgrasp run --out` does (None: nothing written). "
+        "controller, estimator, pose_source: as for Episode.");
   m.def("render", &Render, py::arg("scenario"), py::arg("t"),
         "The camera's view at time t as `vfgrasp render` writes it: rgb/bgr/depth/mask arrays, "
         "X_WC, X_WO, X_CO (4x4) and each tag's visibility.");

@@ -10,7 +10,7 @@ Frame FrameHeader(const cosim::CapturedFrame& f) {
   frame.t_capture_s = UsToSeconds(f.t_capture_us);
   frame.X_WC = f.X_WC;
   frame.region = f.image.region;
-  frame.extent = EnumName(f.extent);
+  frame.extent = f.extent;
   return frame;
 }
 
@@ -76,9 +76,22 @@ void BindFrame(py::module_& m) {
           },
           "(x, y, width, height) of the camera image the images hold: the whole image, or a "
           "region of interest (estimation.roi; image pixel (u, v) is at [v - y, u - x])")
-      .def_readonly("extent", &Frame::extent,
-                    "'region', or why the whole image: 'off', 'no_measurement', "
-                    "'periodic_check', 'no_tag_predicted', 'region_too_large'")
+      .def_property_readonly(
+          "extent",
+          [](const Frame& f) {
+            return f.extent == cosim::CaptureExtent::kRegion ? "region" : "whole";
+          },
+          "'whole' (the camera's whole image) or 'region' (a region of interest: see region)")
+      .def_property_readonly(
+          "whole_reason",
+          [](const Frame& f) -> py::object {
+            if (f.extent == cosim::CaptureExtent::kRegion) return py::none();
+            return py::str(EnumName(f.extent));
+          },
+          "why the frame is the whole image, with the names of summary.json's capture_extents: "
+          "'off' (regions off: the default of Episode, estimation.roi.mode off, or an estimator "
+          "that takes whole images), 'no_measurement' (no valid pose to predict a region from), "
+          "'periodic_check', 'no_tag_predicted', 'region_too_large'; None for a region")
       .def_readonly("index", &Frame::index)
       .def_readonly("t_capture", &Frame::t_capture_s, "capture time [s]")
       .def_property_readonly(

@@ -15,7 +15,7 @@ namespace vfg::python {
 struct Frame {
   cv::Mat bgr, depth, mask;
   cv::Rect region;
-  std::string extent;  ///< cosim::CaptureExtent's name
+  cosim::CaptureExtent extent = cosim::CaptureExtent::kOff;  ///< a region, or why the whole image
   std::int64_t index = -1;
   double t_capture_s = 0.0;
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();

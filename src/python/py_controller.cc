@@ -121,36 +121,42 @@ class PythonController final : public control::Controller {
   // Calls the function; its torques, and its mode if it returned one.
   Eigen::VectorXd Call(const control::ControlInput& in, control::ControlMode previous,
                        const control::ControlOutput& out, control::ControlMode* mode) const {
-    const Eigen::Index n = in.q.size();
     py::gil_scoped_acquire gil;
     try {
-      py::object result = fn_.get()(Input(in, previous, out));
-      py::object torques = result;
-      if (py::isinstance<py::tuple>(result)) {
-        const py::tuple pair = result.cast<py::tuple>();
-        if (pair.size() != 2)
-          RaiseInCallback(name_, PyExc_ValueError,
-                          "a controller returns torques or (torques, mode)");
-        torques = pair[0];
-        const std::string name = pair[1].cast<std::string>();
-        const std::optional<control::ControlMode> parsed = ParseEnum<control::ControlMode>(name);
-        if (!parsed)
-          RaiseInCallback(name_, PyExc_ValueError,
-                          fmt::format("mode '{}' is not one of {}", name,
-                                      EnumNameList<control::ControlMode>()));
-        *mode = *parsed;
-      }
-      const Eigen::VectorXd u = torques.cast<Eigen::VectorXd>();
-      if (u.size() != n)
-        RaiseInCallback(name_, PyExc_ValueError,
-                        fmt::format("a controller returns {} torques, got {}", n, u.size()));
-      return u;
+      return Returned(fn_.get()(Input(in, previous, out)), in.q.size(), mode);
     } catch (py::error_already_set& e) {
       throw CallbackError(name_, std::move(e));
-    } catch (const py::cast_error& e) {
-      RaiseInCallback(name_, PyExc_TypeError,
-                      std::string("the controller's return value: ") + e.what());
+    } catch (const py::builtin_exception& e) {
+      throw AsCallbackError(name_, e);
     }
+  }
+
+  // The torques (and mode) of a return value: n finite numbers, or a pair (torques, mode name);
+  // throws py::type_error / py::value_error saying what was expected.
+  Eigen::VectorXd Returned(const py::object& result, Eigen::Index n,
+                           control::ControlMode* mode) const {
+    const std::string who = "controller " + name_;
+    const std::string torques_expected = fmt::format(
+        "{} finite torques [N m]: a sequence or numpy array of shape ({},) of numbers", n, n);
+    py::object torques = result;
+    if (py::isinstance<py::tuple>(result) && py::len(result) == 2) {
+      const py::tuple pair = result.cast<py::tuple>();
+      torques = pair[0];
+      const std::string modes = EnumNameList<control::ControlMode>();
+      if (!py::isinstance<py::str>(pair[1]))
+        throw py::type_error(
+            fmt::format("{}: the mode of (torques, mode) must be one of {}; got {}", who, modes,
+                        Describe(pair[1])));
+      const std::string name = pair[1].cast<std::string>();
+      const std::optional<control::ControlMode> parsed = ParseEnum<control::ControlMode>(name);
+      if (!parsed)
+        throw py::value_error(fmt::format("{}: mode '{}' is not one of {}", who, name, modes));
+      *mode = *parsed;
+    }
+    const Numbers u =
+        NumberArray(torques, {static_cast<py::ssize_t>(n)},
+                    who + ": the return value (torques, or (torques, mode))", torques_expected);
+    return Eigen::Map<const Eigen::VectorXd>(u.data(), n);
   }
 
   SharedCallable fn_;

@@ -34,11 +34,8 @@ class PythonEstimator final : public cosim::Estimator {
         estimate.result = Result(result, frame);
       } catch (py::error_already_set& e) {
         throw CallbackError(name_, std::move(e));
-      } catch (const py::cast_error& e) {
-        RaiseInCallback(name_, PyExc_TypeError,
-                        std::string("the estimator's return value: ") + e.what());
-      } catch (const py::value_error& e) {
-        RaiseInCallback(name_, PyExc_ValueError, e.what());
+      } catch (const py::builtin_exception& e) {
+        throw AsCallbackError(name_, e);
       }
     }
     estimate.detect_s =
@@ -48,27 +45,40 @@ class PythonEstimator final : public cosim::Estimator {
 
  private:
   // None -> no_tag; (None, reason[, detail]) -> that reason; a pose -> the measurement.
+  // Anything else: py::type_error / py::value_error saying what was expected.
   cam::PoseResult Result(const py::object& result, const cosim::CapturedFrame& frame) const {
     if (result.is_none())
       return MakeUnavailable(frame, cam::UnavailableReason::kNoTag, "the estimator returned None");
-    if (py::isinstance<py::tuple>(result)) {
+    if (py::isinstance<py::tuple>(result) && py::len(result) > 0) {
       const py::tuple t = result.cast<py::tuple>();
-      if (t.size() >= 2 && t.size() <= 3 && t[0].is_none()) return Unavailable(t, frame);
+      if (t[0].is_none()) {
+        if (t.size() < 2 || t.size() > 3)
+          throw py::value_error(fmt::format(
+              "estimator {}: an unavailable pose must be (None, reason) or (None, reason, "
+              "detail); got a tuple of length {}",
+              name_, t.size()));
+        return Unavailable(t, frame);
+      }
     }
     cam::ObjectPoseMeasurement m;
     m.t_capture_us = frame.t_capture_us;
-    m.X_CO = PoseFromPython(result, name_.c_str());
+    m.X_CO = PoseFromPython(result, "estimator " + name_ + ": the pose X_CO (the return value)");
     m.X_WO = frame.X_WC * m.X_CO;
     return m;
   }
 
   cam::Unavailable Unavailable(const py::tuple& t, const cosim::CapturedFrame& frame) const {
+    const std::string reasons = EnumNameList<cam::UnavailableReason>();
+    if (!py::isinstance<py::str>(t[1]))
+      throw py::type_error(
+          fmt::format("estimator {}: the reason of (None, reason) must be one of "
+                      "{}; got {}",
+                      name_, reasons, Describe(t[1])));
     const std::string name = t[1].cast<std::string>();
     const std::optional<cam::UnavailableReason> reason = ParseEnum<cam::UnavailableReason>(name);
     if (!reason)
-      RaiseInCallback(name_, PyExc_ValueError,
-                      fmt::format("reason '{}' is not one of {}", name,
-                                  EnumNameList<cam::UnavailableReason>()));
+      throw py::value_error(
+          fmt::format("estimator {}: reason '{}' is not one of {}", name_, name, reasons));
     const std::string detail = t.size() == 3 ? py::str(t[2]).cast<std::string>() : "";
     return MakeUnavailable(frame, *reason, detail);
   }

@@ -13,24 +13,50 @@ namespace {
 
 // "key=value" for one override; the value as YAML: strings as given, everything else as JSON
 // (YAML's flow style), numpy arrays and scalars through their tolist().
-std::string Assignment(const std::string& key, const py::handle& value) {
-  if (py::isinstance<py::str>(value)) return key + "=" + value.cast<std::string>();
+std::string Assignment(const py::handle& key, const py::handle& value) {
+  if (!py::isinstance<py::str>(key))
+    throw py::type_error(
+        fmt::format("load_scenario(overrides): a key of the dict must be a str 'a.b.c'; got {}",
+                    Describe(key)));
+  const std::string name = key.cast<std::string>();
+  if (py::isinstance<py::str>(value)) return name + "=" + value.cast<std::string>();
   const py::cpp_function to_list([](const py::object& o) { return o.attr("tolist")(); });
-  const py::object json =
-      py::module_::import("json").attr("dumps")(value, py::arg("default") = to_list);
-  return key + "=" + json.cast<std::string>();
+  try {
+    const py::object json =
+        py::module_::import("json").attr("dumps")(value, py::arg("default") = to_list);
+    return name + "=" + json.cast<std::string>();
+  } catch (py::error_already_set& e) {
+    throw py::type_error(fmt::format(
+        "load_scenario(overrides): the value of '{}' must be a str, number, bool, list or dict "
+        "(numpy values through their tolist()); got {} ({})",
+        name, Describe(value), e.what()));
+  }
 }
 
+// A dict {key: value}, or a list or tuple of "key=value" strings (as --set); a bare string is
+// refused (it would be read character by character).
 std::vector<std::string> OverrideList(const py::object& overrides) {
   std::vector<std::string> list;
   if (overrides.is_none()) return list;
   if (py::isinstance<py::dict>(overrides)) {
     for (const auto& [key, value] : overrides.cast<py::dict>())
-      list.push_back(Assignment(py::str(key).cast<std::string>(), value));
+      list.push_back(Assignment(key, value));
     return list;
   }
-  for (const py::handle& item : overrides.cast<py::list>())
+  if (!py::isinstance<py::list>(overrides) && !py::isinstance<py::tuple>(overrides))
+    throw py::type_error(fmt::format(
+        "load_scenario(overrides) must be a dict {{'a.b': value}} or a list of 'a.b=value' "
+        "strings{}; got {}",
+        py::isinstance<py::str>(overrides) ? " (one override: put it in a list, ['a.b=value'])"
+                                           : "",
+        Describe(overrides)));
+  for (const py::handle& item : overrides) {
+    if (!py::isinstance<py::str>(item))
+      throw py::type_error(fmt::format(
+          "load_scenario(overrides): each item of the list must be a str 'a.b=value'; got {}",
+          Describe(item)));
     list.push_back(item.cast<std::string>());
+  }
   return list;
 }
 
@@ -89,17 +115,19 @@ void BindScenario(py::module_& m) {
       });
   m.def(
       "load_scenario",
-      [](const std::string& file, const py::object& overrides) {
+      [](const py::object& file, const py::object& overrides) {
+        const std::string path = PathFromPython(file, "load_scenario(file)");
         ScenarioHandle s;
         s.overrides = OverrideList(overrides);
         std::vector<vfg::ConfigOverride> given;
         for (const std::string& o : s.overrides) given.push_back({o, "load_scenario(overrides)"});
-        s.scenario = cosim::LoadScenario(file, given);
+        s.scenario = cosim::LoadScenario(path, given);
         return s;
       },
       py::arg("file"), py::arg("overrides") = py::none(),
-      "Loads and validates a scenario file, as `vfgrasp run` does. overrides: {'key.path': value} "
-      "or ['key.path=value', ...] (as --set). Raises vfgrasp.ConfigError (a ValueError) naming "
+      "Loads and validates a scenario file (a str or os.PathLike), as `vfgrasp run` does. "
+      "overrides: {'key.path': value} or a list/tuple ['key.path=value', ...] (as --set; a bare "
+      "str is refused). Raises vfgrasp.ConfigError (a ValueError) naming "
       "the file, line and key.");
 }
 

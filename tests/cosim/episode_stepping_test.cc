@@ -223,6 +223,22 @@ TEST(EpisodeStepping, ConfigsBuiltInCodeAreValidated) {
   refused(s, "occluders need a camera");
   s.occluders.clear();
   refused(s, "controller variant 'paper' needs the pose from a camera");
+  // A controller given in code is held to the same rule (one reading the estimator without a
+  // camera crashed in the measurement gate).
+  s.controller.variant = "oracle";
+  EpisodePlugins plugins;
+  plugins.controller = *control::FindController("paper");
+  try {
+    Episode e(s, plugins);
+    ADD_FAILURE() << "a plug-in controller reading the estimator ran without a camera";
+  } catch (const vfg::ConfigError& e) {
+    EXPECT_EQ(e.key(), "controller");
+    EXPECT_EQ(e.reason(), "variant 'paper' needs the pose from a camera: add a camera: section");
+  }
+  plugins.controller = *control::FindController("oracle");
+  Episode reads_truth(s, plugins);
+  reads_truth.Reset();
+  EXPECT_TRUE(reads_truth.StepUntil(0.01));
 }
 
 }  // namespace

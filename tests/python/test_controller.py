@@ -64,7 +64,7 @@ def test_an_exception_in_the_controller_ends_the_episode_and_is_reraised(experim
 def test_a_wrong_return_value_is_a_clear_error(experiment):
     ep = vfgrasp.Episode(vfgrasp.load_scenario(experiment("paper_ground_truth")),
                          controller=lambda inp: np.zeros(5))
-    with pytest.raises(ValueError, match="returns 18 torques, got 5"):
+    with pytest.raises(ValueError, match=re.escape("shape (5,), expected (18,)")):
         ep.step()
     assert ep.status == "error"
     ep = vfgrasp.Episode(vfgrasp.load_scenario(experiment("paper_ground_truth")),

@@ -54,7 +54,7 @@ def test_reasons_and_poses_reach_the_loop(experiment):
     assert m["t_release"] >= m["t_capture"]
     ep.step_until(0.4)
     assert ep.measurement is None and ep.measurement_reason == "ambiguous"
-    assert ep.availability == "vision"
+    assert ep.availability == "invalid_measurement"
     assert [i for i, _ in calls] == list(range(len(calls)))
     assert ep.summary["unavailable_reasons"]["ambiguous"] >= 5
 

@@ -1,4 +1,6 @@
 """load_scenario: overrides, the strict validation of the CLI, raised as vfgrasp.ConfigError."""
+import pathlib
+
 import pytest
 
 import vfgrasp
@@ -58,3 +60,13 @@ def test_run_returns_the_summary_and_the_trace(experiment, tmp_path):
     header = (out / "trace.csv").read_text().splitlines()[0].split(",")
     assert header == list(vfgrasp.TRACE_COLUMNS)
     assert (written["trace"]["x"] == trace["x"]).all()
+
+
+def test_paths_may_be_path_like_and_overrides_a_tuple(experiment, tmp_path):
+    sc = vfgrasp.load_scenario(pathlib.Path(experiment("paper_ground_truth")),
+                               overrides=("duration_s=0.2", "output.plot=false"))
+    assert sc.duration_s == 0.2 and sc.file == experiment("paper_ground_truth")
+    vfgrasp.run(sc, out=tmp_path / "run", video=False)
+    assert (tmp_path / "run" / "trace.csv").is_file()
+    with pytest.raises(TypeError, match="put it in a list"):
+        vfgrasp.load_scenario(experiment("fig4"), overrides="duration_s=2")
