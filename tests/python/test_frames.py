@@ -61,7 +61,7 @@ def test_whole_frames_by_default_and_the_same_trace_with_regions(experiment):
     whole_run, region_run = whole.run(), regions.run()
     assert region_run["summary"]["capture_extents"].get("region", 0) > 40
     assert set(whole_run["summary"]["capture_extents"]) == {"off"}
-    assert whole.frame.bgr.shape == (480, 640, 3) and regions.frame.extent == "region"
+    assert whole.frame.bgr.shape == (480, 640, 3) and whole.frame.extent == "whole"
     assert whole_run["trace"].keys() == region_run["trace"].keys()
     for column, values in whole_run["trace"].items():
         assert values.tobytes() == region_run["trace"][column].tobytes(), column
