@@ -134,6 +134,9 @@ void Object::Reset() {
     case ObjectKind::kShader:
       glDeleteShader(name_);
       break;
+    case ObjectKind::kSampler:
+      glDeleteSamplers(1, &name_);
+      break;
   }
   name_ = 0;
 }
@@ -166,6 +169,12 @@ Object Object::NewFramebuffer() {
   GLuint name = 0;
   glGenFramebuffers(1, &name);
   return Object(ObjectKind::kFramebuffer, name);
+}
+
+Object Object::NewSampler() {
+  GLuint name = 0;
+  glGenSamplers(1, &name);
+  return Object(ObjectKind::kSampler, name);
 }
 
 void CheckGlError(const char* what) {

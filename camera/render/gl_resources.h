@@ -96,7 +96,8 @@ enum class ObjectKind {
   kRenderbuffer,
   kFramebuffer,
   kProgram,
-  kShader
+  kShader,
+  kSampler
 };
 
 /// Owns one GL object name; deletes it on destruction (the owning context must be current).
@@ -118,6 +119,7 @@ class Object {
   static Object NewTexture();
   static Object NewRenderbuffer();
   static Object NewFramebuffer();
+  static Object NewSampler();
 
  private:
   ObjectKind kind_ = ObjectKind::kBuffer;

@@ -6,6 +6,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <optional>
@@ -160,6 +161,54 @@ std::array<Eigen::Vector3d, 4> SidePlanes(const Intrinsics& k, const cv::Rect& r
           Eigen::Vector3d(0.0, -1.0, bottom).normalized()};
 }
 
+// Why edge-on tags are sampled without anisotropic filtering (the dataset hang of issue 24).
+//
+// Evidence: `vfgrasp dataset` of experiments/dataset.yaml with episodes 4, duration_s 4.0 and
+// save_every_k_frames 1 never returned from episode 1's frame 105. The calling thread waited in
+// glDrawElements under DrawTags (the draw queue was full) while the llvmpipe rasteriser thread ran
+// one loop of JIT code for ever: gdb showed a loop counter at texel 87 718 of a bound of 98 533 and
+// an outer one from -107 527 to 114 419, at mip level 8 (1x1 texels), its weight sum stuck at
+// 2^24 (float: adding 1 no longer changes it). That loop is Mesa 22.3's anisotropic sampler
+// (lp_build_sample_aniso in gallivm/lp_bld_sample_soa.c, an elliptical filter after Heckbert): it
+// visits every texel of the bounding box of the pixel's footprint ellipse, whose half-width is
+// sqrt(|d(s,t)/d(x,y)|^2 + 1) texels of the chosen level, with no upper bound. The tag drawn then
+// (id 2, 0.1 m, 0.93 m away) was seen 89.75 deg from frontal: its plane passed 4 mm from the
+// camera centre and its image, a sliver 38 px long and 0.3 px wide, lay 2.9 px from the
+// vanishing line of its plane. llvmpipe shades whole 4x4 pixel blocks, covered or not, so the
+// sampler also ran on pixels up to 3 px (4.2 px diagonally) beside the sliver; one of them was
+// 0.0004 px from the vanishing line, where its ray met the tag plane 7430 m behind the camera:
+// the texture coordinate's 2x2 derivative there was 6.1e4 texture widths per pixel, a box of
+// about 1.5e5 x 1.5e5 texels, 2e10 texel reads for one pixel quad. Rendering that tag alone
+// hangs the same way with tag_max_anisotropy 2 and takes milliseconds with 1 (trilinear
+// filtering has no loop). Over 4000 random near-edge-on tags (exact ray casting, every 2x2 quad
+// of every 4x4 block holding a covered pixel) the largest derivative was 8e5 texture widths per
+// pixel with the image closer than 4.2 px to the vanishing line, at most 150 from 4.5 px on and
+// 24 from 6 px on. So a tag whose image comes within kMinVanishingLineDistancePx of its plane's
+// vanishing line is drawn with trilinear filtering (a sliver: its image spans at most
+// 8 (z_farthest / z_nearest - 1) px across, about a pixel for a 0.1 m tag 1 m away); every other
+// tag keeps the anisotropic filter,
+// whose footprint then stays within a few dozen texels. Coverage, depth and ids are unchanged.
+// (tests/camera/render/renderer_test.cc: Renderer.EdgeOnTagsRenderWithoutTheAnisotropicLoop;
+// tests/dataset/dataset_generator_test.cc: the episode that hung.)
+constexpr double kMinVanishingLineDistancePx = 8.0;
+
+// The smallest distance [px] between the image of the square of side `edge` at X_CT (the tag
+// quad, in z_T = 0) and the vanishing line of its plane. On a plane n.p = c (camera frame), 1/z
+// is affine in the pixel coordinates and zero on the vanishing line, so a point of the plane at
+// depth z images |c| / (z |(n_x / fx, n_y / fy)|) px from that line: nearest at the farthest
+// corner (near-plane clipping only removes nearer points). Infinite for a plane parallel to the
+// image (its vanishing line is at infinity).
+double VanishingLineDistancePx(const Intrinsics& k, const Eigen::Isometry3d& X_CT, double edge) {
+  const Eigen::Vector3d n = X_CT.linear().col(2);
+  const double slope = std::hypot(n.x() / k.fx, n.y() / k.fy);
+  if (slope == 0.0) return std::numeric_limits<double>::infinity();
+  double z_max = 0.0;
+  for (double x : {-0.5, 0.5})
+    for (double y : {-0.5, 0.5})
+      z_max = std::max(z_max, (X_CT * Eigen::Vector3d(x * edge, y * edge, 0.0)).z());
+  return std::abs(n.dot(X_CT.translation())) / (z_max * slope);
+}
+
 }  // namespace
 
 void RendererOptions::Validate() const {
@@ -260,6 +309,9 @@ struct Renderer::Impl {
   // `shape`'s mesh in the cache (uploaded on first use).
   CachedMesh& MeshEntry(const SceneShape& shape);
   std::vector<gl::Object> tag_textures;  // by tag id, created on first use
+  // The tag textures' filtering without anisotropy, for tags seen edge-on (see
+  // kMinVanishingLineDistancePx).
+  gl::Object edge_on_tag_sampler;
   // The key light's shadow map (created on first use) and the map of the frame being drawn.
   gl::DepthProgram depth_program;
   gl::Object shadow_framebuffer, shadow_texture;
@@ -342,6 +394,12 @@ Renderer::Impl::Impl(const CameraConfig& camera_config, const RendererOptions& r
   }
   tag_quad = UploadTagQuad();
   depth_program = gl::BuildDepthProgram();
+  edge_on_tag_sampler = gl::Object::NewSampler();
+  const GLuint sampler = edge_on_tag_sampler.get();
+  glSamplerParameteri(sampler, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glSamplerParameteri(sampler, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glSamplerParameteri(sampler, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glSamplerParameteri(sampler, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
 
   SetRegion(std::nullopt);
   tag_textures.resize(static_cast<std::size_t>(TagFamily36h11Size()));
@@ -801,6 +859,7 @@ void Renderer::Impl::DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW,
   // they are printed on even without a physical gap (the depth image keeps their true z).
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(-1.0f, -4.0f);
+  bool edge_on_sampler_bound = false;
   for (const SceneTag& tag : scene.tags) {
     const double edge = tag.size_m * TagTotalWidthCells() / TagBlackWidthCells();
     const Eigen::Isometry3d X_CT = X_CW * tag.X_WT;
@@ -811,6 +870,13 @@ void Renderer::Impl::DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW,
     if (!InView(centre_C, edge * M_SQRT1_2) || (-centre_C).dot(front_C) < -1e-4 * centre_C.norm())
       continue;
     glBindTexture(GL_TEXTURE_2D, TagTexture(tag.tag_id));
+    // Edge-on tags without the anisotropic filter, which could loop for hours on them.
+    const bool edge_on =
+        VanishingLineDistancePx(render_k, X_CT, edge) < kMinVanishingLineDistancePx;
+    if (edge_on != edge_on_sampler_bound) {
+      glBindSampler(0, edge_on ? edge_on_tag_sampler.get() : 0);
+      edge_on_sampler_bound = edge_on;
+    }
     SetPose(p, X_CT, Eigen::Vector3d(edge, edge, 1.0));
     SetMaterial(p, tag.material, scene.ambient_scale);
     glUniform1f(p.ink, tag.ink);
@@ -818,6 +884,7 @@ void Renderer::Impl::DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW,
     glDrawElements(GL_TRIANGLES, tag_quad.index_count, GL_UNSIGNED_INT, nullptr);
     last_triangles += tag_quad.index_count / 3;
   }
+  if (edge_on_sampler_bound) glBindSampler(0, 0);
   glDisable(GL_POLYGON_OFFSET_FILL);
 }
 
