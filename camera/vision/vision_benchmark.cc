@@ -456,28 +456,43 @@ class BenchmarkRun {
   }
 
   // Poses for the robustness sweeps, each with one in-view tag to occlude (seen well enough to
-  // be detected when clean: within 60 degrees of frontal and at least 20 px).
+  // be detected when clean: within 60 degrees of frontal and at least kTargetMinPx). A bounded
+  // search: a layout whose tags never look that large at these distances is an error that says
+  // so (it looped for ever before, issue 24).
   void BuildPool() {
+    constexpr int kAttempts = 2000;
     const int pool_size = std::max(config_.occlusion_trials, config_.degradation_trials);
     for (int i = 0; i < pool_size; ++i) {
       const double z = config_.robustness_distances_m[static_cast<std::size_t>(i) %
                                                       config_.robustness_distances_m.size()];
-      for (;;) {
+      double largest_px = 0.0;
+      for (int attempt = 0;; ++attempt) {
+        if (attempt == kAttempts)
+          throw vfg::Error(fmt::format(
+              "vision benchmark: in {} random object poses at {} m no tag was seen at least {} px "
+              "wide within 60 deg of frontal (the largest: {:.1f} px), so the occlusion, noise "
+              "and blur sweeps have no tag to work on: use larger tags (--tags), a camera with a "
+              "longer focal length or a larger image (--camera)",
+              kAttempts, z, kTargetMinPx, largest_px));
         const Eigen::Isometry3d X_CO = RandomPose(rng_, z, camera_, layout_, 60.0);
         std::vector<TagTruth> truth = Truth(camera_, layout_, X_CO, 60.0);
-        if (std::none_of(truth.begin(), truth.end(),
-                         [](const TagTruth& t) { return t.in_view && t.size_px >= 20.0; }))
-          continue;
+        for (const TagTruth& t : truth)
+          if (t.in_view) largest_px = std::max(largest_px, t.size_px);
+        if (std::none_of(truth.begin(), truth.end(), IsTarget)) continue;
         pool_.push_back({X_CO, Render(X_CO), std::move(truth)});
         break;
       }
     }
   }
 
+  // A tag the robustness sweeps may occlude or degrade.
+  static constexpr double kTargetMinPx = 20.0;
+  static bool IsTarget(const TagTruth& t) { return t.in_view && t.size_px >= kTargetMinPx; }
+
   TagTruth PickTarget(const Base& b) {
     std::vector<const TagTruth*> ok;
     for (const TagTruth& t : b.truth)
-      if (t.in_view && t.size_px >= 20.0) ok.push_back(&t);
+      if (IsTarget(t)) ok.push_back(&t);
     return *ok[std::uniform_int_distribution<std::size_t>(0, ok.size() - 1)(rng_)];
   }
 
@@ -514,9 +529,14 @@ class BenchmarkRun {
     }
     cv::Point2d centre;
     std::uniform_real_distribution<double> ux(lo_c.x, hi_c.x), uy(lo_c.y, hi_c.y);
-    do {
+    // Rejection sampling inside the square (a target of >= kTargetMinPx fills a good part of its
+    // bounding box); bounded, in case a quad is degenerate.
+    for (int attempt = 0;; ++attempt) {
+      if (attempt == 100000)
+        throw vfg::Error("vision benchmark: no point found inside a tag's projected square");
       centre = {ux(rng_), uy(rng_)};
-    } while (cv::pointPolygonTest(ToFloat(quad), cv::Point2f(centre), false) <= 0);
+      if (cv::pointPolygonTest(ToFloat(quad), cv::Point2f(centre), false) > 0) break;
+    }
     double lo = 0.0, hi = 2.0 * std::max(hi_c.x - lo_c.x, hi_c.y - lo_c.y);
     for (int it = 0; it < 50; ++it) {
       const double mid = 0.5 * (lo + hi);

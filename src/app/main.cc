@@ -1,10 +1,12 @@
 // vfgrasp: the command-line front end. Each subcommand lives in its own file; this one only
 // parses arguments and turns errors into messages and exit codes (0 ok, 1 run failed, 2 input).
 
+#include <fmt/format.h>
 #include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 
 #include "app/bench_command.h"
@@ -43,6 +45,22 @@ void AddSlurmOptions(CLI::App* cmd, vfg::app::SlurmOptions* slurm) {
   needs_slurm(cmd->add_flag("--dry-run", slurm->dry_run,
                             "Write the job scripts into --out/slurm/ and print the sbatch "
                             "commands, submit nothing"));
+}
+
+// A benchmark's --duration: a finite number of seconds > 0, at most a day. (CLI::PositiveNumber
+// refused 0 with its range printed as two 309-digit numbers, and let nan through.)
+constexpr double kMaxBenchSeconds = 86400.0;
+CLI::Validator BenchSeconds() {
+  return CLI::Validator(
+      [](std::string& input) -> std::string {
+        double seconds = 0.0;
+        if (CLI::detail::lexical_cast(input, seconds) && std::isfinite(seconds) && seconds > 0.0 &&
+            seconds <= kMaxBenchSeconds)
+          return {};
+        return fmt::format("'{}' is not a duration: give simulated seconds > 0 and <= {}", input,
+                           kMaxBenchSeconds);
+      },
+      fmt::format("SECONDS in (0, {}]", kMaxBenchSeconds));
 }
 
 }  // namespace
@@ -165,7 +183,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->capture_default_str();
   bench_sim_cmd->add_option("--duration", bench_sim.duration_s, "Simulated seconds per repeat")
-      ->check(CLI::PositiveNumber)
+      ->check(BenchSeconds())
       ->capture_default_str();
   bench_sim_cmd->add_option("--repeat", bench_sim.repeat, "Repeats (the median is reported)")
       ->check(CLI::Range(1, 100))
@@ -203,7 +221,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->capture_default_str();
   bench_loop_cmd->add_option("--duration", bench_loop.duration_s, "Simulated seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(BenchSeconds())
       ->capture_default_str();
   bench_loop_cmd
       ->add_option("--roi", bench_loop.roi,
@@ -227,7 +245,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   bench_sweep_cmd->add_option("--duration", bench_sweep.duration_s, "Simulated seconds per episode")
-      ->check(CLI::PositiveNumber)
+      ->check(BenchSeconds())
       ->capture_default_str();
 
   vfg::app::BenchDatasetOptions bench_dataset;
@@ -244,7 +262,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bench_dataset_cmd
       ->add_option("--duration", bench_dataset.duration_s, "Simulated seconds per episode")
-      ->check(CLI::PositiveNumber)
+      ->check(BenchSeconds())
       ->capture_default_str();
   bench_dataset_cmd
       ->add_option("--every", bench_dataset_every,

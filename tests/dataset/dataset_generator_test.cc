@@ -292,6 +292,41 @@ TEST(RigDataset, EveryCameraOfTheRigIsWrittenAndLabelled) {
   }
 }
 
+// Issue 24: experiments/dataset.yaml with 4 episodes of 4 s, every frame saved, never returned
+// from episode 1: at frame 105 a tag seen 89.75 deg from frontal sent llvmpipe's anisotropic
+// sampler into a loop of ~2e10 texel reads (camera/render/renderer.cc, at
+// kMinVanishingLineDistancePx). That episode exactly (the shipped file with those three values:
+// same seed, same randomisation draw; shard 1/4 runs only it) now writes every frame.
+TEST(DatasetHang, TheEpisodeThatNeverEndedWritesEveryFrame) {
+  const fs::path dir = testing::FreshDir("dataset_hang");
+  std::string text = testing::ReadFile(testing::SourceRoot() / "experiments" / "dataset.yaml");
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << "experiments/dataset.yaml has no '" << from << "'";
+    text.replace(at, from.size(), to);
+  };
+  replace("base_scenario: fig4.yaml",
+          "base_scenario: " + (testing::SourceRoot() / "experiments" / "fig4.yaml").string());
+  replace("episodes: 24", "episodes: 4");
+  replace("duration_s: 8.0", "duration_s: 4.0");
+  replace("save_every_k_frames: 2", "save_every_k_frames: 1");
+  const DatasetConfig config = LoadDatasetConfig(testing::WriteFile(dir / "hang.yaml", text));
+  GenerateOptions options;
+  options.version = "test";
+  options.shard = {1, 4};
+  const GenerationSummary summary = GenerateDataset(config, dir / "out", options);
+  ASSERT_EQ(summary.episodes.size(), 1u);
+  const EpisodeResult& episode = summary.episodes[0];
+  EXPECT_EQ(episode.episode, 1);
+  EXPECT_GE(episode.camera_frames, 120);  // 4 s at 30 fps; it stopped after frame 104
+  EXPECT_EQ(episode.frames, episode.camera_frames);
+  EXPECT_TRUE(fs::exists(dir / "out" / "train" / "000001" / "rgb" / "000105.png"));
+  if (::testing::Test::HasFailure())
+    ADD_FAILURE() << "kept " << dir;
+  else
+    fs::remove_all(dir);
+}
+
 TEST(DatasetCommand, BadConfigIsRejectedAndWritesNothing) {
   const fs::path dir = testing::FreshDir("dataset_bad");
   const fs::path file = testing::WriteDatasetFile(dir, "bad", "episodes: 2\nrandomise: {}\n");

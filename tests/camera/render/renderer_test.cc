@@ -591,5 +591,44 @@ TEST(Renderer, ImpossibleRequestsFailClearly) {
   EXPECT_NO_THROW(moved.Render(scene, Eigen::Isometry3d::Identity()));
 }
 
+// Issue 24: a tag seen 89.75 deg from frontal (its plane 4 mm from the camera centre, its image a
+// 38 px sliver 2.9 px from the plane's vanishing line) sent llvmpipe's anisotropic sampler into a
+// loop of ~2e10 texel reads; this is the draw that hung in the dataset (episode 1, frame 105),
+// pose for pose. Edge-on tags are now sampled trilinearly: the render returns, the sliver is
+// there, and it is exactly what a renderer without anisotropic filtering draws. An oblique tag
+// that is not edge-on keeps the anisotropic filter.
+TEST(Renderer, EdgeOnTagsRenderWithoutTheAnisotropicLoop) {
+  CameraConfig camera = TestCamera(640, 480, 700.0, 700.0, 319.5, 239.5);
+  camera.far_m = 10.0;
+  Eigen::Isometry3d X_CT = Eigen::Isometry3d::Identity();
+  X_CT.matrix().topRows<3>() << -0.17410996161540052, 0.033592839975612951, 0.98415305840537648,
+      -0.12527656547084406, -0.84630420850541621, -0.51605887807081219, -0.13210761155329309,
+      -0.13411729922248639, 0.50344305331616712, -0.85589412631859285, 0.11828075329920601,
+      0.92671022189058094;
+  Scene scene;
+  scene.tags.push_back(SceneTag{});
+  scene.tags[0].tag_id = 2;
+  scene.tags[0].size_m = 0.1;
+  scene.tags[0].X_WT = X_CT;
+  Renderer anisotropic(camera);
+  RendererOptions no_anisotropy;
+  no_anisotropy.tag_max_anisotropy = 1.0f;
+  Renderer trilinear(camera, no_anisotropy);
+  const auto render = [&](Renderer& r) {
+    return r.Render(scene, Eigen::Isometry3d::Identity(), RenderOutputs::kRgbDepthMask);
+  };
+  const RenderedFrame edge_on = render(anisotropic);  // never returned before
+  const RenderedFrame edge_on_trilinear = render(trilinear);
+  EXPECT_GE(cv::countNonZero(edge_on.mask), 30);
+  EXPECT_EQ(cv::norm(edge_on.rgb, edge_on_trilinear.rgb, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(edge_on.depth, edge_on_trilinear.depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(edge_on.mask, edge_on_trilinear.mask, cv::NORM_INF), 0.0);
+
+  scene.tags[0].X_WT = Pose({0.0, 0.0, 0.6}, Rot(75.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()));
+  const RenderedFrame oblique = render(anisotropic), oblique_trilinear = render(trilinear);
+  EXPECT_GE(cv::countNonZero(oblique.mask), 1000);
+  EXPECT_GT(cv::norm(oblique.rgb, oblique_trilinear.rgb, cv::NORM_L1), 0.0);
+}
+
 }  // namespace
 }  // namespace vfg::cam
