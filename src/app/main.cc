@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -129,6 +130,22 @@ void AddSlurmOptions(CLI::App* cmd, vfg::app::SlurmOptions* slurm) {
   needs_slurm(cmd->add_flag("--dry-run", slurm->dry_run,
                             "Write the job scripts into --out/slurm/ and print the sbatch "
                             "commands, submit nothing"));
+}
+
+// A benchmark's --duration: a finite number of seconds > 0, at most a day. (CLI::PositiveNumber
+// refused 0 with its range printed as two 309-digit numbers, and let nan through.)
+constexpr double kMaxBenchSeconds = 86400.0;
+CLI::Validator BenchSeconds() {
+  return CLI::Validator(
+      [](std::string& input) -> std::string {
+        double seconds = 0.0;
+        if (CLI::detail::lexical_cast(input, seconds) && std::isfinite(seconds) && seconds > 0.0 &&
+            seconds <= kMaxBenchSeconds)
+          return {};
+        return fmt::format("'{}' is not a duration: give simulated seconds > 0 and <= {}", input,
+                           kMaxBenchSeconds);
+      },
+      fmt::format("SECONDS in (0, {}]", kMaxBenchSeconds));
 }
 
 }  // namespace
@@ -253,7 +270,7 @@ int main(int argc, char** argv) {
       ->check(kExistingFile)
       ->capture_default_str();
   bench_sim_cmd->add_option("--duration", bench_sim.duration_s, "Simulated seconds per repeat")
-      ->check(CLI::PositiveNumber)
+      ->check(BenchSeconds())
       ->capture_default_str();
   bench_sim_cmd->add_option("--repeat", bench_sim.repeat, "Repeats (the median is reported)")
       ->check(CLI::Range(1, 100))
@@ -291,7 +308,7 @@ int main(int argc, char** argv) {
       ->check(kExistingFile)
       ->capture_default_str();
   bench_loop_cmd->add_option("--duration", bench_loop.duration_s, "Simulated seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(BenchSeconds())
       ->capture_default_str();
   bench_loop_cmd
       ->add_option("--roi", bench_loop.roi,
@@ -315,7 +332,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   bench_sweep_cmd->add_option("--duration", bench_sweep.duration_s, "Simulated seconds per episode")
-      ->check(CLI::PositiveNumber)
+      ->check(BenchSeconds())
       ->capture_default_str();
 
   vfg::app::BenchSweepCheckOptions bench_sweep_check;
@@ -323,7 +340,7 @@ int main(int argc, char** argv) {
   CLI::App* bench_sweep_check_cmd = bench_cmd->add_subcommand(
       "sweep-check", "Time to load and check a 10000-episode sweep grid and to refuse 10^6");
   bench_sweep_check_cmd->add_option("--base", bench_sweep_check.base, "Base scenario of the grid")
-      ->check(CLI::ExistingFile)
+      ->check(kExistingFile)
       ->capture_default_str();
   bench_sweep_check_cmd
       ->add_option("--episodes", bench_sweep_check.episodes, "Episodes of the grid checked")
@@ -344,7 +361,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bench_dataset_cmd
       ->add_option("--duration", bench_dataset.duration_s, "Simulated seconds per episode")
-      ->check(CLI::PositiveNumber)
+      ->check(BenchSeconds())
       ->capture_default_str();
   bench_dataset_cmd
       ->add_option("--every", bench_dataset_every,
