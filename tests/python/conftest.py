@@ -34,6 +34,9 @@ def _temp_folders_removed_when_passed(request, tmp_path_factory):
     base = tmp_path_factory.getbasetemp()
     if request.session.testsfailed == 0:
         shutil.rmtree(base, ignore_errors=True)
+        current = base.parent / "pytest-current"  # pytest's link to the newest session folder
+        if current.is_symlink() and pathlib.Path(os.readlink(current)) == base:
+            current.unlink(missing_ok=True)
     else:
         reporter = request.config.pluginmanager.get_plugin("terminalreporter")
         reporter.write_line(f"the failed tests' files are kept in {base}")
