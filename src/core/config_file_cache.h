@@ -30,7 +30,7 @@ class ConfigFileCache {
   /// The parsed, checked root of `file` as named, or null.
   const YAML::Node* Find(const std::string& file) const;
   void Add(const std::string& file, const YAML::Node& root) { trees_.emplace(file, root); }
-  /// An override's value as parsed and checked before, or null; Remember stores one.
+  /// An override's value as parsed and checked before, or null; RememberValue stores one.
   const YAML::Node* FindValue(const std::string& text) const;
   void RememberValue(const std::string& text, const YAML::Node& value) {
     values_.emplace(text, value);
