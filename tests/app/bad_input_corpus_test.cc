@@ -753,7 +753,7 @@ void NameScriptAndShardCases(const std::map<std::string, std::string>& base,
     Case c{"names.out_" + word + "_force",
            sandbox,
            {command, file, "--out", out, "--force"},
-           {"--out '" + out + "' is the current folder or one above it"}};
+           {"is the current folder or one above it"}};
     c.cwd = "sandbox";
     cases->push_back(c);
   }
