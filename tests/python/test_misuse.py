@@ -185,7 +185,8 @@ CASES = [
      "TypeError", r"load_scenario\(file\) must be a path .*; got an int 42"),
     ("load_scenario_none", "vfgrasp.load_scenario(None)",
      "TypeError", r"load_scenario\(file\) must be a path .*; got None"),
-    ("overrides_a_string", "vfgrasp.load_scenario(ROOT / 'experiments' / 'fig4.yaml', overrides='duration_s=2')",
+    ("overrides_a_string",
+     "vfgrasp.load_scenario(ROOT / 'experiments' / 'fig4.yaml', overrides='duration_s=2')",
      "TypeError", r"a list of 'a\.b=value' strings \(one override: put it in a list, "
                   r"\['a\.b=value'\]\); got the str 'duration_s=2'"),
     ("overrides_an_int", "vfgrasp.load_scenario(ROOT / 'experiments' / 'fig4.yaml', overrides=5)",
