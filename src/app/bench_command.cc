@@ -40,12 +40,22 @@ void CheckOut(const std::optional<std::filesystem::path>& out, const OutputKind&
   if (out) CheckOutputTarget(NormalizeOutputPath(*out), kind, false);
 }
 
+// Sets a benchmark's --duration on `scenario`; one that holds no physics step times nothing.
+void SetBenchDuration(double duration_s, cosim::Scenario* scenario) {
+  if (!(duration_s >= scenario->physics.dt_s))
+    throw vfg::Error(fmt::format(
+        "--duration {} s is shorter than one physics step of scenario '{}' (dt = {} s): give at "
+        "least {} s",
+        duration_s, scenario->name, scenario->physics.dt_s, scenario->physics.dt_s));
+  scenario->duration_s = duration_s;
+}
+
 }  // namespace
 
 int BenchSimCommand(const BenchSimOptions& options) {
   CheckOut(options.out, kBenchSim);
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
-  scenario.duration_s = options.duration_s;
+  SetBenchDuration(options.duration_s, &scenario);
   std::vector<double> rtf, steps_per_s;
   fmt::print(
       "bench sim: {} for {:.1f} s simulated, {} repeats, dt = {} s, control {} Hz, "
@@ -163,7 +173,7 @@ namespace {
 // Physics and control alone for `duration_s` of a camera-less scenario (the bench sim figure).
 cosim::EpisodeSummary RunWithoutCamera(const std::filesystem::path& file, double duration_s) {
   cosim::Scenario scenario = cosim::LoadScenario(file);
-  scenario.duration_s = duration_s;
+  SetBenchDuration(duration_s, &scenario);
   cosim::Episode episode(scenario);
   const cosim::EpisodeSummary s = episode.Run();
   if (s.camera_frames > 0)
@@ -199,7 +209,7 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
   if (options.rig)
     overrides.push_back("cameras=" + std::filesystem::absolute(*options.rig).string());
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario, overrides);
-  scenario.duration_s = options.duration_s;
+  SetBenchDuration(options.duration_s, &scenario);
   if (!scenario.has_camera())
     throw vfg::ConfigError(scenario.file.string(), 0, "camera",
                            "the loop benchmark needs a camera");

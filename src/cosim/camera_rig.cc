@@ -1,10 +1,13 @@
 #include "cosim/camera_rig.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 
 #include "camera/auto_exposure.h"
 #include "camera/image_noise.h"
+#include "core/error.h"
 #include "cosim/camera_view.h"
 
 namespace vfg::cosim {
@@ -140,7 +143,12 @@ CameraRig::Developed CameraRig::Develop(const Capture& c, CapturedFrame* frame) 
       keep_depth_mask_ ? cam::RenderOutputs::kRgbDepthMask : cam::RenderOutputs::kRgb;
   Developed d;
   const auto t0 = std::chrono::steady_clock::now();
-  renderer_.RenderExposure(c.scenes, c.X_WC, outputs, &frame->image, c.plan.region);
+  try {
+    renderer_.RenderExposure(c.scenes, c.X_WC, outputs, &frame->image, c.plan.region);
+  } catch (const vfg::Error& e) {
+    throw vfg::Error(fmt::format("camera '{}': frame {} (t = {} s) cannot be drawn: {}",
+                                 setup_.name, c.index, UsToSeconds(c.t_capture_us), e.what()));
+  }
   if (c.gain != 1.0) cam::ApplyGain(c.gain, &frame->image.rgb);
   frame->gain = c.gain;
   cam::AddCameraNoise(setup_.camera.realism, c.index, frame->image.region,

@@ -116,7 +116,14 @@ void FrameLabeler::RenderSilhouette(const cosim::CapturedFrame& frame,
   alone_.shapes[0].X_WS = frame.X_WO_true;
   for (std::size_t i = 0; i < tags_.tags.size(); ++i)
     alone_.tags[i].X_WT = frame.X_WO_true * tags_.tags[i].X_OT;
-  renderer_.Render(alone_, frame.X_WC, cam::RenderOutputs::kRgbDepthMask, &alone_frame_);
+  try {
+    renderer_.Render(alone_, frame.X_WC, cam::RenderOutputs::kRgbDepthMask, &alone_frame_);
+  } catch (const vfg::Error& e) {
+    throw vfg::Error(
+        fmt::format("camera '{}': the object-only render of frame {} (t = {} s) "
+                    "cannot be drawn: {}",
+                    name_, frame.index, UsToSeconds(frame.t_capture_us), e.what()));
+  }
 
   // The part outside the image (BOP counts it in px_count_all and bbox_obj): the object is
   // convex, so its silhouette is the convex hull of its projected vertices; count the pixel

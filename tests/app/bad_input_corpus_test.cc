@@ -706,6 +706,17 @@ void CommandLineCases(std::vector<Case>* cases) {
   arg("sweep.workers_zero", {"sweep", kDir + "/sweep.yaml", "--workers", "0"}, {"--workers"});
   arg("sweep.shard", {"sweep", kDir + "/sweep.yaml", "--shard", "3/2"}, {"--shard '3/2'"});
   arg("run.unknown_option", {"run", scenario, "--bogus"}, {"--bogus"});
+
+  // Issue 24, degenerate benchmark durations: refused with the option named (0 printed a
+  // 309-digit range), nan and absurd ones too, and one shorter than a physics step.
+  for (const char* bench : {"sim", "loop"})
+    for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
+             {"zero", "0"}, {"negative", "-1"}, {"nan", "nan"}, {"huge", "1e300"}})
+      arg(std::string("bench.") + bench + ".duration_" + name,
+          {"bench", bench, "--duration", value},
+          {"--duration: '" + value + "' is not a duration", "> 0 and <= 86400"});
+  arg("bench.sim.duration_below_one_step", {"bench", "sim", "--duration", "1e-9"},
+      {"--duration 1e-09 s is shorter than one physics step"});
 }
 
 std::vector<Case> AllCases() {

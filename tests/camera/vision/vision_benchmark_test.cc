@@ -79,6 +79,32 @@ TEST(VisionBenchmark, WrongImageSizeIsAnError) {
   EXPECT_THROW(RunVisionBenchmark(bad, VisionConfig{}, DefaultCamera(), layout, tiny), vfg::Error);
 }
 
+// Tags that never look large enough for the robustness sweeps at their distances (12 mm at
+// 1.2 m: about 7 px) used to send BuildPool into a search that never ended (issue 24); it stops
+// after a bounded number of poses and says what to change.
+TEST(VisionBenchmark, TagsTooSmallForTheRobustnessPosesAreAnErrorNotAnEndlessSearch) {
+  const CameraConfig cam = DefaultCamera();
+  const SyntheticCamera sc(cam, 2);
+  TagLayout layout = PrismLayout();
+  for (TagPlacement& t : layout.tags) t.size_m = 0.012;
+  const BenchmarkImageSource source = [&](const Eigen::Isometry3d& X_CO) {
+    return sc.Render(ObjectScene(layout, X_CO));
+  };
+  VisionBenchmarkConfig config;
+  config.distances_m = {0.7};
+  config.far_distances_m = {2.5};
+  config.poses_per_distance = 1;
+  config.robustness_distances_m = {1.2};
+  try {
+    RunVisionBenchmark(config, VisionConfig{}, cam, layout, source);
+    ADD_FAILURE() << "no error";
+  } catch (const vfg::Error& e) {
+    const std::string what = e.what();
+    for (const char* needle : {"at 1.2 m", "at least 20 px", "--tags", "--camera"})
+      EXPECT_NE(what.find(needle), std::string::npos) << needle << " not in: " << what;
+  }
+}
+
 TEST(ImageDegradation, NoiseIsSeededAndHasTheRightSpread) {
   const cv::Mat flat(200, 200, CV_8UC1, cv::Scalar(128));
   const cv::Mat a = AddPixelNoise(flat, 10.0, 3), b = AddPixelNoise(flat, 10.0, 3);
