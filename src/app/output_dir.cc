@@ -257,7 +257,16 @@ void PrepareSharedOutputDir(const fs::path& target, const OutputKind& kind) {
   if (fs::exists(target / kResultMarker)) return;
   const fs::path tmp = target.parent_path() /
                        fmt::format(".{}{}.tmp-{}", SideStem(target), kResultMarker, ::getpid());
-  WriteFileAtomically(tmp, kind.command + "\n");
+  {  // written whole beside the folder (WriteFileAtomically would add a second side name)
+    std::ofstream marker(tmp, std::ios::binary | std::ios::trunc);
+    marker << kind.command << '\n';
+    marker.close();
+    if (!marker) {
+      const std::string failure = WriteFailure(target / kResultMarker);
+      fs::remove(tmp, ec);
+      throw vfg::Error(failure);
+    }
+  }
   fs::rename(tmp, target / kResultMarker, ec);
   if (ec) {
     std::error_code ignored;

@@ -32,7 +32,9 @@ void AddPlots(const cosim::Scenario& scenario, const std::filesystem::path& dir,
       "plot_run.py", {trace, (dir / "plot.png").string(), scenario.name,
                       fmt::format("{}", scenario.termination.position_tolerance_m),
                       fmt::format("{}", scenario.termination.attitude_tolerance_deg)});
+  std::error_code ignored;  // a failed script's half file (a full disk, ulimit -f) goes
   (*summary_json)["plot"] = problem.empty() ? "plot.png" : "not written: " + problem;
+  if (!problem.empty()) std::filesystem::remove(dir / "plot.png", ignored);
   if (!problem.empty()) spdlog::warn("plot not written: {}", problem);
   if (!scenario.has_camera()) return;
   const Eigen::Matrix3d& R_d = scenario.controller.R_d;
@@ -41,6 +43,7 @@ void AddPlots(const cosim::Scenario& scenario, const std::filesystem::path& dir,
                                      fmt::format("{}", scenario.controller.x_d.x()),
                                      fmt::format("{},{},{}", R_d(0, 0), R_d(1, 0), R_d(2, 0))});
   (*summary_json)["fig4"] = fig4.empty() ? "fig4.png" : "not written: " + fig4;
+  if (!fig4.empty()) std::filesystem::remove(dir / "fig4.png", ignored);
   if (!fig4.empty()) spdlog::warn("fig4 not written: {}", fig4);
 }
 

@@ -8,6 +8,7 @@
 #include <climits>
 #include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/error.h"
@@ -190,9 +191,9 @@ TEST(StagedOutputDir, ALegalLongNameFitsItsSideFoldersAndTheirCleanUp) {
   const auto dir = testing::FreshDir("staging_long");
   for (const std::size_t length : {std::size_t{200}, std::size_t{250}, std::size_t{NAME_MAX}}) {
     // ASCII, and UTF-8 whose characters must not be cut in half.
-    for (const std::string unit : {std::string("n"), std::string("\xc3\xa9")}) {
+    for (const std::string_view unit : {std::string_view("n"), std::string_view("\xc3\xa9")}) {
       std::string name;
-      while (name.size() + unit.size() <= length) name += unit;
+      while (name.size() + unit.size() <= length) name.append(unit);
       const fs::path target = dir / name;
       {
         StagedOutputDir staging(target, kRun);
@@ -212,15 +213,16 @@ TEST(StagedOutputDir, ALegalLongNameFitsItsSideFoldersAndTheirCleanUp) {
         staging.Commit();
       }
       EXPECT_EQ(testing::ReadFile(target / "summary.json"), "second");
-      PrepareSharedOutputDir(dir / ("s" + name.substr(unit.size())), {"sweep", ""});
+      PrepareSharedOutputDir(dir / "shared" / name, {"sweep", ""});
     }
   }
   int entries = 0;  // the folders, nothing beside them
-  for (const auto& e : fs::directory_iterator(dir)) {
-    EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
-    ++entries;
-  }
-  EXPECT_EQ(entries, 12);
+  for (const fs::path& folder : {dir, dir / "shared"})
+    for (const auto& e : fs::directory_iterator(folder)) {
+      EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
+      ++entries;
+    }
+  EXPECT_EQ(entries, 13);  // 6 results, "shared" and the 6 shared folders in it
   CleanUp(dir);
 }
 

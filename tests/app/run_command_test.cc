@@ -221,8 +221,8 @@ TEST(RunCommand, AFileSizeLimitIsAWriteErrorThatNamesTheFileAndLeavesNothing) {
   const auto scenario = ShortScenario(dir, "paper_ground_truth.yaml", 3.0);
   const fs::path out = dir / "out", log = dir / "log.txt";
   // trace.csv of 3 s passes 64 KiB; the log stays below it.
-  const pid_t pid =
-      Start({"run", scenario.string(), "--quiet", "--out", out.string()}, log, 64 << 10);
+  const pid_t pid = Start(
+      {"run", scenario.string(), "--quiet", "--no-video", "--out", out.string()}, log, 64 << 10);
   const int status = WaitUntil(pid, std::chrono::steady_clock::now() + std::chrono::seconds(120));
   ASSERT_TRUE(WIFEXITED(status)) << "wait status " << status << ": " << testing::ReadFile(log);
   EXPECT_EQ(WEXITSTATUS(status), 2);
