@@ -9,10 +9,10 @@ tag is (None, "no_tag"); a fit whose RMS reprojection error exceeds MAX_RMS_PX i
 
 Run it:  PYTHONPATH=build/python /usr/bin/python3 experiments/python/aruco_estimator.py [SCENARIO] [--duration S]
 """
-import argparse
-
 import cv2
 import numpy as np
+
+from example_cli import load_example_scenario
 
 MAX_RMS_PX = 2.0
 # cv2.aruco's corner k is corner ARUCO_TO_VFGRASP[k] of vfgrasp's (the AprilTag detector's) order,
@@ -54,13 +54,7 @@ class ArucoEstimator:
 def main():
     import vfgrasp
 
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("scenario", nargs="?", default="experiments/fig4.yaml")
-    parser.add_argument("--duration", type=float,
-                        help="simulated seconds (default: the scenario's duration_s)")
-    args = parser.parse_args()
-    overrides = {} if args.duration is None else {"duration_s": args.duration}
-    sc = vfgrasp.load_scenario(args.scenario, overrides=overrides)
+    sc = load_example_scenario(__doc__.splitlines()[0])
     for name, estimator in (("built-in apriltag", None), ("cv2.aruco", ArucoEstimator())):
         s = vfgrasp.run(sc, estimator=estimator)["summary"]
         print(f"{name:17s}: status {s['status']}, grasp kept {s['grasp_kept']}, switches "

@@ -13,9 +13,9 @@ R_d,vir = R_vir R^T R_d). Before the first measurement only u_s acts.
 
 Run it:  PYTHONPATH=build/python /usr/bin/python3 experiments/python/paper_controller.py [SCENARIO] [--duration S]
 """
-import argparse
-
 import numpy as np
+
+from example_cli import load_example_scenario
 
 
 def attitude_error(R, R_d):
@@ -68,13 +68,7 @@ class PaperController:
 def main():
     import vfgrasp
 
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("scenario", nargs="?", default="experiments/fig4.yaml")
-    parser.add_argument("--duration", type=float,
-                        help="simulated seconds (default: the scenario's duration_s)")
-    args = parser.parse_args()
-    overrides = {} if args.duration is None else {"duration_s": args.duration}
-    sc = vfgrasp.load_scenario(args.scenario, overrides=overrides)
+    sc = load_example_scenario(__doc__.splitlines()[0])
     for name, controller in (("C++ paper", None), ("numpy paper", PaperController())):
         s = vfgrasp.run(sc, controller=controller)["summary"]
         print(f"{name:12s}: status {s['status']}, grasp kept {s['grasp_kept']}, "
