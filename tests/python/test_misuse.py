@@ -227,17 +227,19 @@ CASES = [
 ]
 
 
-def run_case(body, root):
+def run_case(body, root, cwd):
+    # In a folder of its own: a case that wrongly writes (e.g. out=5) must not write into the tree.
     code = PRELUDE + "def case():\n" + textwrap.indent(body, "    ") + "\n" + EPILOGUE
     env = dict(os.environ, VFGRASP_ROOT=str(root))
     return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                          timeout=600, cwd=root)
+                          timeout=600, cwd=cwd)
 
 
 @pytest.mark.parametrize("body, expected, message", [c[1:] for c in CASES],
                          ids=[c[0] for c in CASES])
-def test_misuse_raises_a_clear_exception_and_never_crashes(body, expected, message, root):
-    done = run_case(body, root)
+def test_misuse_raises_a_clear_exception_and_never_crashes(body, expected, message, root,
+                                                          tmp_path):
+    done = run_case(body, root, tmp_path)
     output = done.stdout + done.stderr
     assert done.returncode >= 0, f"killed by signal {-done.returncode}:\n{output}"
     if expected is None:
@@ -248,6 +250,7 @@ def test_misuse_raises_a_clear_exception_and_never_crashes(body, expected, messa
     assert raised, output
     assert raised.group(1) == expected, output
     assert re.search(message, raised.group(2), re.S), output
+    assert not any(tmp_path.iterdir()), f"a refused case wrote {list(tmp_path.iterdir())}"
 
 
 def test_the_cli_and_python_refuse_a_camera_less_estimator_run_alike(experiment, vfgrasp_bin):
