@@ -31,3 +31,11 @@ if(VFGRASP_BUILD_PYTHON)
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/experiments/python;VFGRASP_BIN=$<TARGET_FILE:vfgrasp>;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
 endif()
+
+# The documentation's links (tests/docs/check_links.py: dead relative links and anchors, links
+# leaving the repository, README sections named in code comments) and the check's own test.
+add_test(NAME docs.links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py
+                                 ${PROJECT_SOURCE_DIR})
+add_test(NAME docs.check_links_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links_test.py)
+set_tests_properties(docs.links docs.check_links_test PROPERTIES TIMEOUT 120)
