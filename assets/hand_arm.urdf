@@ -1,8 +1,8 @@
 <?xml version="1.0"?>
 <!--
   Hand-arm of Kawamura et al. (5-DOF arm, 5-DOF thumb, two 4-DOF fingers), Table 1.
-  Kinematic layout "R2" of shared/design/model.md (section 5.2 arm, 5.3 finger joint axes, section 8
-  finger bases re-fitted so that the Table-3 posture touches the prism at mid-length).
+  Kinematic layout "R2" (src/model/README.md, "The hand-arm"): the reconstructed arm and finger
+  joint axes, the finger bases fitted so that the Table-3 posture touches the prism at mid-length).
 
   Joint order (the controller's q): a1..a5, j11..j15 (thumb), j21..j24, j31..j34.
   Every link frame sits at its proximal joint with the link along +z. Links without an inertial

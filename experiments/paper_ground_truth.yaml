@@ -22,7 +22,7 @@ initial_state:                             # Table 3 (joint velocities zero)
   object_rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
 
 physics:
-  dt_s: 0.0005                # 0.25 and 1 ms give the same trajectory (README, "Time step")
+  dt_s: 0.0005                # 0.25 and 1 ms give the same trajectory (experiments/README.md, "Deviations from the paper's printed values")
   gravity: [0, 0, 0]
   solver: mlcp
 
@@ -44,7 +44,7 @@ controller:                   # Table 2, with the one deviation marked below
     thumb: [0.606e-2, 0.687e-2, 0.786e-2, 0.642e-2, 0.198e-2]
     finger2: [0.468e-2, 0.780e-2, 0.318e-2, 0.099e-2]
     finger3: [0.648e-2, 0.780e-2, 0.318e-2, 0.099e-2]
-  finger_damping_scale: 10.0  # DEVIATION from Table 2 (see README, "Deviations")
+  finger_damping_scale: 10.0  # DEVIATION from Table 2 (src/model/README.md, "Deviations from the printed values")
   variant: oracle             # the true object pose (the camera below only films the run)
   x_d: [0.100, 0.500, 0.700]
   R_d: [[0.88, -0.32, -0.34], [0.34, 0.94, 0.00], [0.32, -0.12, 0.94]]

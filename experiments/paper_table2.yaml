@@ -1,7 +1,7 @@
 # The paper's Section 5 set-up with the printed Table 2 values, exactly (no deviations).
 # Free fingertip rolling without slip, no spin, gravity off, true object pose.
 # Expect "dropped": with the printed joint damping the grasp is lost after about 1.4 s in
-# vfgrasp (about 1 s in the independent reference simulation of shared model.md section 8).
+# vfgrasp (about 1 s in a reference simulation: src/model/README.md, "What holds the grasp").
 name: paper_table2
 description: Section 5 with Table 2 exactly as printed (true object pose)
 duration_s: 10.0
@@ -20,7 +20,7 @@ initial_state:                             # Table 3 (joint velocities zero)
   object_rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
 
 physics:
-  dt_s: 0.0005                # 0.25 and 1 ms give the same trajectory (README, "Time step")
+  dt_s: 0.0005                # 0.25 and 1 ms give the same trajectory (experiments/README.md, "Deviations from the paper's printed values")
   gravity: [0, 0, 0]
   solver: mlcp
 

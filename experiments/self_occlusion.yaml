@@ -21,7 +21,7 @@ initial_state:                             # Table 3 (joint velocities zero)
   object_rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
 
 physics:
-  dt_s: 0.0005                # 0.25 and 1 ms give the same trajectory (README, "Time step")
+  dt_s: 0.0005                # 0.25 and 1 ms give the same trajectory (experiments/README.md, "Deviations from the paper's printed values")
   gravity: [0, 0, 0]
   solver: mlcp
 
@@ -43,9 +43,9 @@ controller:                   # Table 2, with the one deviation marked below
     thumb: [0.606e-2, 0.687e-2, 0.786e-2, 0.642e-2, 0.198e-2]
     finger2: [0.468e-2, 0.780e-2, 0.318e-2, 0.099e-2]
     finger3: [0.648e-2, 0.780e-2, 0.318e-2, 0.099e-2]
-  finger_damping_scale: 10.0  # DEVIATION from Table 2 (see README, "Deviations")
+  finger_damping_scale: 10.0  # DEVIATION from Table 2 (src/model/README.md, "Deviations from the printed values")
   variant: paper              # eqs. 11-15 while the tags are seen, eqs. 16-20 while not
-  virtual_frame: attitudes_from_object  # option B, starting at the last measured attitude (README)
+  virtual_frame: attitudes_from_object  # option B, starting at the last measured attitude (src/model/README.md)
   virtual_goal: paper         # R_d,vir = R_vir R^T R_d (eq. 20)
   x_d: [0.100, 0.500, 0.700]
   R_d: [[1.0000,0.0000,0.0000],[0.0000,0.6428,0.7660],[0.0000,-0.7660,0.6428]]   # R_x(-50 deg): NOT Table 2
@@ -61,4 +61,4 @@ estimation:
   vision: ../assets/vision/default.yaml
   max_measurement_age_s: 0.1    # three frame periods at 30 fps
   recovery_frames: 1
-  propagate_with_fingertips: true  # DEVIATION (not in the paper): README, "Vision in the loop"
+  propagate_with_fingertips: true  # DEVIATION (not in the paper): experiments/README.md, "Choices made by experiment"

@@ -1,6 +1,7 @@
 #pragma once
 // The virtual frame that replaces the object while its pose is unknown (paper section 4.2,
-// Fig. 3 not recovered; shared model.md section 4.3 gives the two options implemented here).
+// Fig. 3 not recovered; src/model/README.md, "The controller and the virtual frame", gives the
+// two options implemented here).
 //
 // Origin: x_c = (1/N) sum_i x_0i (eq. 13).
 // Option A (positions only, Tahara/Wimbock style):
@@ -8,8 +9,8 @@
 // Option B (positions and fingertip attitudes, the paper's wording):
 //   R_vir(t) = Proj_SO3( (1/N) sum_i R_0i(t) R_0i(t_s)^T ) R_vir(t_s)
 //   i.e. the frame turns with the mean rotation of the fingertips since the switching instant t_s
-//   (closed form: no integration drift). It starts either as option A (kFingertipAttitudes, as in
-//   shared model.md) or as the last measured object attitude (kFingertipAttitudesFromObject):
+//   (closed form: no integration drift). It starts either as option A (kFingertipAttitudes) or
+//   as the last measured object attitude (kFingertipAttitudesFromObject):
 //   then eq. 20 gives R_d,vir = R_d and the attitude torque does not jump at the switch.
 
 #include <Eigen/Core>

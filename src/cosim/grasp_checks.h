@@ -1,5 +1,5 @@
 #pragma once
-// Physical checks of a grasp in progress: the closed loop's energy terms (shared model.md 4.3),
+// Physical checks of a grasp in progress: the closed loop's energy terms,
 // the force balance at the end of a run, and whether the state has blown up.
 
 #include <Eigen/Core>

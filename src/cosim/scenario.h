@@ -100,7 +100,8 @@ struct EstimationOptions {
   int recovery_frames = 1;
   /// Carry each measurement from its capture time to the present with the virtual frame's motion
   /// since (x + dx_c, dR_vir R). Not in the paper: it removes the camera's sample-and-hold delay
-  /// that makes the printed gains ring at 30 fps (README, "Vision in the loop").
+  /// that makes the printed gains ring at 30 fps (experiments/README.md, "Choices made by
+  /// experiment").
   bool propagate_with_fingertips = false;
   /// Region of interest: render and detect only around the predicted tags (cosim/roi_planner.h).
   RoiOptions roi;

@@ -77,7 +77,8 @@ struct SceneLook {
   /// A fill light (world frame, the direction it travels; off at intensity 0). The default is a
   /// lab's lamp beside the default camera, travelling along its view: with the key light alone
   /// (from above) the prism's bottom face is lit by the ambient term only and its tag is missed
-  /// on a third of the frames where it is fully visible (README, "Light").
+  /// on a third of the frames where it is fully visible (camera/README.md, "Light: a key and a
+  /// fill light, shadows").
   Eigen::Vector3d fill_light_direction = Eigen::Vector3d(-0.36, 0.88, 0.55);
   float fill_light_intensity = 0.4f;
   float ambient = 1.0f;  ///< scales every material's ambient term

@@ -1,5 +1,5 @@
 #pragma once
-// The soft hemispherical fingertip's contact law (Arimoto type; shared model.md section 3.2):
+// The soft hemispherical fingertip's contact law (Arimoto type; src/model/README.md, "Contact"):
 //
 //   f = k dr^2 + xi(dr) dr',  f >= 0,   dr = maximum deformation of the tip (> 0 in contact)
 //   xi(dr) = c pi (2 r dr - dr^2)     "area" law: c times the contact-disc area (default)

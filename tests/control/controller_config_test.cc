@@ -20,7 +20,7 @@ TEST(ControllerConfig, Table2DefaultsAndProjectedRd) {
   EXPECT_NEAR((c.R_d.transpose() * c.R_d - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
   EXPECT_GT(c.R_d_projection_residual, 1e-3);  // printed to two decimals
   EXPECT_LT(c.R_d_projection_residual, 1e-2);
-  // R_d = R_y(-20 deg) R_z(+20 deg) to the printed digits (shared model.md 4.1).
+  // R_d = R_y(-20 deg) R_z(+20 deg) to the printed digits.
   const Eigen::Matrix3d expected = (Eigen::AngleAxisd(Radians(-20), Eigen::Vector3d::UnitY()) *
                                     Eigen::AngleAxisd(Radians(20), Eigen::Vector3d::UnitZ()))
                                        .toRotationMatrix();

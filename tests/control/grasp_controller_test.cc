@@ -70,7 +70,7 @@ TEST(GraspController, TorquesMatchADirectEvaluationOfEquations12To15) {
 }
 
 TEST(GraspController, GraspTermHasNoArmComponentAtTable3) {
-  // shared model.md 4.1: sum_j J_0j^T (x_c - x_0j) vanishes on the arm joints (pure squeeze).
+  // sum_j J_0j^T (x_c - x_0j) vanishes on the arm joints (a pure squeeze).
   const model::HandArmModel hand = testing::PaperHand();
   model::KinematicsData kin(hand);
   model::ComputeKinematics(hand, testing::Table3Q(), &kin);

@@ -12,7 +12,8 @@
 namespace vfg::dataset {
 namespace {
 
-// The prism (README, "Model"): base b, height H of the isosceles cross-section, legs, length L.
+// The prism (src/model/README.md, "The prism"): base b, height H of the isosceles cross-section,
+// legs, length L.
 constexpr double kBaseMm = 149.07976, kHeightMm = 278.18664, kLegMm = 288.0, kLengthMm = 601.0;
 
 TEST(BopModel, PrismInMillimetresAboutItsBoundingBoxCentre) {

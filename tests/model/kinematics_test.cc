@@ -57,7 +57,7 @@ TEST_F(KinematicsTest, TipJacobiansOnlyUseTheFingersOwnChain) {
 }
 
 TEST_F(KinematicsTest, Table3PostureTouchesThePrismFacesWithLayoutR2) {
-  // shared model.md section 8: tip centres of layout R2 at t = 0 (4 printed decimals).
+  // Tip centres of layout R2 at t = 0 (src/model/README.md, "The hand-arm"; 4 decimals).
   KinematicsData kin(hand);
   ComputeKinematics(hand, testing::Table3Q(), &kin);
   EXPECT_LT((kin.X_WT[0].translation() - Eigen::Vector3d(0.1580, 0.5010, 0.5248)).norm(), 2e-4);
