@@ -12,7 +12,8 @@ build*, node_modules and .git are skipped). In each, every Markdown link and ima
     by GitHub's heading slugs: lowercase, markup dropped, every character but letters, digits,
     '-', '_' and spaces removed, spaces to '-', '-1', '-2', ... for repeated headings.
 A path from the root ('/...'), a path that leaves ROOT, and a mention of the design notes
-(shared/design, shared/paper, shared/reference, model.md: not part of the repository) fail.
+(shared/design, shared/paper, shared/reference, model.md: not part of the repository) fail,
+and so does a README.md that no chain of links from ROOT/README.md reaches.
 
 Source files (under src, camera, tests, experiments, assets) must not mention the design notes
 either, and their comments that point into a README by section, `README, "Section"` or
@@ -129,8 +130,34 @@ def check_target(md, target, root, cache):
     return None
 
 
-def check_markdown(md, root, cache):
-    """The problems of one Markdown file, and how many links it has."""
+def linked_markdown(md, target):
+    """The Markdown file a link of `md` leads to (a folder's README.md), or None."""
+    path_part = target.strip("<>").partition("#")[0]
+    if not path_part or WEB.match(path_part):
+        return None
+    resolved = (md.parent / path_part).resolve()
+    if resolved.is_dir():
+        resolved = resolved / "README.md"
+    return resolved if resolved.suffix == ".md" and resolved.is_file() else None
+
+
+def unreachable_readmes(files, root, edges):
+    """The README.md files that no chain of links from ROOT/README.md reaches."""
+    start = (root / "README.md").resolve()
+    if not start.is_file():
+        return []
+    seen, todo = {start}, [start]
+    while todo:
+        for nxt in edges.get(todo.pop(), ()):
+            if nxt not in seen:
+                seen.add(nxt)
+                todo.append(nxt)
+    return [md for md in files if md.name == "README.md" and md.resolve() not in seen]
+
+
+def check_markdown(md, root, cache, edges):
+    """The problems of one Markdown file, and how many links it has; its links into other
+    Markdown files are added to `edges`."""
     problems = []
     links = 0
     rel = md.relative_to(root)
@@ -142,6 +169,8 @@ def check_markdown(md, root, cache):
         links += len(targets)
         for target in targets:
             why = check_target(md, target, root, cache)
+            if not why and linked_markdown(md, target):
+                edges.setdefault(md.resolve(), set()).add(linked_markdown(md, target))
             if why:
                 problems.append(f"{rel}:{number}: {why}")
         if DESIGN_NOTES.search(raw):
@@ -190,13 +219,16 @@ def main(argv):
     root = pathlib.Path(argv[1] if len(argv) > 1 else pathlib.Path(__file__).parents[2])
     root = root.resolve()
     cache = {}
+    edges = {}
     files = markdown_files(root)
     problems = []
     links = 0
     for md in files:
-        found, n = check_markdown(md, root, cache)
+        found, n = check_markdown(md, root, cache, edges)
         problems += found
         links += n
+    for md in unreachable_readmes(files, root, edges):
+        problems.append(f"{md.relative_to(root)}: no chain of links from README.md reaches it")
     comment_problems, comment_refs = check_comments(root)
     problems += comment_problems
     for p in problems:

@@ -101,6 +101,10 @@ class CheckLinksTest(unittest.TestCase):
         self.assert_fails("src/mod/code.h:1: mentions the design notes",
                           source_comment="// shared model.md section 3\n")
 
+    def test_a_readme_no_link_reaches_fails(self):
+        self.assert_fails("src/mod/README.md: no chain of links from README.md reaches it",
+                          readme="# Top\n\nNo links.\n")
+
     def test_a_comment_naming_a_missing_section_fails(self):
         self.assert_fails('src/mod/code.h:1: src/mod/README.md has no section "Light"',
                           source_comment='// (README, "Light")\n')
