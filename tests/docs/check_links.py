@@ -4,8 +4,9 @@
     /usr/bin/python3 tests/docs/check_links.py [ROOT]
 
 ROOT (default: the repository this file is in) is searched for *.md files (folders named
-build*, node_modules and .git are skipped). In each, every Markdown link and image,
-[text](target) and [id]: target, outside code blocks and code spans must be one of:
+build*, node_modules, hidden folders and the top-level results/ are skipped). In each, every
+Markdown link and image, [text](target) and [id]: target, outside code blocks and code spans
+must be one of:
   - a web address (http://, https://, mailto:), not checked;
   - a path relative to the file that exists inside ROOT, not under ROOT/shared/;
   - with '#anchor', a heading of the target .md file (or of this file for a bare '#anchor'),
@@ -26,7 +27,7 @@ import pathlib
 import re
 import sys
 
-SKIPPED_DIRS = {"node_modules", ".git"}
+SKIPPED_DIRS = {"node_modules"}
 WEB = re.compile(r"^(https?:|mailto:)", re.IGNORECASE)
 INLINE_LINK = re.compile(r"!?\[(?:[^\[\]]|\[[^\]]*\])*\]"  # [text], one level of [] inside
                          r"\(\s*(<[^>]*>|[^()\s]*(?:\([^()\s]*\)[^()\s]*)*)"  # (target
@@ -42,9 +43,12 @@ CHECKER_DIR = pathlib.Path(__file__).resolve().parent  # its own texts quote the
 
 
 def skipped(path, root):
-    """True for files below a folder the check leaves out."""
+    """True for files below a folder the check leaves out: build*, node_modules, hidden folders
+    (.git, staging folders) and results/ at the top (what runs wrote, as .gitignore says)."""
     parts = path.relative_to(root).parts[:-1]
-    return any(p in SKIPPED_DIRS or p.startswith("build") for p in parts)
+    if parts and parts[0] == "results":
+        return True
+    return any(p in SKIPPED_DIRS or p.startswith(("build", ".")) for p in parts)
 
 
 def markdown_files(root):

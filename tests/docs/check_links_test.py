@@ -48,8 +48,9 @@ def make_tree(root, readme=GOOD_README, source_comment="// plain comment\n"):
     (root / "src" / "mod" / "README.md").write_text(MODULE_README, encoding="utf-8")
     (root / "src" / "mod" / "figure.png").write_bytes(b"png")
     (root / "src" / "mod" / "code.h").write_text(source_comment, encoding="utf-8")
-    (root / "build" / "deps").mkdir(parents=True)
-    (root / "build" / "deps" / "README.md").write_text("[dead](nothing.md)\n", encoding="utf-8")
+    for skipped in ("build/deps", "results/sweep", ".git"):  # not checked
+        (root / skipped).mkdir(parents=True)
+        (root / skipped / "README.md").write_text("[dead](nothing.md)\n", encoding="utf-8")
 
 
 def check(root):
@@ -71,7 +72,7 @@ class CheckLinksTest(unittest.TestCase):
         self.assertEqual(code, 1, out)
         self.assertIn(expected, out)
 
-    def test_a_good_tree_passes_and_build_folders_are_skipped(self):
+    def test_a_good_tree_passes_and_build_results_and_hidden_folders_are_skipped(self):
         code, out = self.run_tree()
         self.assertEqual(code, 0, out)
         self.assertIn("2 Markdown files, 7 links", out)
