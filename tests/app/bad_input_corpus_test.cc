@@ -1,8 +1,9 @@
-// The bad-input corpus: the vfgrasp binary on about 180 malformed inputs. Each case writes
-// its files into a fresh folder, runs the CLI there as a child process and checks that the input
-// is refused as input: exit code 2, a message that starts with "error: " (never "internal
-// error"), names the file as it was given and, for a key in a file, "FILE:LINE: key 'a.b.c'";
-// and nothing is written: no --out folder, no staging folder, every file of the case intact.
+// The bad-input corpus: the vfgrasp binary on malformed inputs (their count: tests/README.md,
+// "Reliability"). Each case writes its files into a fresh folder, runs the CLI there as a child
+// process and checks that the input is refused as input: exit code 2, a message that starts with
+// "error: " (never "internal error"), names the file as it was given and, for a key in a file,
+// "FILE:LINE: key 'a.b.c'"; and nothing is written: no --out folder, no staging folder, every
+// file of the case intact.
 //
 // The cases are mutations of the repository's own files (experiments/fig4.yaml, the default
 // camera, vision and tag files, experiments/occlusion_sweep.yaml and experiments/dataset.yaml),
