@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 #include <typeinfo>
+#include <utility>
 
 namespace vfg {
 
@@ -17,7 +18,9 @@ namespace vfg {
 /// LoadFile(file, overrides) a copy of it with the overrides applied. Such a copy has no lines
 /// (yaml-cpp copies no marks), so its error messages name line 1: use the cache to decide whether
 /// variants are valid, and load a variant that is not again without it for its message. The
-/// files must not change while it lives. One per thread at a time.
+/// files must not change while it lives. One per thread at a time. cosim::LoadScenario under a
+/// cache also reads each part of a scenario once per distinct overrides of that part (the places
+/// it records for later errors may then name another variant's override of the same text).
 class ConfigFileCache {
  public:
   ConfigFileCache();
@@ -34,6 +37,16 @@ class ConfigFileCache {
   const YAML::Node* FindValue(const std::string& text) const;
   void RememberValue(const std::string& text, const YAML::Node& value) {
     values_.emplace(text, value);
+  }
+
+  /// A result remembered under `key` (one that depends on more than a file, e.g. a section of a
+  /// scenario under given overrides), or null.
+  std::shared_ptr<const void> FindResult(const std::string& key) const {
+    const auto it = results_.find(key);
+    return it == results_.end() ? nullptr : it->second;
+  }
+  void RememberResult(const std::string& key, std::shared_ptr<const void> value) {
+    results_.emplace(key, std::move(value));
   }
 
   /// `load(file)`, once per file and type while a cache lives on this thread (a camera model, a
@@ -53,8 +66,9 @@ class ConfigFileCache {
 
  private:
   std::map<std::string, YAML::Node> trees_;
-  std::map<std::string, YAML::Node> values_;                    // override value text -> parsed
-  std::map<std::string, std::shared_ptr<const void>> results_;  // type and file -> Memo's result
+  std::map<std::string, YAML::Node> values_;  // override value text -> parsed
+  // Type and file -> Memo's result; keys of FindResult/RememberResult.
+  std::map<std::string, std::shared_ptr<const void>> results_;
 };
 
 }  // namespace vfg

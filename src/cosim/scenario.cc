@@ -3,9 +3,13 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
+#include <string_view>
 
 #include "control/controller_registry.h"
+#include "core/config_file_cache.h"
 #include "core/error.h"
 #include "core/path_name.h"
 #include "core/time.h"
@@ -46,20 +50,116 @@ InitialState ParseInitial(const vfg::ConfigNode& node) {
   return init;
 }
 
-// The sections without a field list of their own.
-void ParseSections(const vfg::ConfigNode& root, Scenario* sc) {
-  sc->initial = ParseInitial(root.Child("initial_state"));
-  if (auto c = root.MaybeChild("controller"))
-    sc->controller = control::ParseControllerConfig(*c, model::kPaperJointCount);
-  else
-    sc->controller = control::PaperTable2();
-  sc->cameras = ParseCameras(root);
-  if (auto look = root.MaybeChild("scene")) sc->look = ParseSceneLook(*look);
-  sc->occluders = ParseOccluders(root);
+// A scenario is read in parts, each from its own top-level keys and into its own members: the
+// listed fields first (the rest of the keys), then the sections read by hand.
+struct ScenarioPart {
+  const char* name;
+  std::vector<std::string> keys;  // the top-level keys it reads (none: every key no other reads)
+  void (*read)(const vfg::ConfigNode& root, Scenario* sc);
+  void (*copy)(const Scenario& from, Scenario* to);  // its members
+};
+
+const std::vector<ScenarioPart>& ScenarioParts() {
+  static const std::vector<ScenarioPart> parts = {
+      {"listed",
+       {},
+       [](const vfg::ConfigNode& root, Scenario* sc) {
+         sc->file = root.file();
+         ReadListedFields(root, *sc);
+       },
+       [](const Scenario& from, Scenario* to) { *to = from; }},
+      {"initial_state",
+       {"initial_state"},
+       [](const vfg::ConfigNode& root, Scenario* sc) {
+         sc->initial = ParseInitial(root.Child("initial_state"));
+       },
+       [](const Scenario& from, Scenario* to) { to->initial = from.initial; }},
+      {"controller",
+       {"controller"},
+       [](const vfg::ConfigNode& root, Scenario* sc) {
+         if (auto c = root.MaybeChild("controller"))
+           sc->controller = control::ParseControllerConfig(*c, model::kPaperJointCount);
+         else
+           sc->controller = control::PaperTable2();
+       },
+       [](const Scenario& from, Scenario* to) { to->controller = from.controller; }},
+      {"cameras",
+       {"camera", "cameras"},
+       [](const vfg::ConfigNode& root, Scenario* sc) { sc->cameras = ParseCameras(root); },
+       [](const Scenario& from, Scenario* to) { to->cameras = from.cameras; }},
+      {"scene",
+       {"scene"},
+       [](const vfg::ConfigNode& root, Scenario* sc) {
+         if (auto look = root.MaybeChild("scene")) sc->look = ParseSceneLook(*look);
+       },
+       [](const Scenario& from, Scenario* to) { to->look = from.look; }},
+      {"occluders",
+       {"occluders"},
+       [](const vfg::ConfigNode& root, Scenario* sc) { sc->occluders = ParseOccluders(root); },
+       [](const Scenario& from, Scenario* to) { to->occluders = from.occluders; }},
+  };
+  return parts;
+}
+
+// The part that reads the top-level key `key`.
+const ScenarioPart& PartOf(std::string_view key) {
+  const std::vector<ScenarioPart>& parts = ScenarioParts();
+  for (const ScenarioPart& p : parts)
+    if (std::find(p.keys.begin(), p.keys.end(), key) != p.keys.end()) return p;
+  return parts.front();
+}
+
+// What follows the parts: the vision file, and the controller's default, which needs the cameras.
+void FinishScenario(const vfg::ConfigNode& root, Scenario* sc) {
   if (!sc->estimation.vision_file.empty())
     sc->estimation.vision = cam::LoadVisionConfig(sc->estimation.vision_file);
   // Without a camera only the oracle can know the pose; with one, the paper's scheme is default.
   if (!sc->controller.variant_given) sc->controller.variant = sc->has_camera() ? "paper" : "oracle";
+  CheckFieldsAt(root, *sc);
+}
+
+// While a ConfigFileCache lives (a sweep checking its episodes), each part of a scenario is read
+// once per distinct list of the overrides that reach its keys: its content depends on the file
+// and those alone. A part read is remembered only once the whole scenario has been accepted, so
+// a remembered part has passed every check, the unknown-key check included. A scenario whose
+// parts are all remembered is assembled without building its tree.
+Scenario LoadScenarioWithCache(vfg::ConfigFileCache& cache, const std::filesystem::path& file,
+                               const std::vector<vfg::ConfigOverride>& overrides) {
+  const std::vector<ScenarioPart>& parts = ScenarioParts();
+  std::vector<std::string> keys(parts.size());
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    keys[i] = fmt::format("scenario part\n{}\n{}", file.string(), parts[i].name);
+  for (const vfg::ConfigOverride& o : overrides) {
+    const std::string top = o.assignment.substr(0, o.assignment.find_first_of(".[="));
+    keys[&PartOf(top) - parts.data()] += '\0' + o.assignment;
+  }
+  std::vector<std::shared_ptr<const void>> known(parts.size());
+  bool all_known = true;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    known[i] = cache.FindResult(keys[i]);
+    all_known = all_known && known[i];
+  }
+  const vfg::ConfigNode root = all_known ? vfg::ConfigNode::LoadFile(file)  // for Check's places
+                                         : vfg::ConfigNode::LoadFile(file, overrides);
+  Scenario sc;
+  std::vector<std::shared_ptr<const Scenario>> read(parts.size());
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (known[i]) {
+      parts[i].copy(*std::static_pointer_cast<const Scenario>(known[i]), &sc);
+      for (const std::string& k : root.Keys())
+        if (&PartOf(k) == &parts[i]) root.Skip(k);
+      continue;
+    }
+    auto part = std::make_shared<Scenario>();
+    parts[i].read(root, part.get());
+    parts[i].copy(*part, &sc);
+    read[i] = part;
+  }
+  FinishScenario(root, &sc);
+  root.Finish();
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (read[i]) cache.RememberResult(keys[i], read[i]);
+  return sc;
 }
 
 }  // namespace
@@ -150,22 +250,24 @@ void Scenario::Validate() const {
 
 Scenario ParseScenario(const vfg::ConfigNode& root) {
   Scenario sc;
-  sc.file = root.file();
-  ReadListedFields(root, sc);
-  ParseSections(root, &sc);
-  CheckFieldsAt(root, sc);
+  for (const ScenarioPart& part : ScenarioParts()) part.read(root, &sc);
+  FinishScenario(root, &sc);
   root.Finish();
   return sc;
 }
 
 Scenario LoadScenario(const std::filesystem::path& file,
                       const std::vector<vfg::ConfigOverride>& overrides) {
+  if (vfg::ConfigFileCache* cache = vfg::ConfigFileCache::Active())
+    return LoadScenarioWithCache(*cache, file, overrides);
   return ParseScenario(vfg::ConfigNode::LoadFile(file, overrides));
 }
 
 Scenario LoadScenario(const std::filesystem::path& file,
                       const std::vector<std::string>& overrides) {
-  return ParseScenario(vfg::ConfigNode::LoadFile(file, overrides));
+  std::vector<vfg::ConfigOverride> given;
+  for (const std::string& o : overrides) given.push_back({o, "--set"});
+  return LoadScenario(file, given);
 }
 
 }  // namespace vfg::cosim
