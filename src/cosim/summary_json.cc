@@ -1,18 +1,10 @@
 #include "cosim/summary_json.h"
 
-#include <fmt/format.h>
+#include <limits>
 
-#include <cmath>
-
-#include "core/error.h"
 #include "core/field_json.h"
 
 namespace vfg::cosim {
-
-nlohmann::json NumberOrNull(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-
 namespace {
 
 nlohmann::json Vec(const Eigen::VectorXd& v) {
@@ -27,161 +19,35 @@ nlohmann::json Mat(const Eigen::Matrix3d& m) {
   return a;
 }
 
-nlohmann::json Numbers(const std::vector<double>& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (double x : v) a.push_back(NumberOrNull(x));
-  return a;
-}
+}  // namespace
 
-nlohmann::json Legend(const std::map<int, std::string>& legend) {
+nlohmann::json LegendJson(const std::map<int, std::string>& legend) {
   nlohmann::json j;
   for (const auto& [code, name] : legend) j[std::to_string(code)] = name;
   return j;
 }
 
-// Each camera of a rig over the run (rigs of two or more cameras).
-nlohmann::json CameraStatsJson(const std::vector<CameraStats>& cameras) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const CameraStats& c : cameras) {
-    nlohmann::json reasons = nlohmann::json::object();
-    for (const auto& [reason, count] : c.unavailable_reasons) reasons[EnumName(reason)] = count;
-    out.push_back({{"name", c.name},
-                   {"role", EnumName(c.role)},
-                   {"frames", c.frames},
-                   {"valid_frames", c.valid_frames},
-                   {"unavailable_reasons", reasons},
-                   {"fused_contributions", c.fused_contributions}});
-  }
-  return out;
-}
-
-}  // namespace
-
-nlohmann::json SummaryToJson(const EpisodeSummary& s) {
-  nlohmann::json j;
-  j["schema_version"] = kSummarySchemaVersion;
-  j["status"] = EnumName(s.status);
-  j["status_detail"] = s.status_detail;
-  j["grasp_kept"] = s.grasp_kept;
-  j["final_position_error_m"] = NumberOrNull(s.final_position_error_m);
-  j["final_attitude_error_deg"] = NumberOrNull(s.final_attitude_error_deg);
-  j["time_to_converge_s"] = NumberOrNull(s.time_to_converge_s);
-  j["min_dr_m"] = NumberOrNull(s.min_dr_m);
-  j["max_dr_m"] = NumberOrNull(s.max_dr_m);
-  j["sim_time_s"] = s.sim_time_s;
-  j["wall_time_s"] = s.wall_time_s;
-  j["real_time_factor"] = s.real_time_factor;
-  j["physics_steps"] = s.physics_steps;
-  j["control_steps"] = s.control_steps;
-  j["slip_steps"] = s.slip_steps;
-  j["max_tangential_over_normal"] = s.max_tangential_over_normal;
-  j["controller"] = s.controller;
-  nlohmann::json intervals = nlohmann::json::array();
-  for (const auto& [t0, t1] : s.outage.unavailable_intervals) intervals.push_back({t0, t1});
-  j["unavailable_intervals"] = intervals;
-  j["longest_outage_s"] = s.outage.longest_outage_s;
-  j["switch_count"] = s.switch_count;
-  j["max_switch_torque_jump_ratio"] = NumberOrNull(s.outage.max_loss_torque_jump_ratio);
-  j["max_recovery_torque_jump_ratio"] = NumberOrNull(s.outage.max_recovery_torque_jump_ratio);
-  j["position_error_at_loss_m"] = NumberOrNull(s.outage.position_error_at_loss_m);
-  j["position_error_at_recovery_m"] = NumberOrNull(s.outage.position_error_at_recovery_m);
-  j["max_position_error_during_outage_m"] =
-      NumberOrNull(s.outage.max_position_error_during_outage_m);
-  j["camera_frames"] = s.camera_frames;
-  j["valid_frames"] = s.valid_frames;
-  nlohmann::json reasons = nlohmann::json::object();
-  for (const auto& [reason, count] : s.unavailable_reasons) reasons[EnumName(reason)] = count;
-  j["unavailable_reasons"] = reasons;
-  nlohmann::json extents = nlohmann::json::object();
-  for (const auto& [extent, count] : s.capture_extents) extents[EnumName(extent)] = count;
-  j["capture_extents"] = extents;
-  j["region_pixels"] = s.region_pixels;
-  if (s.cameras.size() > 1) j["cameras"] = CameraStatsJson(s.cameras);
-  j["trace_unavailable_reason_codes"] = Legend(AvailabilityCodeLegend());
-  j["trace_mode_codes"] = Legend(EnumCodeLegend<control::ControlMode>());
-  const StageTimes& st = s.stage_times;
-  j["stage_wall_time_s"] = {{"physics", st.physics}, {"control", st.control},
-                            {"scene", st.scene},     {"render", st.render},
-                            {"detect", st.detect},   {"pose", st.pose},
-                            {"video", st.video},     {"camera_wait", st.camera_wait}};
-  j["overlapped_frames"] = s.overlapped_frames;
-  const EquilibriumCheck& e = s.equilibrium;
-  j["equilibrium"] = {{"normal_force_N", Numbers(e.normal_force_N)},
-                      {"k_dr2_N", Numbers(e.k_dr2_N)},
-                      {"pure_normal_balance_N", Numbers(e.balance_force_N)},
-                      {"tangential_over_normal", Numbers(e.tangential_over_normal)},
-                      {"max_law_error", NumberOrNull(e.max_law_error)},
-                      {"max_balance_error", NumberOrNull(e.max_balance_error)}};
-  return j;
-}
+nlohmann::json SummaryToJson(const EpisodeSummary& s) { return RecordToJson(s); }
 
 nlohmann::json ErrorSummaryJson(const std::string& detail) {
-  return {{"schema_version", kSummarySchemaVersion},
-          {"status", EnumName(RunStatus::kError)},
-          {"status_detail", detail},
-          {"grasp_kept", false}};
+  EpisodeSummary s;
+  s.status = RunStatus::kError;
+  s.status_detail = detail;
+  s.grasp_kept = false;
+  return RecordToJson(s, RecordPart::kEssential);
 }
 
-namespace {
-
-// The value of a required key, of JSON type `type` ("number or null" accepts null).
-const nlohmann::json& Required(const nlohmann::json& j, const char* key, const std::string& file,
-                               bool (nlohmann::json::*is_type)() const, const char* type) {
-  if (!j.contains(key))
-    throw vfg::Error(
-        fmt::format("{}: key '{}' is missing (written by another vfgrasp version?)", file, key));
-  if (!(j[key].*is_type)())
-    throw vfg::Error(
-        fmt::format("{}: key '{}' must be {}, got {}", file, key, type, j[key].dump()));
-  return j[key];
-}
-
-double RequiredNumber(const nlohmann::json& j, const char* key, const std::string& file) {
-  return Required(j, key, file, &nlohmann::json::is_number, "a number").get<double>();
-}
-
-std::optional<double> NumberOrNullAt(const nlohmann::json& j, const char* key,
-                                     const std::string& file) {
-  if (j.contains(key) && j[key].is_null()) return std::nullopt;
-  return RequiredNumber(j, key, file);
-}
-
-}  // namespace
-
-SummaryRecord ReadSummary(const nlohmann::json& j, const std::string& file) {
-  if (!j.is_object()) throw vfg::Error(fmt::format("{}: not a JSON object", file));
-  const int version = static_cast<int>(RequiredNumber(j, "schema_version", file));
-  if (version != kSummarySchemaVersion)
-    throw vfg::Error(fmt::format("{}: schema_version {} (this vfgrasp reads {})", file, version,
-                                 kSummarySchemaVersion));
-  SummaryRecord r;
-  const std::string status =
-      Required(j, "status", file, &nlohmann::json::is_string, "a string").get<std::string>();
-  const std::optional<RunStatus> parsed = ParseEnum<RunStatus>(status);
-  if (!parsed)
-    throw vfg::Error(fmt::format("{}: key 'status' must be one of {}, got '{}'", file,
-                                 EnumNameList<RunStatus>(), status));
-  r.status = *parsed;
-  r.status_detail = Required(j, "status_detail", file, &nlohmann::json::is_string, "a string");
-  if (r.status == RunStatus::kError) return r;
-  r.grasp_kept = Required(j, "grasp_kept", file, &nlohmann::json::is_boolean, "true or false");
-  r.final_position_error_m = NumberOrNullAt(j, "final_position_error_m", file);
-  r.final_attitude_error_deg = NumberOrNullAt(j, "final_attitude_error_deg", file);
-  r.time_to_converge_s = NumberOrNullAt(j, "time_to_converge_s", file);
-  r.position_error_at_recovery_m = NumberOrNullAt(j, "position_error_at_recovery_m", file);
-  r.max_position_error_during_outage_m =
-      NumberOrNullAt(j, "max_position_error_during_outage_m", file);
-  r.switch_count = static_cast<int>(RequiredNumber(j, "switch_count", file));
-  r.sim_time_s = RequiredNumber(j, "sim_time_s", file);
-  r.wall_time_s = RequiredNumber(j, "wall_time_s", file);
-  for (const nlohmann::json& iv :
-       Required(j, "unavailable_intervals", file, &nlohmann::json::is_array, "a list")) {
-    if (!iv.is_array() || iv.size() != 2 || !iv[0].is_number() || !iv[1].is_number())
-      throw vfg::Error(fmt::format(
-          "{}: key 'unavailable_intervals' must hold [t0, t1] pairs, got {}", file, iv.dump()));
-    r.unavailable_intervals.emplace_back(iv[0].get<double>(), iv[1].get<double>());
+EpisodeSummary ReadSummary(const nlohmann::json& j, const std::string& file) {
+  EpisodeSummary s;
+  RecordFromJson(j, file, s, RecordPart::kEssential);
+  if (s.status != RunStatus::kError) {
+    RecordFromJson(j, file, s);
+  } else {
+    // A run that failed has no final errors (empty cells in results.csv).
+    const double unknown = std::numeric_limits<double>::quiet_NaN();
+    s.final_position_error_m = s.final_attitude_error_deg = s.time_to_converge_s = unknown;
   }
-  return r;
+  return s;
 }
 
 namespace {

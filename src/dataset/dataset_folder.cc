@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/path_name.h"
+#include "dataset/episode_record.h"
 #include "dataset/scene_writer.h"
 
 namespace vfg::dataset {
@@ -19,9 +20,6 @@ namespace {
 
 // The manifest fields that depend on the episodes (the rest is the plan's head).
 const char* const kEpisodeFields[] = {"episodes", "images", "truncated_images"};
-// What an episode's line in the manifest holds, from its scene_episode.json.
-const char* const kManifestEpisodeKeys[] = {"episode", "scene_id",      "status",
-                                            "images",  "camera_frames", "sim_time_s"};
 
 nlohmann::json ReadJsonFile(const fs::path& file) {
   try {
@@ -29,6 +27,13 @@ nlohmann::json ReadJsonFile(const fs::path& file) {
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: not valid JSON: {}", file.string(), e.what()));
   }
+}
+
+// An episode's line in the manifest: the Essential() fields of its scene_episode.json.
+nlohmann::json ManifestLine(const nlohmann::json& scene, const fs::path& file) {
+  EpisodeResult r;
+  RecordFromJson(scene, file.string(), r, RecordPart::kEssential);
+  return RecordToJson(r, RecordPart::kEssential);
 }
 
 nlohmann::json PlanJson(const DatasetPlan& p) {
@@ -140,9 +145,9 @@ void CopySharedFiles(const fs::path& from, const fs::path& to) {
 void CheckScene(const fs::path& scene) {
   const fs::path episode_file = scene / kSceneEpisodeFile;
   const nlohmann::json episode = ReadJsonFile(episode_file);
+  (void)ManifestLine(episode, episode_file);
   std::int64_t images = -1;
   try {
-    for (const char* key : kManifestEpisodeKeys) (void)episode.at(key);
     (void)episode.at("truncated_images").get<std::int64_t>();
     images = episode.at("images").get<std::int64_t>();
   } catch (const nlohmann::json::exception& e) {
@@ -280,9 +285,7 @@ bool FinalizeDataset(const fs::path& dir) {
   for (int e = 0; e < plan.episodes; ++e) {
     if (!SceneCommitted(dir, plan, e)) return false;
     const nlohmann::json scene = ReadJsonFile(SceneDir(dir, plan, e) / "scene_episode.json");
-    nlohmann::json line = nlohmann::json::object();
-    for (const char* key : kManifestEpisodeKeys) line[key] = scene.at(key);
-    episodes.push_back(line);
+    episodes.push_back(ManifestLine(scene, SceneDir(dir, plan, e) / kSceneEpisodeFile));
     images += scene.at("images").get<std::int64_t>();
     truncated += scene.at("truncated_images").get<std::int64_t>();
   }

@@ -138,30 +138,23 @@ EpisodeResult RunEpisode(Shared* s, const std::vector<std::unique_ptr<FrameLabel
   EpisodeResult r;
   r.episode = e;
   r.scene_id = plan.scene_id;
-  r.status = EnumName(summary.status);
+  r.seed = plan.seed;
+  r.base_scenario = config.base_scenario_text;
+  r.overrides = plan.overrides;
+  r.status = summary.status;
   r.status_detail = summary.status_detail;
-  r.frames = writer.frames();
-  r.camera_frames = summary.camera_frames;
+  r.grasp_kept = summary.grasp_kept;
   r.sim_time_s = summary.sim_time_s;
-  const nlohmann::json info = {{"episode", e},
-                               {"scene_id", plan.scene_id},
-                               {"seed", plan.seed},
-                               {"base_scenario", config.base_scenario_text},
-                               {"overrides", plan.overrides},
-                               {"status", r.status},
-                               {"status_detail", r.status_detail},
-                               {"grasp_kept", summary.grasp_kept},
-                               {"sim_time_s", summary.sim_time_s},
-                               {"camera_frames", summary.camera_frames},
-                               {"valid_frames", summary.valid_frames},
-                               {"unavailable_reasons", summary.unavailable_reasons},
-                               {"switch_count", summary.switch_count},
-                               {"images", r.frames},
-                               {"truncated_images", TruncatedFrames(labelers) - truncated_before},
-                               {"save_every_k_frames", config.save_every_k_frames},
-                               {"cameras", CameraNames(scenario)}};
+  r.camera_frames = summary.camera_frames;
+  r.valid_frames = summary.valid_frames;
+  r.unavailable_reasons = summary.unavailable_reasons;
+  r.switch_count = summary.switch_count;
+  r.frames = writer.frames();
+  r.truncated_images = TruncatedFrames(labelers) - truncated_before;
+  r.save_every_k_frames = config.save_every_k_frames;
+  r.cameras = CameraNames(scenario);
   const auto t_finish = Clock::now();
-  writer.Finish(info);
+  writer.Finish(RecordToJson(r));
   CommitScene(s->dir, s->plan, e);
   write_s += Since(t_finish);
   Report(s, e, summary.sim_time_s, pending_frames);

@@ -14,19 +14,9 @@
 #include "core/shard.h"
 #include "dataset/dataset_config.h"
 #include "dataset/dataset_folder.h"
+#include "dataset/episode_record.h"
 
 namespace vfg::dataset {
-
-/// How one episode went.
-struct EpisodeResult {
-  int episode = 0;
-  int scene_id = 0;
-  std::string status;  ///< cosim::RunStatus name
-  std::string status_detail;
-  int frames = 0;                  ///< images written
-  std::int64_t camera_frames = 0;  ///< frames the camera took
-  double sim_time_s = 0.0;
-};
 
 /// Wall-clock seconds spent per stage, summed over workers (not written to the dataset).
 struct GenerationTimes {
@@ -36,7 +26,7 @@ struct GenerationTimes {
 };
 
 struct GenerationSummary {
-  std::vector<EpisodeResult> episodes;  ///< those run now, by episode index
+  std::vector<EpisodeResult> episodes;  ///< those run now, by episode index (episode_record.h)
   int already_there = 0;                ///< episodes of the shard found committed
   bool complete = false;                ///< every episode of the dataset is in, manifest written
   std::int64_t frames = 0;

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "core/error.h"
 #include "core/files.h"
@@ -27,16 +26,6 @@ nlohmann::json ReadJson(const fs::path& file) {
   }
 }
 
-std::string Cell(const std::optional<double>& v) { return v ? fmt::format("{:.9g}", *v) : ""; }
-
-// A CSV field, quoted when it holds a comma, quote or newline.
-std::string Csv(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 }  // namespace
 
 std::vector<EpisodeResult> CollectResults(const fs::path& out,
@@ -48,7 +37,7 @@ std::vector<EpisodeResult> CollectResults(const fs::path& out,
     EpisodeResult r;
     r.spec = e;
     r.summary = cosim::ReadSummary(ReadJson(file), file.string());
-    for (const auto& [t0, t1] : r.summary.unavailable_intervals) {
+    for (const auto& [t0, t1] : r.summary.outage.unavailable_intervals) {
       r.unavailable_total_s += t1 - t0;
       if (t1 >= r.summary.sim_time_s - 1e-9) {
         r.reacquired = false;
@@ -63,31 +52,9 @@ std::vector<EpisodeResult> CollectResults(const fs::path& out,
 
 void WriteResultsCsv(const fs::path& file, const std::vector<std::string>& parameters,
                      const std::vector<EpisodeResult>& results) {
-  std::ostringstream out;
-  out << "index,id,block";
-  for (const std::string& p : parameters) out << ',' << Csv(p);
-  out << ",status,grasp_kept,final_position_error_m,final_attitude_error_deg,time_to_converge_s,"
-         "position_error_at_recovery_m,max_position_error_during_outage_m,unavailable_total_s,"
-         "reacquired,reacquire_time_s,switch_count,sim_time_s,wall_time_s\n";
-  for (const EpisodeResult& r : results) {
-    out << r.spec.index << ',' << r.spec.id << ',' << Csv(r.spec.block);
-    for (const std::string& p : parameters) {
-      std::string value;
-      for (const auto& [name, v] : r.spec.parameters)
-        if (name == p) value = v;
-      out << ',' << Csv(value);
-    }
-    const cosim::SummaryRecord& s = r.summary;
-    out << ',' << EnumName(s.status) << ',' << (s.grasp_kept ? 1 : 0) << ','
-        << Cell(s.final_position_error_m) << ',' << Cell(s.final_attitude_error_deg) << ','
-        << Cell(s.time_to_converge_s) << ',' << Cell(s.position_error_at_recovery_m) << ','
-        << Cell(s.max_position_error_during_outage_m) << ','
-        << fmt::format("{:.9g}", r.unavailable_total_s) << ',' << (r.reacquired ? 1 : 0) << ','
-        << Cell(r.reacquire_time_s) << ',' << s.switch_count << ','
-        << fmt::format("{:.9g}", s.sim_time_s) << ',' << fmt::format("{:.4f}", s.wall_time_s)
-        << '\n';
-  }
-  WriteFileAtomically(file, out.str());
+  std::string text = RecordCsvHeader<EpisodeResult>(parameters);
+  for (const EpisodeResult& r : results) text += RecordCsvRow(r, parameters);
+  WriteFileAtomically(file, text);
 }
 
 void WriteSweepManifest(const fs::path& out, const SweepConfig& config,

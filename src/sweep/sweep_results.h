@@ -12,20 +12,42 @@
 
 namespace vfg::sweep {
 
+/// One row of results.csv: the episode, its parameters and its metrics.
 struct EpisodeResult {
   EpisodeSpec spec;
-  cosim::SummaryRecord summary;  ///< its summary.json
+  cosim::EpisodeSummary summary;  ///< its summary.json
   double unavailable_total_s = 0.0;
   bool reacquired = true;                  ///< every outage ended before the run did
   std::optional<double> reacquire_time_s;  ///< longest outage that ended [s]
+
+  // The columns, one line each: name, member, format (core/record_fields.h; numbers {:.9g}).
+  template <class Self, class V>
+  static void Fields(Self& r, V& v) {
+    v("index", r.spec.index);
+    v("id", r.spec.id);
+    v("block", r.spec.block);
+    v.Columns(r.spec.parameters);  // one column per sweep parameter
+    v("status", r.summary.status);
+    v("grasp_kept", r.summary.grasp_kept);
+    v("final_position_error_m", r.summary.final_position_error_m);
+    v("final_attitude_error_deg", r.summary.final_attitude_error_deg);
+    v("time_to_converge_s", r.summary.time_to_converge_s);
+    v("position_error_at_recovery_m", r.summary.outage.position_error_at_recovery_m);
+    v("max_position_error_during_outage_m", r.summary.outage.max_position_error_during_outage_m);
+    v("unavailable_total_s", r.unavailable_total_s);
+    v("reacquired", r.reacquired);
+    v("reacquire_time_s", r.reacquire_time_s);
+    v("switch_count", r.summary.switch_count);
+    v("sim_time_s", r.summary.sim_time_s);
+    v("wall_time_s", r.summary.wall_time_s, CsvNumber("{:.4f}"));  // last: the machine's load
+  }
 };
 
 /// Reads the finished episodes among `episodes` from `out` (unfinished ones are left out).
 std::vector<EpisodeResult> CollectResults(const std::filesystem::path& out,
                                           const std::vector<EpisodeSpec>& episodes);
 
-/// results.csv: index, id, block, every parameter, then the metrics; wall time last (it is the
-/// only column that depends on the machine's load). Written atomically.
+/// results.csv: a header and one row per result (EpisodeResult::Fields). Written atomically.
 void WriteResultsCsv(const std::filesystem::path& file, const std::vector<std::string>& parameters,
                      const std::vector<EpisodeResult>& results);
 

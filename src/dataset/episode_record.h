@@ -1,0 +1,57 @@
+#pragma once
+// How one episode of a dataset went: its scene's scene_episode.json, and (its Essential()
+// fields) the episode's line in the manifest, vfgrasp_dataset.json.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/record_fields.h"
+#include "cosim/episode.h"
+
+namespace vfg::dataset {
+
+struct EpisodeResult {
+  int episode = 0;
+  int scene_id = 0;
+  std::uint64_t seed = 0;     ///< the episode's scenario seed and image-noise seed
+  std::string base_scenario;  ///< as the dataset file gives it
+  std::vector<std::string> overrides;
+  cosim::RunStatus status = cosim::RunStatus::kOk;
+  std::string status_detail;
+  bool grasp_kept = false;
+  double sim_time_s = 0.0;
+  std::int64_t camera_frames = 0;  ///< frames the camera took
+  std::int64_t valid_frames = 0;
+  std::map<cam::UnavailableReason, int> unavailable_reasons;
+  int switch_count = 0;
+  int frames = 0;                     ///< images written
+  std::int64_t truncated_images = 0;  ///< images whose object reached the image border
+  int save_every_k_frames = 1;
+  std::vector<std::string> cameras;  ///< the rig's cameras, by name
+
+  // scene_episode.json's fields, one line each (core/record_fields.h).
+  template <class Self, class V>
+  static void Fields(Self& r, V& v) {
+    v("episode", r.episode, Essential());
+    v("scene_id", r.scene_id, Essential());
+    v("seed", r.seed);
+    v("base_scenario", r.base_scenario);
+    v("overrides", r.overrides);
+    v("status", r.status, Essential());
+    v("status_detail", r.status_detail);
+    v("grasp_kept", r.grasp_kept);
+    v("sim_time_s", r.sim_time_s, Essential());
+    v("camera_frames", r.camera_frames, Essential());
+    v("valid_frames", r.valid_frames);
+    v("unavailable_reasons", r.unavailable_reasons, AsValuePairs());
+    v("switch_count", r.switch_count);
+    v("images", r.frames, Essential());
+    v("truncated_images", r.truncated_images);
+    v("save_every_k_frames", r.save_every_k_frames);
+    v("cameras", r.cameras);
+  }
+};
+
+}  // namespace vfg::dataset
