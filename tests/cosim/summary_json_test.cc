@@ -96,9 +96,10 @@ TEST(SummaryJson, WrittenThenReadGivesEveryFieldBack) {
   // The fixture sets every key the list writes to a value unlike the default (but the version
   // and the legends, which are no fields of the summary).
   const nlohmann::json defaults = SummaryToJson(EpisodeSummary{});
-  for (const auto& item : written.items())
-    if (item.key() != "schema_version" && item.key().find("_codes") == std::string::npos)
-      EXPECT_NE(item.value(), defaults.value(item.key(), nlohmann::json())) << item.key();
+  for (const auto& item : written.items()) {
+    if (item.key() == "schema_version" || item.key().find("_codes") != std::string::npos) continue;
+    EXPECT_NE(item.value(), defaults.value(item.key(), nlohmann::json())) << item.key();
+  }
   const EpisodeSummary read = ReadSummary(written, "x");
   EXPECT_EQ(SummaryToJson(read), written);
   EXPECT_EQ(read.stage_times.camera_wait, 8.0);
