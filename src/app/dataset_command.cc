@@ -62,7 +62,7 @@ std::map<std::string, std::string> ReadTree(const fs::path& root) {
 
 void PrintStatuses(const GenerationSummary& s) {
   std::map<std::string, int> statuses;
-  for (const EpisodeResult& r : s.episodes) ++statuses[EnumName(r.status)];
+  for (const EpisodeResult& r : s.episodes) ++statuses[EnumName(r.summary.status)];
   std::string text;
   for (const auto& [name, count] : statuses)
     text += fmt::format("{}{} {}", text.empty() ? "" : ", ", count, name);

@@ -141,14 +141,7 @@ EpisodeResult RunEpisode(Shared* s, const std::vector<std::unique_ptr<FrameLabel
   r.seed = plan.seed;
   r.base_scenario = config.base_scenario_text;
   r.overrides = plan.overrides;
-  r.status = summary.status;
-  r.status_detail = summary.status_detail;
-  r.grasp_kept = summary.grasp_kept;
-  r.sim_time_s = summary.sim_time_s;
-  r.camera_frames = summary.camera_frames;
-  r.valid_frames = summary.valid_frames;
-  r.unavailable_reasons = summary.unavailable_reasons;
-  r.switch_count = summary.switch_count;
+  r.summary = summary;
   r.frames = writer.frames();
   r.truncated_images = TruncatedFrames(labelers) - truncated_before;
   r.save_every_k_frames = config.save_every_k_frames;

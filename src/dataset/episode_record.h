@@ -3,7 +3,6 @@
 // fields) the episode's line in the manifest, vfgrasp_dataset.json.
 
 #include <cstdint>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -18,14 +17,7 @@ struct EpisodeResult {
   std::uint64_t seed = 0;     ///< the episode's scenario seed and image-noise seed
   std::string base_scenario;  ///< as the dataset file gives it
   std::vector<std::string> overrides;
-  cosim::RunStatus status = cosim::RunStatus::kOk;
-  std::string status_detail;
-  bool grasp_kept = false;
-  double sim_time_s = 0.0;
-  std::int64_t camera_frames = 0;  ///< frames the camera took
-  std::int64_t valid_frames = 0;
-  std::map<cam::UnavailableReason, int> unavailable_reasons;
-  int switch_count = 0;
+  cosim::EpisodeSummary summary;      ///< the run's summary (status, frames, ...)
   int frames = 0;                     ///< images written
   std::int64_t truncated_images = 0;  ///< images whose object reached the image border
   int save_every_k_frames = 1;
@@ -39,14 +31,14 @@ struct EpisodeResult {
     v("seed", r.seed);
     v("base_scenario", r.base_scenario);
     v("overrides", r.overrides);
-    v("status", r.status, Essential());
-    v("status_detail", r.status_detail);
-    v("grasp_kept", r.grasp_kept);
-    v("sim_time_s", r.sim_time_s, Essential());
-    v("camera_frames", r.camera_frames, Essential());
-    v("valid_frames", r.valid_frames);
-    v("unavailable_reasons", r.unavailable_reasons, AsValuePairs());
-    v("switch_count", r.switch_count);
+    v("status", r.summary.status, Essential());
+    v("status_detail", r.summary.status_detail);
+    v("grasp_kept", r.summary.grasp_kept);
+    v("sim_time_s", r.summary.sim_time_s, Essential());
+    v("camera_frames", r.summary.camera_frames, Essential());
+    v("valid_frames", r.summary.valid_frames);
+    v("unavailable_reasons", r.summary.unavailable_reasons, AsValuePairs());
+    v("switch_count", r.summary.switch_count);
     v("images", r.frames, Essential());
     v("truncated_images", r.truncated_images);
     v("save_every_k_frames", r.save_every_k_frames);

@@ -334,8 +334,8 @@ TEST(DatasetHang, TheEpisodeThatNeverEndedWritesEveryFrame) {
   ASSERT_EQ(summary.episodes.size(), 1u);
   const EpisodeResult& episode = summary.episodes[0];
   EXPECT_EQ(episode.episode, 1);
-  EXPECT_GE(episode.camera_frames, 120);  // 4 s at 30 fps; it stopped after frame 104
-  EXPECT_EQ(episode.frames, episode.camera_frames);
+  EXPECT_GE(episode.summary.camera_frames, 120);  // 4 s at 30 fps; it stopped after frame 104
+  EXPECT_EQ(episode.frames, episode.summary.camera_frames);
   EXPECT_TRUE(fs::exists(dir / "out" / "train" / "000001" / "rgb" / "000105.png"));
   if (::testing::Test::HasFailure())
     ADD_FAILURE() << "kept " << dir;
