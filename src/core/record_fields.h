@@ -20,14 +20,16 @@
 //
 // Field types: double (not finite: null in JSON, an empty CSV cell), float, bool, integers,
 // std::string, std::optional<double>, enums with a name table (by name), std::map<enum, count>
-// (an object by name, or [value, count] pairs with AsValuePairs()), std::vector<double>,
-// std::vector<std::string>, std::vector<std::pair<double, double>> (a list of [a, b]), and
-// nested records with lists of their own (Section, List).
+// (an object by name; or, written only, [value, count] pairs with AsValuePairs()),
+// std::vector<double>, std::vector<std::string>, std::vector<std::pair<double, double>> (a list
+// of [a, b]), and nested records with lists of their own (Section, List). A CSV row takes the
+// scalar ones (bool as 1/0, enums by name, numbers by their CsvNumber format).
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
