@@ -3,15 +3,15 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
 
+#include "app/bench_result.h"
+#include "app/cli.h"
+#include "app/dataset_command.h"
 #include "app/machine.h"
-#include "app/output_dir.h"
-#include "app/plot.h"
-#include "app/version.h"
+#include "app/sweep_command.h"
 #include "camera/render/render_benchmark.h"
 #include "camera/vision/vision_benchmark.h"
 #include "core/error.h"
@@ -20,6 +20,9 @@
 #include "cosim/scene_builder.h"
 #include "model/kinematics.h"
 #include "model/object_model.h"
+#include "run/output_dir.h"
+#include "run/plot.h"
+#include "run/version.h"
 #include "sim/simulation.h"
 
 namespace vfg::app {
@@ -30,15 +33,10 @@ double Median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-const OutputKind kBenchSim{"bench sim", "bench_sim.json"};
-const OutputKind kBenchRender{"bench render", "bench_render.json"};
-const OutputKind kBenchLoop{"bench loop", "bench_loop.json"};
-const OutputKind kBenchVision{"bench vision", "vision.json"};
-
-// A benchmark's --out is checked before it runs, not after.
-void CheckOut(const std::optional<std::filesystem::path>& out, const OutputKind& kind) {
-  if (out) CheckOutputTarget(NormalizeOutputPath(*out), kind, false);
-}
+const run::OutputKind kBenchSim{"bench sim", "bench_sim.json"};
+const run::OutputKind kBenchRender{"bench render", "bench_render.json"};
+const run::OutputKind kBenchLoop{"bench loop", "bench_loop.json"};
+const run::OutputKind kBenchVision{"bench vision", "vision.json"};
 
 // Sets a benchmark's --duration on `scenario`; one that holds no physics step times nothing.
 void SetBenchDuration(double duration_s, cosim::Scenario* scenario) {
@@ -53,7 +51,7 @@ void SetBenchDuration(double duration_s, cosim::Scenario* scenario) {
 }  // namespace
 
 int BenchSimCommand(const BenchSimOptions& options) {
-  CheckOut(options.out, kBenchSim);
+  CheckBenchOut(options.out, kBenchSim);
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario);
   SetBenchDuration(options.duration_s, &scenario);
   std::vector<double> rtf, steps_per_s;
@@ -75,28 +73,22 @@ int BenchSimCommand(const BenchSimOptions& options) {
   const double med_rtf = Median(rtf), med_steps = Median(steps_per_s);
   fmt::print("median: {:.0f} steps/s, real-time factor {:.2f}x on one core ({})\n", med_steps,
              med_rtf, MachineDescription());
-  if (options.out) {
-    StagedOutputDir staging(*options.out, kBenchSim);
-    nlohmann::json j = {{"benchmark", "sim"},
-                        {"scenario", scenario.name},
-                        {"sim_seconds_per_repeat", scenario.duration_s},
-                        {"repeats", options.repeat},
-                        {"dt_s", scenario.physics.dt_s},
-                        {"control_rate_hz", scenario.controller.rate_hz},
-                        {"median_steps_per_s", med_steps},
-                        {"median_real_time_factor", med_rtf},
-                        {"real_time_factors", rtf},
-                        {"status", last_status},
-                        {"machine", MachineDescription()},
-                        {"vfgrasp_version", VersionString()}};
-    std::ofstream(staging.path() / "bench_sim.json") << j.dump(2) << '\n';
-    staging.Commit();
-  }
+  if (options.out)
+    WriteBenchResult(*options.out, kBenchSim, "sim",
+                     {{"scenario", scenario.name},
+                      {"sim_seconds_per_repeat", scenario.duration_s},
+                      {"repeats", options.repeat},
+                      {"dt_s", scenario.physics.dt_s},
+                      {"control_rate_hz", scenario.controller.rate_hz},
+                      {"median_steps_per_s", med_steps},
+                      {"median_real_time_factor", med_rtf},
+                      {"real_time_factors", rtf},
+                      {"status", last_status}});
   return 0;
 }
 
 int BenchRenderCommand(const BenchRenderOptions& options) {
-  CheckOut(options.out, kBenchRender);
+  CheckBenchOut(options.out, kBenchRender);
   cosim::Scenario scenario = cosim::LoadScenario(options.scenario, options.overrides);
   if (!scenario.has_camera())
     throw vfg::ConfigError(scenario.file.string(), 0, "camera", "the scenario has no camera");
@@ -156,15 +148,10 @@ int BenchRenderCommand(const BenchRenderOptions& options) {
                        {"gl", b.gl}});
   }
   fmt::print("machine: {}\n", MachineDescription());
-  if (options.out) {
-    StagedOutputDir staging(*options.out, kBenchRender);
-    const nlohmann::json j = {
-        {"benchmark", "render"},           {"scenario", scenario.name},
-        {"frames", options.frames},        {"results", results},
-        {"machine", MachineDescription()}, {"vfgrasp_version", VersionString()}};
-    std::ofstream(staging.path() / "bench_render.json") << j.dump(2) << '\n';
-    staging.Commit();
-  }
+  if (options.out)
+    WriteBenchResult(
+        *options.out, kBenchRender, "render",
+        {{"scenario", scenario.name}, {"frames", options.frames}, {"results", results}});
   return 0;
 }
 
@@ -204,7 +191,7 @@ nlohmann::json RigFramesJson(const cosim::EpisodeSummary& s) {
 }  // namespace
 
 int BenchLoopCommand(const BenchLoopOptions& options) {
-  CheckOut(options.out, kBenchLoop);
+  CheckBenchOut(options.out, kBenchLoop);
   std::vector<std::string> overrides;
   if (options.rig)
     overrides.push_back("cameras=" + std::filesystem::absolute(*options.rig).string());
@@ -213,9 +200,7 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
   if (!scenario.has_camera())
     throw vfg::ConfigError(scenario.file.string(), 0, "camera",
                            "the loop benchmark needs a camera");
-  if (!options.roi.empty())
-    scenario.estimation.roi.mode =
-        options.roi == "off" ? cosim::RoiMode::kOff : cosim::RoiMode::kAuto;
+  if (options.roi) scenario.estimation.roi.mode = *options.roi;
   cosim::Episode episode(scenario);
   cosim::EpisodeOutputs outputs;
   outputs.record_cameras = true;
@@ -265,41 +250,35 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
   fmt::print("  without camera ({}): real-time factor {:.2f}; loop / without = {:.3f}\n",
              options.sim_scenario.filename().string(), sim.real_time_factor, ratio);
   fmt::print("machine: {}\n", MachineDescription());
-  if (options.out) {
-    StagedOutputDir staging(*options.out, kBenchLoop);
-    const nlohmann::json j = {
-        {"benchmark", "loop"},
-        {"scenario", scenario.name},
-        {"roi", EnumName(scenario.estimation.roi.mode)},
-        {"sim_time_s", s.sim_time_s},
-        {"wall_time_s", s.wall_time_s},
-        {"real_time_factor", s.real_time_factor},
-        {"camera_frames", s.camera_frames},
-        {"rig", options.rig ? options.rig->string() : ""},
-        {"rig_frames", RigFramesJson(s)},
-        {"capture_extents", CaptureExtentsJson(s)},
-        {"mean_region_fraction", region_fraction},
-        {"stage_wall_time_s",
-         {{"physics", st.physics},
-          {"control", st.control},
-          {"scene", st.scene},
-          {"render", st.render},
-          {"detect", st.detect},
-          {"pose", st.pose},
-          {"other", other}}},
-        {"without_camera",
-         {{"scenario", options.sim_scenario.string()}, {"real_time_factor", sim.real_time_factor}}},
-        {"loop_over_without_camera", ratio},
-        {"machine", MachineDescription()},
-        {"vfgrasp_version", VersionString()}};
-    std::ofstream(staging.path() / "bench_loop.json") << j.dump(2) << '\n';
-    staging.Commit();
-  }
+  if (options.out)
+    WriteBenchResult(*options.out, kBenchLoop, "loop",
+                     {{"scenario", scenario.name},
+                      {"roi", EnumName(scenario.estimation.roi.mode)},
+                      {"sim_time_s", s.sim_time_s},
+                      {"wall_time_s", s.wall_time_s},
+                      {"real_time_factor", s.real_time_factor},
+                      {"camera_frames", s.camera_frames},
+                      {"rig", options.rig ? options.rig->string() : ""},
+                      {"rig_frames", RigFramesJson(s)},
+                      {"capture_extents", CaptureExtentsJson(s)},
+                      {"mean_region_fraction", region_fraction},
+                      {"stage_wall_time_s",
+                       {{"physics", st.physics},
+                        {"control", st.control},
+                        {"scene", st.scene},
+                        {"render", st.render},
+                        {"detect", st.detect},
+                        {"pose", st.pose},
+                        {"other", other}}},
+                      {"without_camera",
+                       {{"scenario", options.sim_scenario.string()},
+                        {"real_time_factor", sim.real_time_factor}}},
+                      {"loop_over_without_camera", ratio}});
   return 0;
 }
 
 int BenchVisionCommand(const BenchVisionOptions& options) {
-  CheckOut(options.out, kBenchVision);
+  CheckBenchOut(options.out, kBenchVision);
   const cam::CameraConfig camera = cam::LoadCameraConfig(options.camera);
   const cam::VisionConfig vision = cam::LoadVisionConfig(options.vision);
   const cam::TagLayout tags = cam::LoadTagLayout(options.tags);
@@ -337,18 +316,16 @@ int BenchVisionCommand(const BenchVisionOptions& options) {
         if (!options.quiet) fmt::print(stderr, "{}\n", line);
       });
 
-  StagedOutputDir staging(options.out, kBenchVision);
-  nlohmann::json j = cam::ToJson(r);
-  j["machine"] = MachineDescription();
-  j["camera"] = options.camera.string();
-  j["vision"] = options.vision.string();
-  j["vfgrasp_version"] = VersionString();
-  std::ofstream(staging.path() / "vision.json") << j.dump(2) << '\n';
-  const std::string problem = RunPlotScript(
-      "plot_vision_benchmark.py",
-      {staging.path().string(), "renders=" + (staging.path() / "vision.json").string()});
-  if (!problem.empty()) fmt::print(stderr, "warning: figures not written: {}\n", problem);
-  staging.Commit();
+  nlohmann::json figures = cam::ToJson(r);
+  figures["camera"] = options.camera.string();
+  figures["vision"] = options.vision.string();
+  const auto plots = [](const std::filesystem::path& dir) {
+    const std::string problem = run::RunPlotScript(
+        "plot_vision_benchmark.py", {dir.string(), "renders=" + (dir / "vision.json").string()});
+    if (!problem.empty()) fmt::print(stderr, "warning: figures not written: {}\n", problem);
+  };
+  const std::filesystem::path target =
+      WriteBenchResult(options.out, kBenchVision, "", std::move(figures), plots);
   fmt::print("bench vision ({} images, {}):\n", r.clean.images, MachineDescription());
   fmt::print(
       "  clean: median {:.2f} mm / {:.3f} deg, p95 {:.2f} mm / {:.3f} deg, {} of {} measured\n",
@@ -359,8 +336,95 @@ int BenchVisionCommand(const BenchVisionOptions& options) {
   fmt::print("  detect + pose: median {:.2f} ms (detect {:.2f}, pose {:.2f}), p95 {:.2f} ms\n",
              r.median_detect_and_pose_ms, r.median_detect_ms, r.median_pose_ms,
              r.p95_detect_and_pose_ms);
-  fmt::print("  results in {}\n", staging.target().string());
+  fmt::print("  results in {}\n", target.string());
   return 0;
+}
+
+namespace {
+
+void BindBenchSimOptions(CLI::App* cmd, BenchSimOptions* o) {
+  cmd->add_option("--scenario", o->scenario, "Scenario to time")
+      ->check(ExistingFile())
+      ->capture_default_str();
+  cmd->add_option("--duration", o->duration_s, "Simulated seconds per repeat")
+      ->check(BenchSeconds())
+      ->capture_default_str();
+  cmd->add_option("--repeat", o->repeat, "Repeats (the median is reported)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "Folder for bench_sim.json");
+}
+
+void BindBenchRenderOptions(CLI::App* cmd, BenchRenderOptions* o) {
+  cmd->add_option("--scenario", o->scenario, "Scenario with a camera")
+      ->check(ExistingFile())
+      ->capture_default_str();
+  cmd->add_option("--frames", o->frames, "Frames timed per mode")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  cmd->add_option("--set", o->overrides,
+                  "Override a scenario field, e.g. --set scene.shadows=true (repeatable)");
+  cmd->add_option("--out", o->out, "Folder for bench_render.json");
+}
+
+void BindBenchLoopOptions(CLI::App* cmd, BenchLoopOptions* o) {
+  cmd->add_option("--scenario", o->scenario, "Scenario with a camera")
+      ->check(ExistingFile())
+      ->capture_default_str();
+  cmd->add_option("--sim-scenario", o->sim_scenario,
+                  "Camera-less scenario timed in the same run as the baseline (bench sim)")
+      ->check(ExistingFile())
+      ->capture_default_str();
+  cmd->add_option("--duration", o->duration_s, "Simulated seconds")
+      ->check(BenchSeconds())
+      ->capture_default_str();
+  AddEnumOption(cmd, "--roi", &o->roi,
+                "Region of interest: auto | off (default: the scenario's estimation.roi)");
+  cmd->add_option("--rig", o->rig,
+                  "Camera rig file replacing the scenario's cameras (e.g. assets/rigs/two.yaml); "
+                  "its record-only cameras render every frame")
+      ->check(ExistingFile());
+  cmd->add_option("--out", o->out, "Folder for bench_loop.json");
+}
+
+void BindBenchVisionOptions(CLI::App* cmd, BenchVisionOptions* o) {
+  cmd->add_option("--camera", o->camera, "Camera YAML")
+      ->check(ExistingFile())
+      ->capture_default_str();
+  cmd->add_option("--vision", o->vision, "Detector and gates YAML")
+      ->check(ExistingFile())
+      ->capture_default_str();
+  cmd->add_option("--object", o->object, "Object URDF")
+      ->check(ExistingFile())
+      ->capture_default_str();
+  cmd->add_option("--tags", o->tags, "Tag layout YAML")
+      ->check(ExistingFile())
+      ->capture_default_str();
+  cmd->add_option("--poses", o->poses_per_distance, "Object orientations per distance")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "Folder for vision.json and figures")->capture_default_str();
+  cmd->add_flag("--quiet,-q", o->quiet, "No progress lines");
+}
+
+}  // namespace
+
+void AddBenchCommands(CLI::App& app, CommandRun* chosen) {
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print their figures");
+  bench->require_subcommand(1);
+  AddCommand(*bench, "sim", "Physics + control steps per second and real-time factor",
+             BindBenchSimOptions, BenchSimCommand, chosen);
+  AddCommand(*bench, "render",
+             "Frames per second of the camera's view of a scenario (640x480, 1280x720)",
+             BindBenchRenderOptions, BenchRenderCommand, chosen);
+  AddCommand(*bench, "loop", "Real-time factor of the closed vision loop, split by stage",
+             BindBenchLoopOptions, BenchLoopCommand, chosen);
+  AddBenchSweepCommand(*bench, chosen);
+  AddBenchSweepCheckCommand(*bench, chosen);
+  AddBenchDatasetCommand(*bench, chosen);
+  AddCommand(*bench, "vision",
+             "Pose accuracy, occlusion/noise/blur robustness and speed on renders",
+             BindBenchVisionOptions, BenchVisionCommand, chosen);
 }
 
 }  // namespace vfg::app

@@ -1,15 +1,20 @@
 #pragma once
-// `vfgrasp bench sim [--scenario FILE] [--duration S] [--repeat N] [--out DIR]`
+// `vfgrasp bench sim [--scenario FILE] [--duration S] [--repeat N] [--out DIR]`, `bench render`,
+// `bench loop` and `bench vision`.
 
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "app/command.h"
+#include "cosim/roi_planner.h"
+#include "run/plot.h"
+
 namespace vfg::app {
 
 struct BenchSimOptions {
-  std::filesystem::path scenario;  ///< default experiments/paper_ground_truth.yaml
+  std::filesystem::path scenario = run::SourceRoot() / "experiments" / "paper_ground_truth.yaml";
   double duration_s = 10.0;
   int repeat = 3;
   std::optional<std::filesystem::path> out;  ///< writes bench_sim.json there
@@ -20,7 +25,8 @@ struct BenchSimOptions {
 int BenchSimCommand(const BenchSimOptions& options);
 
 struct BenchRenderOptions {
-  std::filesystem::path scenario;  ///< default experiments/paper_ground_truth.yaml (needs a camera)
+  /// Needs a camera.
+  std::filesystem::path scenario = run::SourceRoot() / "experiments" / "paper_ground_truth.yaml";
   std::vector<std::string> overrides;  ///< --set KEY=VALUE on the scenario (e.g. its lights)
   int frames = 300;
   std::optional<std::filesystem::path> out;  ///< writes bench_render.json there
@@ -31,11 +37,12 @@ struct BenchRenderOptions {
 int BenchRenderCommand(const BenchRenderOptions& options);
 
 struct BenchLoopOptions {
-  std::filesystem::path scenario;  ///< default experiments/fig4.yaml
-  /// The camera-less baseline timed in the same run (default experiments/paper_ground_truth.yaml).
-  std::filesystem::path sim_scenario;
+  std::filesystem::path scenario = run::SourceRoot() / "experiments" / "fig4.yaml";
+  /// The camera-less baseline timed in the same run.
+  std::filesystem::path sim_scenario =
+      run::SourceRoot() / "experiments" / "paper_ground_truth.yaml";
   double duration_s = 20.0;
-  std::string roi;  ///< "auto" | "off" replaces estimation.roi.mode; empty: the scenario's
+  std::optional<cosim::RoiMode> roi;  ///< replaces estimation.roi.mode; none: the scenario's
   /// A camera rig file (assets/rigs/) replacing the scenario's cameras; its record-only cameras
   /// render every frame too (as for a video), so their cost is in the figure.
   std::optional<std::filesystem::path> rig;
@@ -49,10 +56,10 @@ struct BenchLoopOptions {
 int BenchLoopCommand(const BenchLoopOptions& options);
 
 struct BenchVisionOptions {
-  std::filesystem::path camera;  ///< default assets/cameras/default.yaml
-  std::filesystem::path vision;  ///< default assets/vision/default.yaml
-  std::filesystem::path object;  ///< default assets/prism.urdf
-  std::filesystem::path tags;    ///< default assets/prism_tags.yaml
+  std::filesystem::path camera = run::SourceRoot() / "assets" / "cameras" / "default.yaml";
+  std::filesystem::path vision = run::SourceRoot() / "assets" / "vision" / "default.yaml";
+  std::filesystem::path object = run::SourceRoot() / "assets" / "prism.urdf";
+  std::filesystem::path tags = run::SourceRoot() / "assets" / "prism_tags.yaml";
   int poses_per_distance = 30;
   std::filesystem::path out = "results/bench_vision";  ///< vision.json and figures
   bool quiet = false;
@@ -61,5 +68,9 @@ struct BenchVisionOptions {
 /// Accuracy, robustness (occlusion, image border, noise, blur) and speed of the vision pipeline
 /// on OSMesa renders of the tagged prism with ground truth; writes vision.json and plots.
 int BenchVisionCommand(const BenchVisionOptions& options);
+
+/// Registers `vfgrasp bench` and its subcommands (sim, render, loop, sweep, sweep-check, dataset,
+/// vision; each bound to its options struct) on `app`.
+void AddBenchCommands(CLI::App& app, CommandRun* chosen);
 
 }  // namespace vfg::app

@@ -11,16 +11,18 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "app/bench_result.h"
+#include "app/cli.h"
 #include "app/machine.h"
-#include "app/output_dir.h"
-#include "app/progress.h"
-#include "app/version.h"
 #include "core/error.h"
 #include "core/files.h"
 #include "core/shard.h"
 #include "dataset/dataset_config.h"
 #include "dataset/dataset_folder.h"
 #include "dataset/dataset_generator.h"
+#include "run/output_dir.h"
+#include "run/progress.h"
+#include "run/version.h"
 
 namespace vfg::app {
 
@@ -35,7 +37,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const OutputKind kDatasetOutput{"dataset", dataset::kManifestFile};
+const run::OutputKind kDatasetOutput{"dataset", dataset::kManifestFile};
 
 void PrintTimes(const GenerationSummary& s) {
   const GenerationTimes& t = s.times;
@@ -74,14 +76,14 @@ void PrintStatuses(const GenerationSummary& s) {
 // Runs the shard's unfinished episodes into the shared folder `out`.
 int RunDatasetShard(const DatasetOptions& options, const DatasetConfig& config, const Shard& shard,
                     const fs::path& out) {
-  PrepareSharedOutputDir(out, kDatasetOutput);
-  std::unique_ptr<ProgressLine> progress;
+  run::PrepareSharedOutputDir(out, kDatasetOutput);
+  std::unique_ptr<run::ProgressLine> progress;
   GenerateOptions generate;
   generate.workers = options.workers;
-  generate.version = VersionString();
+  generate.version = run::VersionString();
   generate.shard = shard;
   generate.on_start = [&](int episodes) {
-    progress = std::make_unique<ProgressLine>(
+    progress = std::make_unique<run::ProgressLine>(
         fmt::format("dataset {} shard {}", config.name, shard.Text()),
         episodes * config.EpisodeDuration(), !options.quiet);
   };
@@ -109,9 +111,9 @@ int SubmitDataset(const DatasetOptions& options, const DatasetConfig& config, co
   ArrayJob job = ShardedArrayJob("dataset", config.name, options.config, out, options.slurm);
   job.episodes = config.episodes;
   ValidateSlurmJob(job, options.slurm);
-  PrepareSharedOutputDir(out, kDatasetOutput);
+  run::PrepareSharedOutputDir(out, kDatasetOutput);
   // The shared files and the plan now, so that `vfgrasp status` and the tasks find them.
-  const dataset::DatasetPlan plan = dataset::PrepareDataset(config, out, VersionString());
+  const dataset::DatasetPlan plan = dataset::PrepareDataset(config, out, run::VersionString());
   job.finished = [&](int e) { return dataset::SceneCommitted(out, plan, e); };
   return SubmitArray(job, options.slurm);
 }
@@ -123,7 +125,7 @@ int DatasetCommand(const DatasetOptions& options) {
   if (options.workers < 1 || options.workers > 64)
     throw vfg::Error(fmt::format("--workers {} must be in [1, 64]", options.workers));
   const fs::path out =
-      NormalizeOutputPath(options.out ? *options.out : fs::path("results") / config.name);
+      run::NormalizeOutputPath(options.out ? *options.out : fs::path("results") / config.name);
   const Shard shard = options.shard ? ParseShard(*options.shard) : Shard{};
   if ((options.slurm.enabled || options.shard) && options.force)
     throw vfg::Error("--force replaces a whole dataset; shards and --slurm add to a shared folder");
@@ -135,11 +137,11 @@ int DatasetCommand(const DatasetOptions& options) {
   if (options.shard) return RunDatasetShard(options, config, shard, out);
 
   const double total_s = config.episodes * config.EpisodeDuration();
-  StagedOutputDir staging(out, kDatasetOutput, options.force);
-  ProgressLine progress(fmt::format("dataset {}", config.name), total_s, !options.quiet);
+  run::StagedOutputDir staging(out, kDatasetOutput, options.force);
+  run::ProgressLine progress(fmt::format("dataset {}", config.name), total_s, !options.quiet);
   GenerateOptions generate;
   generate.workers = options.workers;
-  generate.version = VersionString();
+  generate.version = run::VersionString();
   generate.progress = [&](double done_s, std::int64_t frames) {
     progress.Update(done_s, fmt::format("{} images", frames));
   };
@@ -158,10 +160,10 @@ int DatasetCommand(const DatasetOptions& options) {
 
 int MergeDatasetCommand(const std::vector<fs::path>& shards, const std::optional<fs::path>& out_arg,
                         bool quiet) {
-  const fs::path out = NormalizeOutputPath(out_arg ? *out_arg : shards.front());
-  CheckOutputTarget(out, kDatasetOutput, false);
+  const fs::path out = run::NormalizeOutputPath(out_arg ? *out_arg : shards.front());
+  run::CheckOutputTarget(out, kDatasetOutput, false);
   const dataset::DatasetFolderState state = dataset::MergeDatasetFolders(
-      shards, out, [&] { PrepareSharedOutputDir(out, kDatasetOutput); });
+      shards, out, [&] { run::PrepareSharedOutputDir(out, kDatasetOutput); });
   if (!quiet) {
     if (state.complete)
       fmt::print("{}: complete dataset, {} episodes\n", out.string(), state.plan.episodes);
@@ -174,8 +176,8 @@ int MergeDatasetCommand(const std::vector<fs::path>& shards, const std::optional
 }
 
 int BenchDatasetCommand(const BenchDatasetOptions& options) {
-  const OutputKind kind{"bench dataset", "bench_dataset.json"};
-  if (options.out) CheckOutputTarget(NormalizeOutputPath(*options.out), kind, false);
+  const run::OutputKind kind{"bench dataset", "bench_dataset.json"};
+  CheckBenchOut(options.out, kind);
   if (options.episodes < 1 || options.duration_s <= 0.0)
     throw vfg::Error("bench dataset: --episodes must be >= 1 and --duration > 0");
   std::vector<std::string> overrides = {fmt::format("episodes={}", options.episodes),
@@ -199,7 +201,7 @@ int BenchDatasetCommand(const BenchDatasetOptions& options) {
     fs::remove_all(dir);
     GenerateOptions generate;
     generate.workers = workers;
-    generate.version = VersionString();
+    generate.version = run::VersionString();
     const GenerationSummary s = GenerateDataset(config, dir, generate);
     const double fps = static_cast<double>(s.frames) / s.wall_time_s;
     fmt::print("  {} worker{}: {} images in {:.2f} s = {:.1f} images/s\n", workers,
@@ -220,23 +222,69 @@ int BenchDatasetCommand(const BenchDatasetOptions& options) {
   fmt::print("  datasets written with {} worker counts are {}\nmachine: {}\n",
              options.workers.size(), identical ? "byte-identical" : "DIFFERENT",
              MachineDescription());
-  if (options.out) {
-    StagedOutputDir staging(*options.out, kind);
-    const nlohmann::json j = {{"benchmark", "dataset"},
-                              {"config", options.config.string()},
-                              {"episodes", config.episodes},
-                              {"episode_duration_s", config.EpisodeDuration()},
-                              {"save_every_k_frames", config.save_every_k_frames},
-                              {"width", k.width},
-                              {"height", k.height},
-                              {"results", results},
-                              {"identical", identical},
-                              {"machine", MachineDescription()},
-                              {"vfgrasp_version", VersionString()}};
-    std::ofstream(staging.path() / "bench_dataset.json") << j.dump(2) << '\n';
-    staging.Commit();
-  }
+  if (options.out)
+    WriteBenchResult(*options.out, kind, "dataset",
+                     {{"config", options.config.string()},
+                      {"episodes", config.episodes},
+                      {"episode_duration_s", config.EpisodeDuration()},
+                      {"save_every_k_frames", config.save_every_k_frames},
+                      {"width", k.width},
+                      {"height", k.height},
+                      {"results", results},
+                      {"identical", identical}});
   return identical ? 0 : 1;
+}
+
+namespace {
+
+void BindDatasetOptions(CLI::App* cmd, DatasetOptions* o) {
+  cmd->add_option("dataset", o->config, "Dataset YAML file")->required()->check(ExistingFile());
+  cmd->add_option("--out", o->out, "Output folder (default results/<dataset name>/)");
+  CLI::Option* workers =
+      cmd->add_option("--workers", o->workers, "Episodes generated at once (threads)")
+          ->check(CLI::Range(1, 64))
+          ->capture_default_str();
+  cmd->add_option("--shard", o->shard,
+                  "Generate the episodes with index i mod N into --out, shared with the other "
+                  "shards: i/N with 0 <= i < N");
+  cmd->add_flag("--quiet,-q", o->quiet, "No progress display or final report");
+  cmd->add_flag("--force", o->force,
+                "Replace an --out folder even if it does not hold a previous dataset");
+  AddSlurmOptions(cmd, &o->slurm);
+  workers->excludes("--slurm");
+}
+
+void BindBenchDatasetOptions(CLI::App* cmd, BenchDatasetOptions* o) {
+  cmd->add_option("--config", o->config, "Dataset file")
+      ->check(ExistingFile())
+      ->capture_default_str();
+  cmd->add_option("--episodes", o->episodes, "Episodes per timing")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--duration", o->duration_s, "Simulated seconds per episode")
+      ->check(BenchSeconds())
+      ->capture_default_str();
+  cmd->add_option("--every", o->save_every_k_frames,
+                  "Write every K-th camera frame (default: the file's)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--workers", o->workers, "Worker counts to time")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "Folder for bench_dataset.json");
+}
+
+}  // namespace
+
+void AddDatasetCommand(CLI::App& app, CommandRun* chosen) {
+  AddCommand(app, "dataset", "Generate a BOP dataset of randomised vision-in-the-loop episodes",
+             BindDatasetOptions, DatasetCommand, chosen);
+}
+
+void AddBenchDatasetCommand(CLI::App& bench, CommandRun* chosen) {
+  AddCommand(bench, "dataset",
+             "Dataset frames written per second (RGB, depth, masks, labels), 1 and 2 workers",
+             BindBenchDatasetOptions, BenchDatasetCommand, chosen);
 }
 
 }  // namespace vfg::app

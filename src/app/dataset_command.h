@@ -12,7 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "app/command.h"
 #include "app/slurm_submit.h"
+#include "run/plot.h"
 
 namespace vfg::app {
 
@@ -40,7 +42,7 @@ int MergeDatasetCommand(const std::vector<std::filesystem::path>& shards,
                         const std::optional<std::filesystem::path>& out, bool quiet);
 
 struct BenchDatasetOptions {
-  std::filesystem::path config;              ///< default experiments/dataset.yaml
+  std::filesystem::path config = run::SourceRoot() / "experiments" / "dataset.yaml";
   int episodes = 4;                          ///< episodes per timing (overrides the file's)
   double duration_s = 4.0;                   ///< simulated seconds per episode
   std::optional<int> save_every_k_frames;    ///< default: the file's
@@ -52,5 +54,10 @@ struct BenchDatasetOptions {
 /// count, with the stage split; checks that every worker count wrote the same bytes. Returns 0
 /// (1 if the datasets differ).
 int BenchDatasetCommand(const BenchDatasetOptions& options);
+
+/// Register `vfgrasp dataset` on `app` and `vfgrasp bench dataset` on `bench` (the arguments
+/// bound to their options structs).
+void AddDatasetCommand(CLI::App& app, CommandRun* chosen);
+void AddBenchDatasetCommand(CLI::App& bench, CommandRun* chosen);
 
 }  // namespace vfg::app

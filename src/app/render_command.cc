@@ -5,10 +5,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "app/cli.h"
 #include "app/image_io.h"
-#include "app/output_dir.h"
-#include "app/progress.h"
-#include "app/version.h"
 #include "camera/image_noise.h"
 #include "camera/render/renderer.h"
 #include "camera/tag_visibility.h"
@@ -17,6 +15,9 @@
 #include "cosim/episode.h"
 #include "cosim/scene_builder.h"
 #include "model/kinematics.h"
+#include "run/output_dir.h"
+#include "run/progress.h"
+#include "run/version.h"
 #include "sim/simulation.h"
 
 namespace vfg::app {
@@ -44,12 +45,12 @@ int RenderCommand(const RenderOptions& options) {
   const std::filesystem::path out = options.out ? *options.out
                                                 : std::filesystem::path("results") / scenario.name /
                                                       fmt::format("render_{:g}s", t);
-  StagedOutputDir staging(out, {"render", "render.json"}, options.force);
+  run::StagedOutputDir staging(out, {"render", "render.json"}, options.force);
   cam::Renderer renderer(scenario.main_camera().camera);
 
   // Step to T (at 0 the initial state).
-  ProgressLine progress(fmt::format("render {} at {:g} s", scenario.name, t), t,
-                        !options.quiet && t >= 2.0);
+  run::ProgressLine progress(fmt::format("render {} at {:g} s", scenario.name, t), t,
+                             !options.quiet && t >= 2.0);
   cosim::EpisodeOutputs outputs;
   outputs.progress = [&](double s) { progress.Update(s, fmt::format("t = {:.1f} s", s)); };
   episode.Reset(outputs);
@@ -81,13 +82,35 @@ int RenderCommand(const RenderOptions& options) {
                                {"tags", tags},
                                {"instance_ids", legend},
                                {"gl", renderer.gl_description()},
-                               {"vfgrasp_version", VersionString()}};
+                               {"vfgrasp_version", run::VersionString()}};
   std::ofstream(staging.path() / "render.json") << info.dump(2) << '\n';
   staging.Commit();
   if (!options.quiet)
     fmt::print("rendered {} at t = {:g} s into {}\n", scenario.name, t_state,
                staging.target().string());
   return 0;
+}
+
+namespace {
+
+void BindRenderOptions(CLI::App* cmd, RenderOptions* o) {
+  cmd->add_option("scenario", o->scenario, "Scenario YAML file (needs a camera)")
+      ->required()
+      ->check(ExistingFile());
+  cmd->add_option("--at", o->at_s, "Simulated time to render [s], in [0, duration_s]")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "Output folder (default results/<name>/render_<T>s/)");
+  cmd->add_option("--set", o->overrides, "Override a scenario field (repeatable)");
+  cmd->add_flag("--quiet,-q", o->quiet, "No progress display");
+  cmd->add_flag("--force", o->force,
+                "Replace an --out folder even if it does not hold a previous render");
+}
+
+}  // namespace
+
+void AddRenderCommand(CLI::App& app, CommandRun* chosen) {
+  AddCommand(app, "render", "Render the camera's view of a scenario at one instant",
+             BindRenderOptions, RenderCommand, chosen);
 }
 
 }  // namespace vfg::app

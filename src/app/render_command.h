@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "app/command.h"
+
 namespace vfg::app {
 
 struct RenderOptions {
@@ -21,5 +23,8 @@ struct RenderOptions {
 /// view and writes rgb.png, depth.png (false colour), mask.png (false colour), mask_ids.png
 /// (16-bit ids) and render.json (poses, tag visibility). Returns the exit code.
 int RenderCommand(const RenderOptions& options);
+
+/// Registers `vfgrasp render` (its arguments bound to a RenderOptions) on `app`.
+void AddRenderCommand(CLI::App& app, CommandRun* chosen);
 
 }  // namespace vfg::app

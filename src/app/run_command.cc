@@ -3,83 +3,12 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <fstream>
-
-#include "app/output_dir.h"
-#include "app/plot.h"
-#include "app/progress.h"
-#include "app/version.h"
-#include "core/files.h"
-#include "cosim/episode.h"
-#include "cosim/summary_json.h"
+#include "app/cli.h"
+#include "cosim/scenario.h"
+#include "run/output_dir.h"
+#include "run/run_scenario.h"
 
 namespace vfg::app {
-
-namespace {
-
-void WriteJson(const std::filesystem::path& file, const nlohmann::json& j) {
-  std::ofstream out(file);
-  out << j.dump(2) << '\n';
-  out.close();
-  if (!out) throw vfg::Error(vfg::WriteFailure(file));
-}
-
-// summary.json's links to the plots (each written by a script; a failed plot is noted).
-void AddPlots(const cosim::Scenario& scenario, const std::filesystem::path& dir,
-              nlohmann::json* summary_json) {
-  const std::string trace = (dir / "trace.csv").string();
-  const std::string problem = RunPlotScript(
-      "plot_run.py", {trace, (dir / "plot.png").string(), scenario.name,
-                      fmt::format("{}", scenario.termination.position_tolerance_m),
-                      fmt::format("{}", scenario.termination.attitude_tolerance_deg)});
-  std::error_code ignored;  // a failed script's half file (a full disk, ulimit -f) goes
-  (*summary_json)["plot"] = problem.empty() ? "plot.png" : "not written: " + problem;
-  if (!problem.empty()) std::filesystem::remove(dir / "plot.png", ignored);
-  if (!problem.empty()) spdlog::warn("plot not written: {}", problem);
-  if (!scenario.has_camera()) return;
-  const Eigen::Matrix3d& R_d = scenario.controller.R_d;
-  const std::string fig4 =
-      RunPlotScript("plot_fig4.py", {trace, (dir / "fig4.png").string(), scenario.name,
-                                     fmt::format("{}", scenario.controller.x_d.x()),
-                                     fmt::format("{},{},{}", R_d(0, 0), R_d(1, 0), R_d(2, 0))});
-  (*summary_json)["fig4"] = fig4.empty() ? "fig4.png" : "not written: " + fig4;
-  if (!fig4.empty()) std::filesystem::remove(dir / "fig4.png", ignored);
-  if (!fig4.empty()) spdlog::warn("fig4 not written: {}", fig4);
-}
-
-}  // namespace
-
-ScenarioRun RunScenarioInto(const cosim::Scenario& scenario, const std::filesystem::path& out,
-                            const RunWriteOptions& options, cosim::EpisodePlugins plugins) {
-  cosim::Episode episode(scenario, std::move(plugins));
-  StagedOutputDir staging(out, {"run", "manifest.json"}, options.force);
-  ScenarioRun run{{}, cosim::Trace(cosim::Episode::TraceColumns(scenario))};
-  ProgressLine progress(fmt::format("run {}", scenario.name), scenario.duration_s,
-                        options.progress && scenario.duration_s >= 2.0);
-  cosim::EpisodeOutputs outputs;
-  outputs.trace = &run.trace;
-  outputs.progress = [&](double t) { progress.Update(t, fmt::format("t = {:.1f} s", t)); };
-  const bool video = scenario.has_camera() && scenario.output.video && !options.no_video;
-  if (video) outputs.video_file = staging.path() / "camera.mp4";
-  run.summary = episode.Run(outputs);
-  progress.Finish();
-  if (video) CheckBelowFileSizeLimit(outputs.video_file);
-
-  run.trace.WriteCsv(staging.path() / "trace.csv");
-  const nlohmann::json manifest = {{"vfgrasp_version", VersionString()},
-                                   {"command", "run"},
-                                   {"seed", scenario.seed},
-                                   {"overrides", options.overrides},
-                                   {"scenario", cosim::ScenarioToJson(scenario)}};
-  WriteJson(staging.path() / "manifest.json", manifest);
-  nlohmann::json summary_json = cosim::SummaryToJson(run.summary);
-  summary_json["scenario"] = scenario.name;
-  if (scenario.output.plot) AddPlots(scenario, staging.path(), &summary_json);
-  if (video) summary_json["video"] = "camera.mp4";
-  WriteJson(staging.path() / "summary.json", summary_json);
-  staging.Commit();
-  return run;
-}
 
 int RunCommand(const RunOptions& options) {
   // Everything that can be wrong with the input is checked before anything is written.
@@ -89,9 +18,9 @@ int RunCommand(const RunOptions& options) {
   if (!options.quiet && scenario.controller.R_d_projection_residual > 0.0)
     spdlog::info("R_d projected onto SO(3) by SVD (the given matrix was {:.2e} from a rotation)",
                  scenario.controller.R_d_projection_residual);
-  const ScenarioRun run = RunScenarioInto(
+  const run::ScenarioRun result = run::RunScenarioInto(
       scenario, out, {!options.quiet, options.no_video, options.force, options.overrides});
-  const cosim::EpisodeSummary& summary = run.summary;
+  const cosim::EpisodeSummary& summary = result.summary;
 
   const bool ok = summary.status == cosim::RunStatus::kOk;
   if (!options.quiet) {  // quiet is quiet: the status is in the exit code and summary.json
@@ -103,9 +32,30 @@ int RunCommand(const RunOptions& options) {
         summary.grasp_kept ? "yes" : "no", summary.final_position_error_m * 1e3,
         summary.final_attitude_error_deg, summary.min_dr_m * 1e3, summary.max_dr_m * 1e3,
         summary.sim_time_s, summary.wall_time_s, summary.real_time_factor);
-    fmt::print("results in {}\n", NormalizeOutputPath(out).string());
+    fmt::print("results in {}\n", run::NormalizeOutputPath(out).string());
   }
   return ok ? 0 : 1;
+}
+
+namespace {
+
+void BindRunOptions(CLI::App* cmd, RunOptions* o) {
+  cmd->add_option("scenario", o->scenario, "Scenario YAML file")->required()->check(ExistingFile());
+  cmd->add_option("--out", o->out, "Output folder (default results/<scenario name>/)");
+  cmd->add_flag("--quiet,-q", o->quiet, "No progress display or final report");
+  cmd->add_flag("--no-video", o->no_video, "Do not write camera.mp4");
+  cmd->add_flag("--force", o->force,
+                "Replace an --out folder even if it does not hold a previous run result");
+  cmd->add_option("--set", o->overrides,
+                  "Override a scenario field, e.g. --set controller.finger_damping_scale=7 "
+                  "(repeatable)");
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, CommandRun* chosen) {
+  AddCommand(app, "run", "Run one scenario and write its results", BindRunOptions, RunCommand,
+             chosen);
 }
 
 }  // namespace vfg::app

@@ -12,10 +12,10 @@
 #include <sstream>
 
 #include "app/subprocess.h"
-#include "app/version.h"
 #include "core/error.h"
 #include "core/files.h"
 #include "core/path_name.h"
+#include "run/version.h"
 
 namespace vfg::app {
 
@@ -305,7 +305,7 @@ SlurmScripts BuildSlurmScripts(const ArrayJob& job, const SlurmOptions& o, int t
       "{common}"
       "exec {command}\n",
       fmt::arg("kind", job.kind), fmt::arg("title", job.name), fmt::arg("n", task_count),
-      fmt::arg("dir", job.dir.string()), fmt::arg("version", VersionString()),
+      fmt::arg("dir", job.dir.string()), fmt::arg("version", run::VersionString()),
       fmt::arg("name", name), fmt::arg("spec", s.array_spec), fmt::arg("logs", logs.string()),
       fmt::arg("cpus", o.cpus_per_task), fmt::arg("common", CommonDirectives(o)),
       fmt::arg("command", CommandLine(job.task_command, task_count)));

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli.h"
 #include "app/slurm_submit.h"
 #include "core/error.h"
 #include "core/files.h"
@@ -133,6 +134,21 @@ int StatusCommand(const StatusOptions& options) {
     fmt::print("  unreadable, counted as missing: {}\n", why);
   PrintSlurm(dir, s);
   return s.failed.empty() && s.missing.empty() ? 0 : 1;
+}
+
+namespace {
+
+void BindStatusOptions(CLI::App* cmd, StatusOptions* o) {
+  cmd->add_option("dir", o->dir, "Sweep or dataset folder")->required()->check(ExistingFolder());
+}
+
+}  // namespace
+
+void AddStatusCommand(CLI::App& app, CommandRun* chosen) {
+  AddCommand(app, "status",
+             "Episodes done, failed and missing in a sweep or dataset folder, its Slurm jobs, and "
+             "what to resubmit (exit 1 while some are not done)",
+             BindStatusOptions, StatusCommand, chosen);
 }
 
 }  // namespace vfg::app

@@ -5,6 +5,8 @@
 
 #include <filesystem>
 
+#include "app/command.h"
+
 namespace vfg::app {
 
 struct StatusOptions {
@@ -13,5 +15,8 @@ struct StatusOptions {
 
 /// Prints the folder's state. Returns 0 when every episode is done, 1 otherwise.
 int StatusCommand(const StatusOptions& options);
+
+/// Registers `vfgrasp status` (its argument bound to a StatusOptions) on `app`.
+void AddStatusCommand(CLI::App& app, CommandRun* chosen);
 
 }  // namespace vfg::app

@@ -9,14 +9,15 @@
 #include <memory>
 #include <sstream>
 
+#include "app/cli.h"
 #include "app/dataset_command.h"
 #include "app/machine.h"
-#include "app/output_dir.h"
-#include "app/plot.h"
-#include "app/progress.h"
-#include "app/version.h"
 #include "core/error.h"
 #include "dataset/dataset_folder.h"
+#include "run/output_dir.h"
+#include "run/plot.h"
+#include "run/progress.h"
+#include "run/version.h"
 #include "sweep/sweep_config.h"
 #include "sweep/sweep_results.h"
 #include "sweep/sweep_runner.h"
@@ -27,7 +28,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const OutputKind kSweepOutput{"sweep", "sweep.json"};
+const run::OutputKind kSweepOutput{"sweep", "sweep.json"};
 
 // results.csv from every finished episode, and the report once all of them are finished.
 // Returns whether all of them are.
@@ -38,7 +39,7 @@ bool WriteResults(const fs::path& out, const sweep::SweepConfig& config,
   int failed = 0;
   for (const auto& r : results) failed += r.summary.status == cosim::RunStatus::kError;
   if (results.size() == episodes.size()) {
-    const std::string problem = RunPlotScript("sweep_report.py", {out.string(), config.name});
+    const std::string problem = run::RunPlotScript("sweep_report.py", {out.string(), config.name});
     if (!problem.empty()) fmt::print(stderr, "warning: report not written: {}\n", problem);
   } else if (!quiet) {
     fmt::print("{} of {} episodes finished: report.md waits for the rest (rerun or merge shards)\n",
@@ -75,7 +76,7 @@ int SweepCommand(const SweepOptions& options) {
   const sweep::SweepConfig config = sweep::LoadSweepConfig(options.sweep);
   const std::vector<sweep::EpisodeSpec> episodes =
       options.smoke ? sweep::SmokeEpisodes(config) : sweep::EnumerateEpisodes(config);
-  const fs::path out = NormalizeOutputPath(
+  const fs::path out = run::NormalizeOutputPath(
       options.out ? *options.out
                   : fs::path("results") / (config.name + (options.smoke ? "_smoke" : "")));
   const Shard shard = options.shard ? ParseShard(*options.shard) : Shard{};
@@ -87,9 +88,9 @@ int SweepCommand(const SweepOptions& options) {
   }
   // Shared by shards and resumed in place, so never replaced; a folder holding other episodes is
   // refused before its sweep.json is rewritten.
-  PrepareSharedOutputDir(out, kSweepOutput);
+  run::PrepareSharedOutputDir(out, kSweepOutput);
   sweep::AdoptEpisodeFolders(out, episodes, options.slurm.enabled ? Shard{} : shard);
-  sweep::WriteSweepManifest(out, config, episodes, VersionString());
+  sweep::WriteSweepManifest(out, config, episodes, run::VersionString());
   if (options.slurm.enabled)
     return SubmitArray(SweepJob(options, config, episodes, out), options.slurm);
 
@@ -99,15 +100,15 @@ int SweepCommand(const SweepOptions& options) {
   runner.workers = options.workers;
   runner.shard = shard;
   runner.retry_errors = !options.no_retry;
-  std::unique_ptr<ProgressLine> progress;
+  std::unique_ptr<run::ProgressLine> progress;
   int skipped = -1;
   const auto start = std::chrono::steady_clock::now();
   const sweep::RunReport report =
       sweep::RunEpisodes(config, episodes, runner, [&](const sweep::RunProgress& p) {
         if (skipped < 0) {
           skipped = p.skipped;
-          progress = std::make_unique<ProgressLine>(fmt::format("sweep {}", config.name),
-                                                    p.total - p.skipped, !options.quiet);
+          progress = std::make_unique<run::ProgressLine>(fmt::format("sweep {}", config.name),
+                                                         p.total - p.skipped, !options.quiet);
         }
         progress->Update(p.finished - skipped,
                          fmt::format("{}/{} episodes, {} failed", p.finished, p.total, p.failed));
@@ -231,10 +232,11 @@ int MergeCommand(const MergeOptions& options) {
         fmt::format("merge: {} is neither a sweep folder (sweep.json) nor a dataset "
                     "folder ({} or {})",
                     options.shards.front().string(), dataset::kManifestFile, dataset::kPlanFile));
-  const fs::path out = NormalizeOutputPath(options.out ? *options.out : options.shards.front());
+  const fs::path out =
+      run::NormalizeOutputPath(options.out ? *options.out : options.shards.front());
   sweep::CheckShardEpisodes(options.shards);
   // Shared by shards and resumed in place, so never replaced.
-  PrepareSharedOutputDir(out, kSweepOutput);
+  run::PrepareSharedOutputDir(out, kSweepOutput);
   const fs::path sweep_file = sweep::MergeShards(options.shards, out);
   const sweep::SweepConfig config = sweep::LoadSweepConfig(sweep_file);
   // Merged shards of a --smoke run hold the smoke list; use whichever list the shards recorded.
@@ -247,10 +249,77 @@ int MergeCommand(const MergeOptions& options) {
   // the folder holds episodes of neither list, which the results then count as missing).
   try {
     if (sweep::AdoptEpisodeFolders(out, episodes, Shard{}) > 0)
-      sweep::WriteSweepManifest(out, config, episodes, VersionString());
+      sweep::WriteSweepManifest(out, config, episodes, run::VersionString());
   } catch (const vfg::Error&) {
   }
   return WriteResults(out, config, episodes, options.quiet) ? 0 : 1;
+}
+
+namespace {
+
+void BindSweepOptions(CLI::App* cmd, SweepOptions* o) {
+  cmd->add_option("sweep", o->sweep, "Sweep YAML file")->required()->check(ExistingFile());
+  cmd->add_option("--out", o->out, "Output folder (default results/<sweep name>/)");
+  CLI::Option* workers = cmd->add_option("--workers", o->workers, "Episodes run at once")
+                             ->check(CLI::Range(1, 64))
+                             ->capture_default_str();
+  cmd->add_option("--shard", o->shard, "Run every N-th episode: i/N with 0 <= i < N");
+  cmd->add_flag("--smoke", o->smoke, "A few short episodes, to check the sweep end to end");
+  cmd->add_flag("--quiet,-q", o->quiet, "No progress display");
+  cmd->add_flag("--no-retry", o->no_retry,
+                "On resume, keep episodes that ended in 'error' instead of running them again");
+  AddSlurmOptions(cmd, &o->slurm);
+  workers->excludes("--slurm");
+}
+
+void BindMergeOptions(CLI::App* cmd, MergeOptions* o) {
+  cmd->add_option("shards", o->shards, "Shard folders")->required()->check(ExistingFolder());
+  cmd->add_option("--out", o->out, "Merged folder (default: the first shard folder)");
+  cmd->add_flag("--quiet,-q", o->quiet, "No summary line");
+}
+
+void BindBenchSweepOptions(CLI::App* cmd, BenchSweepOptions* o) {
+  cmd->add_option("--sweep", o->sweep, "Sweep file")->check(ExistingFile())->capture_default_str();
+  cmd->add_option("--episodes", o->episodes, "Episodes per run")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--duration", o->duration_s, "Simulated seconds per episode")
+      ->check(BenchSeconds())
+      ->capture_default_str();
+}
+
+void BindBenchSweepCheckOptions(CLI::App* cmd, BenchSweepCheckOptions* o) {
+  cmd->add_option("--base", o->base, "Base scenario of the grid")
+      ->check(ExistingFile())
+      ->capture_default_str();
+  cmd->add_option("--episodes", o->episodes, "Episodes of the grid checked")
+      ->check(CLI::Range(400, 100000))
+      ->capture_default_str();
+}
+
+}  // namespace
+
+void AddSweepCommand(CLI::App& app, CommandRun* chosen) {
+  AddCommand(app, "sweep",
+             "Run a sweep of episodes (parallel, resumable, shardable) and report on it",
+             BindSweepOptions, SweepCommand, chosen);
+}
+
+void AddMergeCommand(CLI::App& app, CommandRun* chosen) {
+  AddCommand(app, "merge",
+             "Join the shard folders of one sweep or one dataset (exit 1 while some are missing)",
+             BindMergeOptions, MergeCommand, chosen);
+}
+
+void AddBenchSweepCommand(CLI::App& bench, CommandRun* chosen) {
+  AddCommand(bench, "sweep", "Episodes per minute of a sweep with 1 and 2 workers",
+             BindBenchSweepOptions, BenchSweepCommand, chosen);
+}
+
+void AddBenchSweepCheckCommand(CLI::App& bench, CommandRun* chosen) {
+  AddCommand(bench, "sweep-check",
+             "Time to load and check a 10000-episode sweep grid and to refuse 10^6",
+             BindBenchSweepCheckOptions, BenchSweepCheckCommand, chosen);
 }
 
 }  // namespace vfg::app

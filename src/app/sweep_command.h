@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "app/command.h"
 #include "app/slurm_submit.h"
+#include "run/plot.h"
 
 namespace vfg::app {
 
@@ -38,22 +40,29 @@ struct MergeOptions {
 int MergeCommand(const MergeOptions& options);
 
 struct BenchSweepOptions {
-  std::filesystem::path sweep;  ///< default experiments/occlusion_sweep.yaml
-  int episodes = 8;             ///< spread over the sweep's list
-  double duration_s = 10.0;     ///< per episode
+  std::filesystem::path sweep = run::SourceRoot() / "experiments" / "occlusion_sweep.yaml";
+  int episodes = 8;          ///< spread over the sweep's list
+  double duration_s = 10.0;  ///< per episode
 };
 
 /// Episodes per minute of a sweep with 1 and 2 workers (runs into temporary folders).
 int BenchSweepCommand(const BenchSweepOptions& options);
 
 struct BenchSweepCheckOptions {
-  std::filesystem::path base;  ///< default experiments/fig4.yaml
-  int episodes = 10000;        ///< the grid checked (4 controllers x outage lengths x noise)
+  std::filesystem::path base = run::SourceRoot() / "experiments" / "fig4.yaml";
+  int episodes = 10000;  ///< the grid checked (4 controllers x outage lengths x noise)
 };
 
 /// How long loading and checking a sweep takes: a grid of `episodes` distinct episodes over
 /// `base` (every one checked), and the refusal of a 10^6-episode grid (over kMaxSweepEpisodes).
 /// Writes its sweep files into a temporary folder and removes it.
 int BenchSweepCheckCommand(const BenchSweepCheckOptions& options);
+
+/// Register `vfgrasp sweep` and `vfgrasp merge` on `app`, `vfgrasp bench sweep` and
+/// `bench sweep-check` on `bench` (the arguments bound to their options structs).
+void AddSweepCommand(CLI::App& app, CommandRun* chosen);
+void AddMergeCommand(CLI::App& app, CommandRun* chosen);
+void AddBenchSweepCommand(CLI::App& bench, CommandRun* chosen);
+void AddBenchSweepCheckCommand(CLI::App& bench, CommandRun* chosen);
 
 }  // namespace vfg::app

@@ -4,7 +4,6 @@
 
 #include <cmath>
 
-#include "app/run_command.h"
 #include "callback.h"
 #include "cosim/camera_view.h"
 #include "cosim/episode.h"
@@ -13,6 +12,7 @@
 #include "py_controller.h"
 #include "py_estimator.h"
 #include "python_module.h"
+#include "run/run_scenario.h"
 #include "scenario_handle.h"
 
 namespace vfg::python {
@@ -238,14 +238,14 @@ py::dict Run(const ScenarioHandle& sc, const py::object& out, const py::object& 
     return RunResult(summary, trace);
   }
   const std::string dir = PathFromPython(out, "run(out)");
-  app::RunWriteOptions options;
+  run::RunWriteOptions options;
   options.progress = false;
   options.no_video = !video;
   options.force = force;
   options.overrides = sc.overrides;
-  const app::ScenarioRun run = WithoutGil(
-      [&] { return app::RunScenarioInto(sc.scenario, dir, options, std::move(plugins)); }, ignore);
-  return RunResult(run.summary, run.trace);
+  const run::ScenarioRun written = WithoutGil(
+      [&] { return run::RunScenarioInto(sc.scenario, dir, options, std::move(plugins)); }, ignore);
+  return RunResult(written.summary, written.trace);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "app/output_dir.h"
+#include "run/output_dir.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -14,7 +14,7 @@
 #include "core/error.h"
 #include "support/paper_fixture.h"
 
-namespace vfg::app {
+namespace vfg::run {
 namespace {
 
 namespace fs = std::filesystem;
@@ -273,4 +273,4 @@ TEST(StagedOutputDir, FollowsALinkToAFolderAndRefusesOtherLinks) {
 }
 
 }  // namespace
-}  // namespace vfg::app
+}  // namespace vfg::run

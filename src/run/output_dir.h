@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <string>
 
-namespace vfg::app {
+namespace vfg::run {
 
 /// Name of the marker file in every result folder; it holds the command that wrote the folder.
 inline constexpr const char* kResultMarker = ".vfgrasp-result";
@@ -80,4 +80,4 @@ class StagedOutputDir {
   int signal_slot_ = -1;  // where a stop signal finds the staging folder
 };
 
-}  // namespace vfg::app
+}  // namespace vfg::run

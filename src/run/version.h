@@ -3,8 +3,8 @@
 
 #include <string>
 
-namespace vfg::app {
+namespace vfg::run {
 
 std::string VersionString();
 
-}  // namespace vfg::app
+}  // namespace vfg::run

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace vfg::app {
+namespace vfg::run {
 
 /// Runs experiments/plots/<script> with `args`. Returns "" on success, else what went wrong
 /// (a plot failure never invalidates a run; the caller reports it).
@@ -14,4 +14,4 @@ std::string RunPlotScript(const std::string& script, const std::vector<std::stri
 /// Root of the source tree (assets/, experiments/), compiled in at configure time.
 std::filesystem::path SourceRoot();
 
-}  // namespace vfg::app
+}  // namespace vfg::run

@@ -1,4 +1,4 @@
-#include "app/output_dir.h"
+#include "run/output_dir.h"
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -19,7 +19,7 @@
 #include "core/error.h"
 #include "core/files.h"
 
-namespace vfg::app {
+namespace vfg::run {
 
 namespace fs = std::filesystem;
 
@@ -381,4 +381,4 @@ void StagedOutputDir::Commit() {
   Unregister(&old_slot);
 }
 
-}  // namespace vfg::app
+}  // namespace vfg::run

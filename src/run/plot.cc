@@ -1,4 +1,4 @@
-#include "app/plot.h"
+#include "run/plot.h"
 
 #include <fmt/format.h>
 #include <spawn.h>
@@ -8,7 +8,7 @@
 
 extern char** environ;
 
-namespace vfg::app {
+namespace vfg::run {
 
 std::filesystem::path SourceRoot() {
   if (const char* env = std::getenv("VFGRASP_SOURCE_ROOT")) return env;
@@ -35,4 +35,4 @@ std::string RunPlotScript(const std::string& script, const std::vector<std::stri
   return "";
 }
 
-}  // namespace vfg::app
+}  // namespace vfg::run

@@ -1,11 +1,11 @@
-#include "app/progress.h"
+#include "run/progress.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <cstdio>
 
-namespace vfg::app {
+namespace vfg::run {
 
 ProgressLine::ProgressLine(std::string label, double total, bool enabled)
     : label_(std::move(label)),
@@ -41,4 +41,4 @@ void ProgressLine::Finish() {
   open_ = false;
 }
 
-}  // namespace vfg::app
+}  // namespace vfg::run

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <string>
 
-namespace vfg::app {
+namespace vfg::run {
 
 class ProgressLine {
  public:
@@ -28,4 +28,4 @@ class ProgressLine {
   std::chrono::steady_clock::time_point start_;
 };
 
-}  // namespace vfg::app
+}  // namespace vfg::run
