@@ -176,10 +176,6 @@ nlohmann::json CaptureExtentsJson(const cosim::EpisodeSummary& s) {
   return j;
 }
 
-}  // namespace
-
-namespace {
-
 // Each camera of the rig: name, role, frames rendered.
 nlohmann::json RigFramesJson(const cosim::EpisodeSummary& s) {
   nlohmann::json out = nlohmann::json::array();
@@ -188,10 +184,8 @@ nlohmann::json RigFramesJson(const cosim::EpisodeSummary& s) {
   return out;
 }
 
-}  // namespace
-
-int BenchLoopCommand(const BenchLoopOptions& options) {
-  CheckBenchOut(options.out, kBenchLoop);
+// The loop benchmark's scenario: its --rig, --duration and --roi applied; it needs a camera.
+cosim::Scenario LoopScenario(const BenchLoopOptions& options) {
   std::vector<std::string> overrides;
   if (options.rig)
     overrides.push_back("cameras=" + std::filesystem::absolute(*options.rig).string());
@@ -201,6 +195,31 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
     throw vfg::ConfigError(scenario.file.string(), 0, "camera",
                            "the loop benchmark needs a camera");
   if (options.roi) scenario.estimation.roi.mode = *options.roi;
+  return scenario;
+}
+
+// The wall time of each stage of the loop: seconds, share and time per step or frame.
+void PrintLoopStages(const cosim::EpisodeSummary& s, double other) {
+  const cosim::StageTimes& st = s.stage_times;
+  const auto row = [&](const char* name, double t, std::int64_t count, const char* per) {
+    fmt::print("  {:<9} {:7.2f} s  {:5.1f} %  {:7.3f} ms per {}\n", name, t,
+               100 * t / s.wall_time_s,
+               1e3 * t / static_cast<double>(std::max<std::int64_t>(1, count)), per);
+  };
+  row("physics", st.physics, s.physics_steps, "step");
+  row("control", st.control, s.control_steps, "update");
+  row("scene", st.scene, s.camera_frames, "frame");
+  row("render", st.render, s.camera_frames, "frame");
+  row("detect", st.detect, s.camera_frames, "frame");
+  row("pose", st.pose, s.camera_frames, "frame");
+  fmt::print("  other     {:7.2f} s  {:5.1f} %\n", other, 100 * other / s.wall_time_s);
+}
+
+}  // namespace
+
+int BenchLoopCommand(const BenchLoopOptions& options) {
+  CheckBenchOut(options.out, kBenchLoop);
+  const cosim::Scenario scenario = LoopScenario(options);
   cosim::Episode episode(scenario);
   cosim::EpisodeOutputs outputs;
   outputs.record_cameras = true;
@@ -223,18 +242,7 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
       fmt::print(" {} ({}, {} frames)", c.name, EnumName(c.role), c.frames);
     fmt::print("\n");
   }
-  const auto row = [&](const char* name, double t, std::int64_t count, const char* per) {
-    fmt::print("  {:<9} {:7.2f} s  {:5.1f} %  {:7.3f} ms per {}\n", name, t,
-               100 * t / s.wall_time_s,
-               1e3 * t / static_cast<double>(std::max<std::int64_t>(1, count)), per);
-  };
-  row("physics", st.physics, s.physics_steps, "step");
-  row("control", st.control, s.control_steps, "update");
-  row("scene", st.scene, s.camera_frames, "frame");
-  row("render", st.render, s.camera_frames, "frame");
-  row("detect", st.detect, s.camera_frames, "frame");
-  row("pose", st.pose, s.camera_frames, "frame");
-  fmt::print("  other     {:7.2f} s  {:5.1f} %\n", other, 100 * other / s.wall_time_s);
+  PrintLoopStages(s, other);
   const std::int64_t regions = s.capture_extents.contains(cosim::CaptureExtent::kRegion)
                                    ? s.capture_extents.at(cosim::CaptureExtent::kRegion)
                                    : 0;

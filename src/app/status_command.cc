@@ -4,14 +4,17 @@
 
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "app/cli.h"
 #include "app/slurm_submit.h"
+#include "core/enum_names.h"
 #include "core/error.h"
 #include "core/files.h"
+#include "cosim/episode.h"
 #include "dataset/dataset_folder.h"
 
 namespace vfg::app {
@@ -36,6 +39,16 @@ nlohmann::json ReadJson(const fs::path& file) {
   }
 }
 
+// The run status an episode's summary.json records; one it does not name is no result.
+cosim::RunStatus RecordedStatus(const fs::path& summary) {
+  const std::string name = ReadJson(summary).at("status").get<std::string>();
+  const std::optional<cosim::RunStatus> status = ParseEnum<cosim::RunStatus>(name);
+  if (!status)
+    throw Error(fmt::format("{}: key 'status' must be one of {}, got '{}'", summary.string(),
+                            EnumNameList<cosim::RunStatus>(), name));
+  return *status;
+}
+
 // A sweep folder: the ids of sweep.json against each episode folder's params.json.
 ListState SweepState(const fs::path& dir) {
   const nlohmann::json manifest = ReadJson(dir / "sweep.json");
@@ -50,7 +63,7 @@ ListState SweepState(const fs::path& dir) {
       // An unreadable episode is no result: counted as missing, and named.
       try {
         const std::string id = ReadJson(params).at("id").get<std::string>();
-        finished[id] = ReadJson(summary).value("status", std::string()) == "error";
+        finished[id] = RecordedStatus(summary) == cosim::RunStatus::kError;
       } catch (const Error& e) {
         unreadable.push_back(e.what());
       } catch (const std::exception& e) {

@@ -39,7 +39,7 @@ int GreetCommand(const GreetOptions& o) {
 }
 
 // Parses `args` with a fresh `test greet` command tree; returns ParseAndRun's exit code.
-int Run(std::vector<std::string> args, std::string* help = nullptr) {
+int Greet(std::vector<std::string> args, std::string* help = nullptr) {
   CLI::App app{"test"};
   app.require_subcommand(1);
   CommandRun chosen;
@@ -53,30 +53,30 @@ int Run(std::vector<std::string> args, std::string* help = nullptr) {
 
 TEST(CliTest, DefaultsComeFromTheOptionsStruct) {
   std::string help;
-  EXPECT_EQ(Run({"greet"}, &help), 20);
+  EXPECT_EQ(Greet({"greet"}, &help), 20);
   EXPECT_NE(help.find("--times INT:INT in [1 - 9]=2"), std::string::npos) << help;
   EXPECT_NE(help.find("name TEXT=world"), std::string::npos) << help;
 }
 
 TEST(CliTest, AnAddedOptionParsesIntoItsMember) {
-  EXPECT_EQ(Run({"greet", "--times", "7"}), 70);
-  EXPECT_EQ(Run({"greet", "--times=3", "you"}), 130);
+  EXPECT_EQ(Greet({"greet", "--times", "7"}), 70);
+  EXPECT_EQ(Greet({"greet", "--times=3", "you"}), 130);
 }
 
 TEST(CliTest, EnumOptionsReadTheEnumsNameTable) {
-  EXPECT_EQ(Run({"greet", "--roi", "off"}), 20 + EnumCode(cosim::RoiMode::kOff) + 1);
-  EXPECT_EQ(Run({"greet", "--roi", "auto"}), 20 + EnumCode(cosim::RoiMode::kAuto) + 1);
+  EXPECT_EQ(Greet({"greet", "--roi", "off"}), 20 + EnumCode(cosim::RoiMode::kOff) + 1);
+  EXPECT_EQ(Greet({"greet", "--roi", "auto"}), 20 + EnumCode(cosim::RoiMode::kAuto) + 1);
   std::string help;
-  Run({"greet"}, &help);
+  Greet({"greet"}, &help);
   EXPECT_NE(help.find("--roi TEXT:{auto,off}"), std::string::npos) << help;
 }
 
 TEST(CliTest, BadInputAndCommandErrorsExitWithTwo) {
-  EXPECT_EQ(Run({"greet", "--times", "0"}), 2);
-  EXPECT_EQ(Run({"greet", "--roi", "on"}), 2);
-  EXPECT_EQ(Run({"greet", "--no-such-option"}), 2);
-  EXPECT_EQ(Run({"gret"}), 2);  // an unknown subcommand
-  EXPECT_EQ(Run({"greet", "--fail"}), 2);
+  EXPECT_EQ(Greet({"greet", "--times", "0"}), 2);
+  EXPECT_EQ(Greet({"greet", "--roi", "on"}), 2);
+  EXPECT_EQ(Greet({"greet", "--no-such-option"}), 2);
+  EXPECT_EQ(Greet({"gret"}), 2);  // an unknown subcommand
+  EXPECT_EQ(Greet({"greet", "--fail"}), 2);
 }
 
 }  // namespace
