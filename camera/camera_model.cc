@@ -113,7 +113,7 @@ CameraConfig ParseCameraConfig(const vfg::ConfigNode& node) {
   c.intrinsics = ParseIntrinsics(node.Child("intrinsics"));
   if (auto d = node.MaybeChild("distortion")) ReadFields(*d, c.distortion);
   if (auto t = node.MaybeChild("timing")) ReadFields(*t, c.timing);
-  if (auto r = node.MaybeChild("realism")) ReadListedFields(*r, c.realism);
+  if (auto r = node.MaybeChild("realism")) ReadFields(*r, c.realism);
   if (auto clip = node.MaybeChild("clip")) {
     c.near_m = clip->Get<double>("near", c.near_m);
     c.far_m = clip->Get<double>("far", c.far_m);
@@ -131,22 +131,6 @@ CameraMount ParseCameraMount(const vfg::ConfigNode& node, const CameraMount& bas
   mount.pose = ParsePose(node.Child("pose"));
   node.Finish();
   return mount;
-}
-
-CameraTiming ParseCameraTiming(const vfg::ConfigNode& t, const CameraTiming& base) {
-  CameraTiming timing = base;
-  ReadFields(t, timing);
-  return timing;
-}
-
-ImageRealism ParseImageRealism(const vfg::ConfigNode& r, const ImageRealism& base,
-                               TimeUs exposure_us) {
-  ImageRealism realism = base;
-  ReadListedFields(r, realism);
-  r.Require(realism.blur_subframes == 1 || exposure_us > 0, "blur_subframes",
-            "blur_subframes > 1 needs timing.exposure_s > 0");
-  r.Finish();
-  return realism;
 }
 
 CameraConfig LoadCameraConfig(const std::filesystem::path& file) {

@@ -146,12 +146,6 @@ CameraConfig ParseCameraConfig(const vfg::ConfigNode& node);
 /// plus look_at/up or rotation). Used by camera files and by scenarios that move the camera.
 CameraMount ParseCameraMount(const vfg::ConfigNode& node, const CameraMount& base);
 
-/// Reads a `timing:` mapping over `base` (keys not given keep their value).
-CameraTiming ParseCameraTiming(const vfg::ConfigNode& node, const CameraTiming& base);
-/// Reads a `realism:` mapping over `base`; `exposure_us` is the camera's (for the blur check).
-ImageRealism ParseImageRealism(const vfg::ConfigNode& node, const ImageRealism& base,
-                               TimeUs exposure_us);
-
 /// Loads and validates a camera YAML file.
 CameraConfig LoadCameraConfig(const std::filesystem::path& file);
 

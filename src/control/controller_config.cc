@@ -24,9 +24,7 @@ ControllerConfig PaperTable2() {
 
 GraspGains ControllerConfig::Gains(const model::HandArmModel& model) const {
   GraspGains g;
-  g.f_d = f_d;
-  g.K_p = K_p;
-  g.K_o = K_o;
+  static_cast<GainValues&>(g) = *this;
   g.damping = damping;
   const int arm = model::kArmGroup.size;
   g.damping.head(arm) *= arm_damping_scale;

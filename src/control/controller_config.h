@@ -14,11 +14,8 @@
 
 namespace vfg::control {
 
-struct ControllerConfig {
+struct ControllerConfig : GainValues {
   double rate_hz = 1000.0;  ///< control rate; torques are held between updates
-  double f_d = 10.0;
-  double K_p = 4.762;
-  double K_o = 0.238;
   /// Joint damping C per group in joint order: arm (5), thumb (5), finger 2 (4), finger 3 (4).
   Eigen::VectorXd damping;
   /// Deviations from Table 2: multipliers on the arm's and on all fingers' damping.
@@ -43,9 +40,7 @@ struct ControllerConfig {
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("rate_hz", s.rate_hz, AboveUpTo(0, 1e5, "Hz"));
-    v("f_d", s.f_d, Above(0, "N"));
-    v("K_p", s.K_p, AtLeast(0));
-    v("K_o", s.K_o, AtLeast(0));
+    GainValues::Fields(s, v);
     v("arm_damping_scale", s.arm_damping_scale, AtLeast(0));
     v("finger_damping_scale", s.finger_damping_scale, AtLeast(0));
     v("x_d", s.x_d);

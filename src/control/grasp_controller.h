@@ -13,16 +13,29 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "core/field_list.h"
 #include "model/hand_arm_model.h"
 #include "model/kinematics.h"
 
 namespace vfg::control {
 
-/// Gains and damping (Table 2) plus the fingertip radii r_i.
-struct GraspGains {
-  double f_d = 10.0;          ///< desired grasping force [N]
-  double K_p = 4.762;         ///< position gain
-  double K_o = 0.238;         ///< attitude gain
+/// The scalar gains of Table 2. Its field list names each once: a scenario's `controller:` reads
+/// and echoes them, the Python module shows them; a new gain is one line here (+ its use).
+struct GainValues {
+  double f_d = 10.0;   ///< desired grasping force [N]
+  double K_p = 4.762;  ///< position gain
+  double K_o = 0.238;  ///< attitude gain
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("f_d", s.f_d, Above(0, "N"));
+    v("K_p", s.K_p, AtLeast(0));
+    v("K_o", s.K_o, AtLeast(0));
+  }
+};
+
+/// The gains, damping (Table 2) and the fingertip radii r_i.
+struct GraspGains : GainValues {
   Eigen::VectorXd damping;    ///< diagonal of C, one per joint [N m s/rad]
   std::vector<double> radii;  ///< fingertip radii r_i [m]
 };

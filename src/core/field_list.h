@@ -296,6 +296,14 @@ void ReadFields(const ConfigNode& node, S& s) {
   node.Finish();
 }
 
+/// `base` with the keys `node` gives read over it (as ReadFields: checked, unknown keys refused),
+/// e.g. a scenario changing some of its camera file's timing.
+template <class S>
+S ReadFieldsOver(const ConfigNode& node, S base) {
+  ReadFields(node, base);
+  return base;
+}
+
 /// Checks every field of `s` and its Check; throws vfg::Error "path.key = value: reason".
 template <class S>
 void ValidateFields(const S& s, const std::string& path) {

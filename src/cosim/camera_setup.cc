@@ -72,8 +72,6 @@ std::vector<CameraSetup> ParseCameras(const vfg::ConfigNode& root) {
 void CameraSetup::Check(FieldChecker& c) const {
   c.Require(IsCameraName(name), "name",
             "must be 1 to 32 characters of a-z, 0-9 and _ (it names trace columns)");
-  c.Require(camera.realism.blur_subframes == 1 || camera.timing.exposure_us > 0, "realism",
-            "blur_subframes > 1 needs an exposure (timing.exposure_s > 0)");
   c.Require(look_at_path.empty() || camera.mount.link.empty(), "look_at_path",
             "a look-at path needs a camera fixed in the world");
 }
@@ -83,10 +81,9 @@ CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
   ReadListedFields(node, s);
   s.camera = cam::LoadCameraConfig(s.model_file);
   // The scenario may change the camera file's timing and image realism (sweeps vary them).
-  if (auto t = node.MaybeChild("timing"))
-    s.camera.timing = cam::ParseCameraTiming(*t, s.camera.timing);
-  if (auto r = node.MaybeChild("realism"))
-    s.camera.realism = cam::ParseImageRealism(*r, s.camera.realism, s.camera.timing.exposure_us);
+  if (auto t = node.MaybeChild("timing")) s.camera.timing = ReadFieldsOver(*t, s.camera.timing);
+  if (auto r = node.MaybeChild("realism")) s.camera.realism = ReadFieldsOver(*r, s.camera.realism);
+  CheckFieldsAt(node, s.camera);  // the rules across them (a blur needs an exposure)
   // ... and where the camera is (datasets jitter it).
   const std::optional<vfg::ConfigNode> mount = node.MaybeChild("mount");
   if (mount) s.camera.mount = cam::ParseCameraMount(*mount, s.camera.mount);

@@ -23,7 +23,7 @@ struct PyControlInput {
   std::optional<control::PoseMeasurement> measurement;
   Eigen::Vector3d x_d, x_c;
   Eigen::Matrix3d R_d, R_vir;
-  double f_d = 0.0, K_p = 0.0, K_o = 0.0;
+  control::GainValues gains;
   Eigen::VectorXd damping;
   std::vector<double> radii;
   std::string virtual_frame, mode;
@@ -107,9 +107,7 @@ class PythonController final : public control::Controller {
     p.R_d = context_.R_d;
     p.x_c = out.torques.x_c;
     p.R_vir = out.R_vir;
-    p.f_d = context_.gains.f_d;
-    p.K_p = context_.gains.K_p;
-    p.K_o = context_.gains.K_o;
+    p.gains = context_.gains;
     p.damping = context_.gains.damping;
     p.radii = context_.gains.radii;
     p.virtual_frame = EnumName(context_.virtual_frame);
@@ -174,10 +172,38 @@ control::ControllerEntry PythonControllerEntry(py::object fn, control::PoseSourc
           }};
 }
 
+// The gain named `key` of control::GainValues's field list.
+double GainNamed(const control::GainValues& gains, const std::string& key) {
+  struct Find {
+    const std::string& key;
+    double value = 0.0;
+    void operator()(const char* name, const double& v, const FieldRule& = {}) {
+      if (key == name) value = v;
+    }
+  } find{key};
+  control::GainValues::Fields(gains, find);
+  return find.value;
+}
+
+// Each gain of the control law as a read-only attribute named as in a scenario (f_d, K_p, ...).
+void DefineGainAttributes(py::class_<PyControlInput>& input) {
+  struct Define {
+    py::class_<PyControlInput>& input;
+    void operator()(const char* name, const double&, const FieldRule& = {}) {
+      const std::string key = name;
+      input.def_property_readonly(
+          name, [key](const PyControlInput& p) { return GainNamed(p.gains, key); });
+    }
+  } define{input};
+  const control::GainValues defaults;
+  control::GainValues::Fields(defaults, define);
+}
+
 void BindController(py::module_& m) {
-  py::class_<PyControlInput>(m, "ControlInput",
-                             "What a controller sees at one control update (all world frame).")
-      .def_readonly("t", &PyControlInput::t, "simulated time [s]")
+  py::class_<PyControlInput> input(m, "ControlInput",
+                                   "What a controller sees at one control update (all world "
+                                   "frame).");
+  input.def_readonly("t", &PyControlInput::t, "simulated time [s]")
       .def_readonly("q", &PyControlInput::q, "joint angles (18) [rad]")
       .def_readonly("qd", &PyControlInput::qd, "joint velocities (18) [rad/s]")
       .def_readonly("tip_positions", &PyControlInput::tip_positions,
@@ -208,15 +234,13 @@ void BindController(py::module_& m) {
                     "the scenario's virtual frame attitude, anchored at the loss of the pose")
       .def_readonly("virtual_frame", &PyControlInput::virtual_frame,
                     "the scenario's virtual frame kind")
-      .def_readonly("f_d", &PyControlInput::f_d)
-      .def_readonly("K_p", &PyControlInput::K_p)
-      .def_readonly("K_o", &PyControlInput::K_o)
       .def_readonly("damping", &PyControlInput::damping, "diagonal of C (18)")
       .def_readonly("radii", &PyControlInput::radii, "fingertip radii r_i [m]")
       .def_readonly("mode", &PyControlInput::mode, "the mode of the previous update")
       .def_readonly("what_if", &PyControlInput::what_if,
                     "True for the loop's what-if call at a switch (on a copy of the state): do "
                     "not update your controller's memory");
+  DefineGainAttributes(input);
 }
 
 }  // namespace vfg::python

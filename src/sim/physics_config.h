@@ -35,7 +35,4 @@ struct PhysicsConfig {
   void Check(FieldChecker& c) const;
 };
 
-/// Reads `physics:` and `contact:` mappings (either may be absent: defaults). Validates ranges.
-PhysicsConfig ParsePhysicsConfig(const vfg::ConfigNode* physics, const vfg::ConfigNode* contact);
-
 }  // namespace vfg::sim
