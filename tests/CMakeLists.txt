@@ -19,6 +19,15 @@ foreach(dir core model sim control cosim app camera sweep dataset cluster)
   endif()
 endforeach()
 
+# The include graph: inside each folder a lower file never includes a higher one, and the
+# folders include one another one way (a cycle fails, naming the includes that make it).
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+add_test(NAME include_graph
+         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_graph_test.py
+                 ${PROJECT_SOURCE_DIR})
+
 # The Python module's tests (pytest from Debian), one ctest entry per file.
 if(VFGRASP_BUILD_PYTHON)
   file(GLOB python_tests ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)

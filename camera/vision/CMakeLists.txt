@@ -4,6 +4,7 @@
 add_library(vfgrasp_camera_vision
   tag_detector.cc
   tag_verifier.cc
+  pose_estimator_config.cc
   pose_estimator.cc
   multi_view_pose.cc
   pose_gates.cc

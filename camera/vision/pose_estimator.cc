@@ -214,18 +214,6 @@ std::string TagList(std::span<const UsableTag> tags) {
   return s;
 }
 
-}  // namespace
-
-void PoseEstimatorConfig::Validate() const { ValidateFields(*this, "pose"); }
-
-PoseEstimatorConfig ParsePoseEstimatorConfig(const vfg::ConfigNode& node) {
-  PoseEstimatorConfig c;
-  ReadFields(node, c);
-  return c;
-}
-
-namespace {
-
 // The previous accepted estimate, when recent enough to compare with (in the world frame when
 // both the camera pose and the previous X_WO are known, else in the camera frame).
 struct Previous {

@@ -10,7 +10,7 @@
 #include <string>
 #include <utility>
 
-#include "camera/vision/pose_estimator.h"
+#include "camera/vision/pose_estimator_config.h"
 
 namespace vfg::cam {
 

@@ -9,7 +9,7 @@
 //   oracle      never unavailable: the simulation's true pose (hold_last should it ever lapse)
 // Before the first measurement arrives, every one of them applies u_s alone.
 
-#include "control/controller_registry.h"
+#include "control/controller_entry.h"
 
 namespace vfg::control {
 

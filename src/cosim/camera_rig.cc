@@ -8,7 +8,6 @@
 #include "camera/auto_exposure.h"
 #include "camera/image_noise.h"
 #include "core/error.h"
-#include "cosim/camera_view.h"
 
 namespace vfg::cosim {
 namespace {
@@ -32,22 +31,19 @@ std::optional<double> MeterTags(const CapturedFrame& frame, const cam::TagLayout
 
 }  // namespace
 
-CameraRig::CameraRig(const CameraSetup& setup, int camera, std::unique_ptr<Estimator> estimator,
-                     const SceneBuilder& scenes, const model::HandArmModel& hand, int mount_body,
-                     bool keep_depth_mask, const RoiOptions& roi, bool whole_images, bool overlap)
-    : setup_(setup),
-      camera_(camera),
-      scenes_(scenes),
-      mount_body_(mount_body),
-      keep_depth_mask_(keep_depth_mask),
-      renderer_(setup.camera),
+CameraRig::CameraRig(const CameraViewpoint& viewpoint, std::unique_ptr<Estimator> estimator,
+                     const CameraRigOptions& options)
+    : viewpoint_(viewpoint),
+      camera_(options.camera),
+      keep_depth_mask_(options.keep_depth_mask),
+      renderer_(viewpoint.setup.camera),
       estimator_(std::move(estimator)),
-      kin_(hand),
-      roi_(
-          roi, setup.camera, setup.tags,
-          estimator_ && !keep_depth_mask && !whole_images && estimator_->RegionGridPx().has_value(),
-          estimator_ ? estimator_->RegionGridPx().value_or(1) : 1),
-      overlap_(overlap && estimator_ && setup.camera.timing.latency_us > 0) {
+      kin_(viewpoint.scenes.hand()),
+      roi_(options.roi, viewpoint.setup.camera, viewpoint.setup.tags,
+           estimator_ && !options.keep_depth_mask && !options.whole_images &&
+               estimator_->RegionGridPx().has_value(),
+           estimator_ ? estimator_->RegionGridPx().value_or(1) : 1),
+      overlap_(options.overlap && estimator_ && viewpoint.setup.camera.timing.latency_us > 0) {
   StartCapture();
 }
 
@@ -57,11 +53,11 @@ CameraRig::~CameraRig() {
 }
 
 void CameraRig::StartCapture() {
-  const cam::CameraTiming& timing = setup_.camera.timing;
+  const cam::CameraTiming& timing = setup().camera.timing;
   capture_.index = capture_index_;
   capture_.t_capture_us = timing.CaptureTime(capture_index_);
   capture_.times = cam::ExposureSubframeTimes(capture_.t_capture_us, timing.exposure_us,
-                                              setup_.camera.realism.blur_subframes);
+                                              setup().camera.realism.blur_subframes);
   const std::size_t n = capture_.times.size();
   capture_.scenes.resize(n);
   capture_.X_WC.resize(n);
@@ -106,7 +102,7 @@ bool CameraRig::Observe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isom
 }
 
 TimeUs CameraRig::ReleaseTime(const Capture& c) const {
-  return c.t_capture_us + setup_.camera.timing.exposure_us + setup_.camera.timing.latency_us;
+  return c.t_capture_us + setup().camera.timing.exposure_us + setup().camera.timing.latency_us;
 }
 
 void CameraRig::TakeSubframe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WO,
@@ -114,8 +110,8 @@ void CameraRig::TakeSubframe(TimeUs t_us, const Eigen::VectorXd& q, const Eigen:
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t k = capture_.taken;
   if (k == 0) roi_.BeginCapture(capture_.index);
-  capture_.X_WC[k] = BuildCameraView(scenes_, setup_, mount_body_, occluders, q, X_WO,
-                                     UsToSeconds(t_us), &kin_, &capture_.scenes[k]);
+  capture_.X_WC[k] = BuildCameraView(viewpoint_, {q, X_WO, occluders, UsToSeconds(t_us)}, &kin_,
+                                     &capture_.scenes[k]);
   capture_.X_WO[k] = X_WO;
   capture_.X_WT[k] = kin_.X_WT;
   roi_.AddSubframe(capture_.X_WC[k], kin_.X_WT);
@@ -147,12 +143,12 @@ CameraRig::Developed CameraRig::Develop(const Capture& c, CapturedFrame* frame) 
     renderer_.RenderExposure(c.scenes, c.X_WC, outputs, &frame->image, c.plan.region);
   } catch (const vfg::Error& e) {
     throw vfg::Error(fmt::format("camera '{}': frame {} (t = {} s) cannot be drawn: {}",
-                                 setup_.name, c.index, UsToSeconds(c.t_capture_us), e.what()));
+                                 setup().name, c.index, UsToSeconds(c.t_capture_us), e.what()));
   }
   if (c.gain != 1.0) cam::ApplyGain(c.gain, &frame->image.rgb);
   frame->gain = c.gain;
-  cam::AddCameraNoise(setup_.camera.realism, c.index, frame->image.region,
-                      setup_.camera.intrinsics.width, &frame->image.rgb);
+  cam::AddCameraNoise(setup().camera.realism, c.index, frame->image.region,
+                      setup().camera.intrinsics.width, &frame->image.rgb);
   d.render_s = SecondsSince(t0);
 
   const std::size_t mid = c.scenes.size() / 2;
@@ -176,7 +172,8 @@ CameraRig::Developed CameraRig::Develop(const Capture& c, CapturedFrame* frame) 
   d.detect_s = estimate.detect_s;
   d.pose_s = estimate.pose_s;
 
-  if (setup_.camera.realism.auto_exposure.enabled) d.metered_grey = MeterTags(*frame, setup_.tags);
+  if (setup().camera.realism.auto_exposure.enabled)
+    d.metered_grey = MeterTags(*frame, setup().tags);
   CameraMeasurement& m = d.measurement;
   m.camera = camera_;
   m.X_WC = frame->X_WC;
@@ -204,7 +201,7 @@ void CameraRig::Complete(const Developed& d, const Capture& c) {
   ++timings_.frames;
   if (!estimator_) return;  // record-only: no measurement, no region to plan
   if (d.metered_grey)
-    gain_ = cam::NextGain(setup_.camera.realism.auto_exposure, c.gain, *d.metered_grey);
+    gain_ = cam::NextGain(setup().camera.realism.auto_exposure, c.gain, *d.metered_grey);
   const std::size_t mid = c.scenes.size() / 2;
   roi_.Remember(d.measurement.valid ? std::optional(d.measurement.X_WO) : std::nullopt,
                 c.X_WT[mid]);

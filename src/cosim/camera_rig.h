@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "camera/render/renderer.h"
+#include "cosim/camera_scene.h"
 #include "cosim/camera_setup.h"
 #include "cosim/estimator.h"
 #include "cosim/scene_builder.h"
@@ -73,19 +74,28 @@ struct CameraTimings {
   std::int64_t overlapped_frames = 0;  ///< developed on the second thread
 };
 
+/// How a camera of the rig runs.
+struct CameraRigOptions {
+  /// The camera's index in the rig (frames and measurements carry it).
+  int camera = 0;
+  /// Render depth and instance mask too (videos need only colour); they are then whole images.
+  bool keep_depth_mask = false;
+  /// The region of interest (roi_planner.h), used when the estimator accepts regions and
+  /// `whole_images` is false (videos, datasets and frame callbacks need whole images).
+  RoiOptions roi;
+  bool whole_images = false;
+  /// Develop captures on a second thread when the camera has latency (see above; the caller
+  /// guarantees that the estimator may run on another thread).
+  bool overlap = false;
+};
+
 class CameraRig {
  public:
-  /// `camera`: the camera's index in the rig (frames and measurements carry it).
-  /// `keep_depth_mask`: render depth and instance mask too (videos need only colour); they are
-  /// then whole images. `estimator` turns each frame into a measurement; null for a record-only
-  /// camera (it renders whole images and never releases a measurement). `roi`: the region of
-  /// interest (roi_planner.h), used when the estimator accepts regions and `whole_images` is
-  /// false (videos, datasets and frame callbacks need whole images). `overlap`: develop captures
-  /// on a second thread when the camera has latency (see above; the caller guarantees that the
-  /// estimator may run on another thread).
-  CameraRig(const CameraSetup& setup, int camera, std::unique_ptr<Estimator> estimator,
-            const SceneBuilder& scenes, const model::HandArmModel& hand, int mount_body,
-            bool keep_depth_mask, const RoiOptions& roi, bool whole_images, bool overlap);
+  /// The camera at `viewpoint` (its scene builder's hand is the one observed). `estimator` turns
+  /// each frame into a measurement; null for a record-only camera (it renders whole images and
+  /// never releases a measurement).
+  CameraRig(const CameraViewpoint& viewpoint, std::unique_ptr<Estimator> estimator,
+            const CameraRigOptions& options);
   ~CameraRig();
 
   /// Offers the physics state at time t (q: joint angles, X_WO: true object pose; the occluders
@@ -104,8 +114,8 @@ class CameraRig {
 
   const CapturedFrame& last_frame() const { return frame_; }
   const CameraTimings& timings() const { return timings_; }
-  const cam::CameraConfig& camera() const { return setup_.camera; }
-  const CameraSetup& setup() const { return setup_; }
+  const cam::CameraConfig& camera() const { return setup().camera; }
+  const CameraSetup& setup() const { return viewpoint_.setup; }
   /// False for a record-only camera.
   bool estimates() const { return estimator_ != nullptr; }
   /// True if captures are developed on the second thread.
@@ -142,10 +152,8 @@ class CameraRig {
   // Waits for the capture developing on the second thread and completes it.
   void Collect();
 
-  const CameraSetup& setup_;
+  CameraViewpoint viewpoint_;
   int camera_;
-  const SceneBuilder& scenes_;
-  int mount_body_;
   bool keep_depth_mask_;
   cam::Renderer renderer_;
   std::unique_ptr<Estimator> estimator_;

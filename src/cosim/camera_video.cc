@@ -115,7 +115,7 @@ CameraVideo::CameraVideo(const std::filesystem::path& file, const std::vector<Ca
 
 CameraVideo::~CameraVideo() = default;
 
-cv::Mat CameraVideo::Annotated(const CapturedFrame& frame, const std::string& mode,
+cv::Mat CameraVideo::Annotated(const CapturedFrame& frame, control::ControlMode mode,
                                const std::vector<CameraFrustum>& frusta) const {
   const CameraSetup& setup = rig_[static_cast<std::size_t>(frame.camera)];
   cv::Mat img = frame.image.rgb.clone();
@@ -136,7 +136,7 @@ cv::Mat CameraVideo::Annotated(const CapturedFrame& frame, const std::string& mo
   if (tiles_.size() > 1) status = setup.name + ": " + status;
   cv::putText(img, status, cv::Point(8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.55, kWhite, 1,
               cv::LINE_AA);
-  cv::putText(img, fmt::format("control target: {}", mode), cv::Point(8, 38),
+  cv::putText(img, fmt::format("control target: {}", EnumName(mode)), cv::Point(8, 38),
               cv::FONT_HERSHEY_SIMPLEX, 0.5, kWhite, 1, cv::LINE_AA);
   const std::string time = fmt::format("t = {:6.2f} s", UsToSeconds(frame.t_capture_us));
   cv::putText(img, time, cv::Point(img.cols - 150, 18), cv::FONT_HERSHEY_SIMPLEX, 0.55, kWhite, 1,
@@ -144,7 +144,7 @@ cv::Mat CameraVideo::Annotated(const CapturedFrame& frame, const std::string& mo
   return img;
 }
 
-void CameraVideo::Add(const CapturedFrame& frame, const std::string& mode,
+void CameraVideo::Add(const CapturedFrame& frame, control::ControlMode mode,
                       const std::vector<CameraFrustum>& frusta) {
   const int tile = tile_of_[static_cast<std::size_t>(frame.camera)];
   if (tile < 0) return;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "control/controller.h"
 #include "cosim/camera_rig.h"
 
 namespace cv {
@@ -37,8 +38,8 @@ class CameraVideo {
   ~CameraVideo();
 
   /// Takes camera `frame.camera`'s frame with overlays; `mode` is the controller's current mode
-  /// (e.g. "object"), `frusta` what this camera draws.
-  void Add(const CapturedFrame& frame, const std::string& mode,
+  /// (its banner names it: "object", ...), `frusta` what this camera draws.
+  void Add(const CapturedFrame& frame, control::ControlMode mode,
            const std::vector<CameraFrustum>& frusta = {});
   /// Writes the video's next frame if the first camera gave a new one since the last call (the
   /// episode calls it once every camera has taken the frames due at a time, so that the tiles
@@ -47,7 +48,7 @@ class CameraVideo {
   int frames() const { return frames_; }
 
  private:
-  cv::Mat Annotated(const CapturedFrame& frame, const std::string& mode,
+  cv::Mat Annotated(const CapturedFrame& frame, control::ControlMode mode,
                     const std::vector<CameraFrustum>& frusta) const;
 
   std::vector<CameraSetup> rig_;

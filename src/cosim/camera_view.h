@@ -1,8 +1,8 @@
 #pragma once
-// What the camera sees at a time t: the one place that places the hand (from q), the object,
-// the occluders (along their paths) and the camera (its mount, turned to the look-at path) into a
-// renderable scene. The camera rig, `vfgrasp render`, `vfgrasp bench render` and the datasets
-// all see through it.
+// An episode's current state as its cameras see it (camera_scene.h builds the scene): the view
+// `vfgrasp bench render` draws, the images and tag visibility `vfgrasp render` and the Python
+// module give. It sits above the episode; the camera rig, below the episode, sees through
+// camera_scene.h alone.
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -11,20 +11,10 @@
 #include "camera/render/renderer.h"
 #include "camera/render/scene.h"
 #include "camera/tag_visibility.h"
-#include "cosim/camera_setup.h"
-#include "cosim/scene_builder.h"
-#include "model/kinematics.h"
 
 namespace vfg::cosim {
 
 class Episode;
-
-/// Builds `scene` for the hand at q (its kinematics left in `kin`), the object at X_WO and the
-/// occluders at t_s; returns the camera pose X_WC at t_s.
-Eigen::Isometry3d BuildCameraView(const SceneBuilder& scenes, const CameraSetup& setup,
-                                  int mount_body, const std::vector<OccluderSpec>& occluders,
-                                  const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WO,
-                                  double t_s, model::KinematicsData* kin, cam::Scene* scene);
 
 /// A scene and the pose of the camera that sees it.
 struct CameraView {

@@ -180,9 +180,12 @@ void Episode::MakeCameras(const EpisodeOutputs& outputs, bool reads_truth) {
     const bool overlap = sc.estimation.overlap_camera && !whole_images && estimator &&
                          estimator->may_run_on_another_thread;
     l.rigs[i] = std::make_unique<CameraRig>(
-        camera, static_cast<int>(i), std::move(made), *l.scenes, hand_, camera_mount_bodies_[i],
-        outputs.depth_and_mask, sc.estimation.roi,
-        whole_images || outputs.whole_images || !estimates, overlap);
+        CameraViewpoint{*l.scenes, camera, camera_mount_bodies_[i]}, std::move(made),
+        CameraRigOptions{.camera = static_cast<int>(i),
+                         .keep_depth_mask = outputs.depth_and_mask,
+                         .roi = sc.estimation.roi,
+                         .whole_images = whole_images || outputs.whole_images || !estimates,
+                         .overlap = overlap});
   }
   if (!outputs.video_file.empty() && l.scenes) {
     std::vector<bool> shown;
@@ -253,9 +256,8 @@ void Episode::CountFrame(std::size_t i) {
     }
   }
   const auto tv = Clock::now();
-  const std::string mode = EnumName(l.state.mode);
-  if (l.video) l.video->Add(f, mode, Frusta(i));
-  if (l.outputs.on_frame) l.outputs.on_frame(f, mode);
+  if (l.video) l.video->Add(f, l.state.mode, Frusta(i));
+  if (l.outputs.on_frame) l.outputs.on_frame(f, l.state.mode);
   l.s.stage_times.video += Since(tv);
 }
 

@@ -89,8 +89,8 @@ struct EpisodeSummary {
 struct EpisodeOutputs {
   Trace* trace = nullptr;
   std::filesystem::path video_file;  ///< camera.mp4 (empty: none)
-  /// Called with each completed camera frame and the controller's mode name.
-  std::function<void(const CapturedFrame&, const std::string& mode)> on_frame;
+  /// Called with each completed camera frame and the controller's mode.
+  std::function<void(const CapturedFrame&, control::ControlMode mode)> on_frame;
   /// Called now and then with the simulated time reached.
   std::function<void(double)> progress;
   /// Render depth and instance masks for each frame (datasets).

@@ -114,7 +114,7 @@ EpisodeResult RunEpisode(Shared* s, const std::vector<std::unique_ptr<FrameLabel
   cosim::EpisodeOutputs outputs;
   outputs.depth_and_mask = true;
   outputs.record_cameras = true;
-  outputs.on_frame = [&](const cosim::CapturedFrame& f, const std::string& mode) {
+  outputs.on_frame = [&](const cosim::CapturedFrame& f, control::ControlMode mode) {
     if (f.index % config.save_every_k_frames != 0 ||
         UsToSeconds(f.t_capture_us) < config.skip_first_s)
       return;

@@ -122,7 +122,7 @@ nlohmann::json RobotJson(const FrameLabels& labels,
   return {{"camera", labels.camera},
           {"camera_frame", labels.camera_frame},
           {"t_capture_s", labels.t_capture_s},
-          {"mode", labels.mode},
+          {"mode", EnumName(labels.mode)},
           {"fingertips", tips}};
 }
 

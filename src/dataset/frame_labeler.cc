@@ -85,7 +85,7 @@ FrameLabeler::FrameLabeler(const cam::CameraConfig& camera, const model::RigidOb
 
 FrameLabeler::~FrameLabeler() = default;
 
-const FrameLabels& FrameLabeler::Label(const cosim::CapturedFrame& frame, const std::string& mode,
+const FrameLabels& FrameLabeler::Label(const cosim::CapturedFrame& frame, control::ControlMode mode,
                                        const std::vector<sim::ContactState>& contacts) {
   const cam::Intrinsics& k = camera_.intrinsics;
   if (frame.image.depth.empty() || frame.image.mask.empty() || frame.image.rgb.cols != k.width ||

@@ -22,6 +22,7 @@
 #include "camera/render/scene.h"
 #include "camera/tag_layout.h"
 #include "camera/tag_visibility.h"
+#include "control/controller.h"
 #include "cosim/camera_rig.h"
 #include "dataset/bop_format.h"
 #include "dataset/dataset_config.h"
@@ -122,7 +123,7 @@ struct FrameLabels {
   std::vector<TagLabel> tags;
   std::vector<DetectionLabel> detections;
   PoseLabel pose;
-  std::string mode;                         ///< controller mode
+  control::ControlMode mode = control::ControlMode::kGraspOnly;  ///< controller mode
   std::vector<sim::ContactState> contacts;  ///< per fingertip, at the frame's completion
   const cv::Mat* rgb = nullptr;             ///< CV_8UC3 B G R, as the detector saw it
   cv::Mat depth;                            ///< CV_16UC1, depth [mm] / depth_scale, 0 = none
@@ -142,7 +143,7 @@ class FrameLabeler {
 
   /// Labels `frame` (rendered with depth and mask). `contacts` and `mode` are the simulation's
   /// and the controller's at the frame's completion.
-  const FrameLabels& Label(const cosim::CapturedFrame& frame, const std::string& mode,
+  const FrameLabels& Label(const cosim::CapturedFrame& frame, control::ControlMode mode,
                            const std::vector<sim::ContactState>& contacts);
 
   /// Frames whose object reached beyond the image border.

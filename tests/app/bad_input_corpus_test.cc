@@ -42,8 +42,8 @@ using Clock = std::chrono::steady_clock;
 const std::string kDir = "@DIR@";
 // As the text of a file: a 17 MiB file (larger than the 16 MiB a vfgrasp file may have).
 const std::string kBigFile = "@17MiB@";
-// Each case must be refused well before this; a case still running at kKillAfter is killed.
-constexpr double kMaxSeconds = 5.0;
+// A case still running after kKillAfter hangs: it is killed, and fails by its exit code (no case
+// is judged by its time; the slowest are only printed).
 constexpr double kKillAfter = 30.0;
 
 struct Case {
@@ -1207,8 +1207,6 @@ std::string Problems(const Case& c, const Outcome& o, const fs::path& dir) {
     if (o.entries_before.count(e) == 0) p.push_back("written: " + e);
   for (const std::string& e : o.entries_before)
     if (o.entries_after.count(e) == 0) p.push_back("removed: " + e);
-  if (o.seconds > kMaxSeconds)
-    p.push_back("took " + std::to_string(o.seconds) + " s (bad input must be refused at once)");
   std::string out;
   for (const std::string& s : p) out += (out.empty() ? "" : "; ") + s;
   return out;

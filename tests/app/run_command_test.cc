@@ -13,10 +13,10 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <regex>
-#include <thread>
 
 #include "core/error.h"
 #include "support/paper_fixture.h"
+#include "support/poll.h"
 
 namespace vfg::app {
 namespace {
@@ -114,11 +114,12 @@ TEST(RunCommand, TheRunAfterAKilledRunRemovesItsStagingFolder) {
           out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Kill it (SIGKILL: no clean-up) while it is simulating into its staging folder.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (StagingFolders(out).empty() && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Kill it (SIGKILL: no clean-up) while it is simulating into its staging folder: once the
+  // episode has opened its video there.
+  ASSERT_TRUE(testing::PollUntil([&] {
+    const std::vector<fs::path> staging = StagingFolders(out);
+    return staging.size() == 1 && fs::exists(staging[0] / "camera.mp4");
+  })) << "the run never wrote camera.mp4 into its staging folder";
   kill(pid, SIGKILL);
   waitpid(pid, nullptr, 0);
   ASSERT_EQ(StagingFolders(out).size(), 1u);
@@ -180,18 +181,14 @@ pid_t Start(const std::vector<std::string>& args, const fs::path& log, rlim_t fi
   return pid;
 }
 
-// The wait status of `pid`, or -1 if it is still running at the deadline (then it is killed).
-int WaitUntil(pid_t pid, std::chrono::steady_clock::time_point deadline) {
+// The wait status of `pid`, or -1 if it is still running after `timeout` (then it is killed).
+int WaitAtMost(pid_t pid, std::chrono::seconds timeout) {
   int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return status;
+  if (testing::PollUntil([&] { return waitpid(pid, &status, WNOHANG) != 0; }, timeout))
+    return status;
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
 }
 
 TEST(RunCommand, AStopSignalRemovesTheStagingFolderAndEndsByTheSignal) {
@@ -202,12 +199,10 @@ TEST(RunCommand, AStopSignalRemovesTheStagingFolderAndEndsByTheSignal) {
     const pid_t pid =
         Start({"run", scenario.string(), "--quiet", "--out", out.string()}, dir / "log.txt");
     ASSERT_GT(pid, 0);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (StagingFolders(out).empty() && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    ASSERT_EQ(StagingFolders(out).size(), 1u) << "no staging folder appeared";
+    ASSERT_TRUE(testing::PollUntil([&] { return StagingFolders(out).size() == 1; }))
+        << "no staging folder appeared";
     kill(pid, sig);
-    const int status = WaitUntil(pid, deadline);
+    const int status = WaitAtMost(pid, std::chrono::seconds(60));
     ASSERT_NE(status, -1) << "still running after the signal";
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "wait status " << status;
     EXPECT_TRUE(StagingFolders(out).empty()) << "signal " << sig;
@@ -223,7 +218,7 @@ TEST(RunCommand, AFileSizeLimitIsAWriteErrorThatNamesTheFileAndLeavesNothing) {
   // trace.csv of 3 s passes 64 KiB; the log stays below it.
   const pid_t pid = Start(
       {"run", scenario.string(), "--quiet", "--no-video", "--out", out.string()}, log, 64 << 10);
-  const int status = WaitUntil(pid, std::chrono::steady_clock::now() + std::chrono::seconds(120));
+  const int status = WaitAtMost(pid, std::chrono::seconds(120));
   ASSERT_TRUE(WIFEXITED(status)) << "wait status " << status << ": " << testing::ReadFile(log);
   EXPECT_EQ(WEXITSTATUS(status), 2);
   const std::string text = testing::ReadFile(log);
@@ -241,7 +236,7 @@ TEST(RunCommand, QuietPrintsNothingEvenForADroppedRun) {
   const fs::path log = dir / "log.txt";
   const pid_t pid =
       Start({"run", scenario.string(), "--quiet", "--out", (dir / "out").string()}, log);
-  const int status = WaitUntil(pid, std::chrono::steady_clock::now() + std::chrono::seconds(120));
+  const int status = WaitAtMost(pid, std::chrono::seconds(120));
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);  // dropped: the exit code and summary.json say so
   EXPECT_EQ(testing::ReadFile(log), "");

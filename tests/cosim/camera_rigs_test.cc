@@ -76,7 +76,7 @@ TEST(CameraRigs, ARecordOnlyCameraNeverGivesAMeasurementAndChangesNothing) {
   int overview_frames = 0;
   EpisodeOutputs out;
   out.trace = &a;
-  out.on_frame = [&](const CapturedFrame& f, const std::string&) {
+  out.on_frame = [&](const CapturedFrame& f, control::ControlMode) {
     if (f.camera != 2) return;
     ++overview_frames;
     EXPECT_TRUE(std::holds_alternative<cam::Unavailable>(f.result));
@@ -95,7 +95,7 @@ TEST(CameraRigs, ARecordOnlyCameraNeverGivesAMeasurementAndChangesNothing) {
   Episode e_without(without);
   EpisodeOutputs out_b;
   out_b.trace = &b;
-  out_b.on_frame = [](const CapturedFrame&, const std::string&) {};
+  out_b.on_frame = [](const CapturedFrame&, control::ControlMode) {};
   e_without.Run(out_b);
   ASSERT_EQ(a.rows(), b.rows());
   for (std::size_t r = 0; r < a.rows(); ++r)
@@ -141,7 +141,7 @@ TEST(CameraRigs, TwoCamerasLoseThePoseOnlyWhereNeitherMaskShowsAClearTag) {
   EpisodeOutputs out;
   out.trace = &trace;
   out.depth_and_mask = true;
-  out.on_frame = [&](const CapturedFrame& f, const std::string&) {
+  out.on_frame = [&](const CapturedFrame& f, control::ControlMode) {
     const CameraSetup& c = s.cameras[static_cast<std::size_t>(f.camera)];
     bool clear = false;
     for (const cam::TagVisibility& v : cam::ComputeTagVisibility(

@@ -156,7 +156,7 @@ TEST(EpisodeStepping, ARegisteredEstimatorReplacesTheVision) {
   std::vector<Eigen::Isometry3d> truth;  // per frame
   std::vector<CapturedFrame> frames;
   EpisodeOutputs out;
-  out.on_frame = [&](const CapturedFrame& f, const std::string&) {
+  out.on_frame = [&](const CapturedFrame& f, control::ControlMode) {
     truth.push_back(f.X_WO_true);
     frames.push_back(f);
   };

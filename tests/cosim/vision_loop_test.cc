@@ -26,7 +26,7 @@ TEST(VisionLoop, UnavailableIntervalMatchesTheFramesWhoseMaskShowsTheTagsCovered
   std::vector<FrameTruth> frames;
   EpisodeOutputs out;
   out.depth_and_mask = true;
-  out.on_frame = [&](const CapturedFrame& f, const std::string&) {
+  out.on_frame = [&](const CapturedFrame& f, control::ControlMode) {
     const auto visibility =
         cam::ComputeTagVisibility(s.cameras.front().camera, s.cameras.front().tags,
                                   f.X_WC.inverse() * f.X_WO_true, f.image.mask, instance::kObject);

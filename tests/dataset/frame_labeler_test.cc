@@ -92,7 +92,7 @@ class Labeler : public ::testing::Test {
 
 TEST_F(Labeler, UnoccludedMasksAreTheRendersObjectPixels) {
   const cosim::CapturedFrame f = Frame(X_WC);
-  const FrameLabels& l = labeler->Label(f, "object", {});
+  const FrameLabels& l = labeler->Label(f, control::ControlMode::kObject, {});
   const cv::Mat object_pixels = f.image.mask == cosim::instance::kObject;
   ASSERT_GT(Count(object_pixels), 5000);
   EXPECT_EQ(Count(l.mask != object_pixels), 0);
@@ -121,12 +121,12 @@ TEST_F(Labeler, UnoccludedMasksAreTheRendersObjectPixels) {
 }
 
 TEST_F(Labeler, AnOccluderLeavesTheMaskAndShrinksMaskVisib) {
-  const FrameLabels clear = labeler->Label(Frame(X_WC), "object", {});
+  const FrameLabels clear = labeler->Label(Frame(X_WC), control::ControlMode::kObject, {});
   const cv::Mat clear_mask = clear.mask.clone();
   // A box between the camera and the prism's centre, covering part of it.
   const Eigen::Vector3d between = 0.6 * X_WC.translation() + 0.4 * X_WO.translation();
   const cosim::CapturedFrame f = Frame(X_WC, between);
-  const FrameLabels& l = labeler->Label(f, "object", {});
+  const FrameLabels& l = labeler->Label(f, control::ControlMode::kObject, {});
   EXPECT_EQ(Count(l.mask != clear_mask), 0);
   EXPECT_EQ(Count(l.mask_visib & ~l.mask), 0);
   EXPECT_EQ(Count(l.mask_visib != (f.image.mask == cosim::instance::kObject)), 0);
@@ -142,7 +142,7 @@ TEST_F(Labeler, TruncatedSilhouetteCountsAsOnALargerCanvas) {
   Eigen::Isometry3d near = X_WC;
   near.translation() = X_WO.translation() + 0.45 * (X_WC.translation() - X_WO.translation());
   const cosim::CapturedFrame f = Frame(near);
-  const FrameLabels& l = labeler->Label(f, "object", {});
+  const FrameLabels& l = labeler->Label(f, control::ControlMode::kObject, {});
   EXPECT_EQ(labeler->truncated_frames(), 1);
   // BOP's reference: the object alone on a 3W x 3H canvas with the principal point moved.
   cam::CameraConfig big = camera;
@@ -180,7 +180,7 @@ TEST_F(Labeler, DetectorOutcomes) {
   f.detections = {Detection(0, truth[0].corners_px), Detection(4, truth[1].corners_px),
                   Detection(30, {Eigen::Vector2d(10, 10), Eigen::Vector2d(30, 10),
                                  Eigen::Vector2d(30, 30), Eigen::Vector2d(10, 30)})};
-  const FrameLabels& l = labeler->Label(f, "object", {});
+  const FrameLabels& l = labeler->Label(f, control::ControlMode::kObject, {});
   ASSERT_EQ(l.detections.size(), 3u);
   EXPECT_EQ(l.detections[0].outcome, outcome::kCorrect);
   EXPECT_EQ(l.detections[0].on_tag, 0);
@@ -199,7 +199,7 @@ TEST_F(Labeler, DetectorOutcomes) {
 
   // Tag 1 with its corners 15 px off; tag 0 not found.
   f.detections = {Detection(1, truth[1].corners_px, Eigen::Vector2d(15, 0))};
-  const FrameLabels& m = labeler->Label(f, "object", {});
+  const FrameLabels& m = labeler->Label(f, control::ControlMode::kObject, {});
   EXPECT_EQ(m.detections[0].outcome, outcome::kCorrupted);
   EXPECT_NEAR(m.detections[0].corner_rms_error_px, 15.0, 1e-9);
   EXPECT_EQ(m.tags[1].outcome, outcome::kCorrupted);
@@ -213,26 +213,27 @@ TEST_F(Labeler, PoseOutcomes) {
   m.X_CO = X_CO;
   m.tag_ids = {0, 1};
   f.result = m;
-  const FrameLabels& a = labeler->Label(f, "object", {});
+  const FrameLabels& a = labeler->Label(f, control::ControlMode::kObject, {});
   EXPECT_EQ(a.pose.outcome, outcome::kCorrect);
   EXPECT_NEAR(a.pose.translation_error_mm, 0.0, 1e-6);
   EXPECT_TRUE(a.pose.X_CM_estimated.isApprox(a.X_CM, 1e-12));
   // 10 mm off (the threshold is 5 mm).
   m.X_CO.translation() += Eigen::Vector3d(0.006, 0.0, 0.008);
   f.result = m;
-  const FrameLabels& b = labeler->Label(f, "object", {});
+  const FrameLabels& b = labeler->Label(f, control::ControlMode::kObject, {});
   EXPECT_EQ(b.pose.outcome, outcome::kCorrupted);
   EXPECT_NEAR(b.pose.translation_error_mm, 10.0, 1e-6);
   // The prism hidden behind a large box: no pose is right ("none"), a pose is a false positive.
   const Eigen::Vector3d between = 0.5 * X_WC.translation() + 0.5 * X_WO.translation();
   cosim::CapturedFrame hidden = Frame(X_WC, between, Eigen::Vector3d(0.5, 0.5, 0.01));
-  const FrameLabels& c = labeler->Label(hidden, "virtual_frame", {});
+  const FrameLabels& c = labeler->Label(hidden, control::ControlMode::kVirtualFrame, {});
   EXPECT_EQ(c.info.px_count_visib, 0);
   EXPECT_EQ(c.info.bbox_obj, (std::array<int, 4>{-1, -1, -1, -1}));  // BOP: no visible pixel
   EXPECT_EQ(c.pose.outcome, outcome::kNone);
-  EXPECT_EQ(c.mode, "virtual_frame");
+  EXPECT_EQ(c.mode, control::ControlMode::kVirtualFrame);
   hidden.result = m;
-  EXPECT_EQ(labeler->Label(hidden, "object", {}).pose.outcome, outcome::kFalsePositive);
+  EXPECT_EQ(labeler->Label(hidden, control::ControlMode::kObject, {}).pose.outcome,
+            outcome::kFalsePositive);
 }
 
 }  // namespace

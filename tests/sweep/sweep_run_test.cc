@@ -7,14 +7,13 @@
 #include <sys/wait.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "core/files.h"
+#include "support/poll.h"
 #include "sweep/sweep_config.h"
 #include "sweep/sweep_runner.h"
 #include "sweep_test_support.h"
@@ -124,14 +123,22 @@ bool AnyProcessMentions(const std::string& needle) {
   return false;
 }
 
-// Waits up to 60 s for `parent` to have a running child; returns it (0 on time-out).
-pid_t WaitForChild(pid_t parent) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (const std::vector<pid_t> c = ChildrenOf(parent); !c.empty()) return c.front();
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return 0;
+// True once `pid` is `vfgrasp run` (exec'd after the fork), as Slurm's signal finds it.
+bool IsEpisodeRun(pid_t pid) {
+  return testing::ReadFile(fmt::format("/proc/{}/cmdline", pid)).find(std::string("\0run\0", 5)) !=
+         std::string::npos;
+}
+
+// Waits up to 60 s for `parent` to have a running child (with `exec`: one that is `vfgrasp
+// run`); returns it (0 on time-out).
+pid_t WaitForChild(pid_t parent, bool exec = false) {
+  pid_t child = 0;
+  testing::PollUntil([&] {
+    for (const pid_t c : ChildrenOf(parent))
+      if (!exec || IsEpisodeRun(c)) child = c;
+    return child != 0;
+  });
+  return child;
 }
 
 class SweepRun : public ::testing::Test {
@@ -186,10 +193,7 @@ TEST_F(SweepRun, ResumesAfterAnInterruptionWithoutLostOrDuplicatedRows) {
   // Interrupt (as Ctrl-C does: the whole process group) once the first episode is finished.
   const SweepConfig config = LoadSweepConfig(file);
   const std::vector<EpisodeSpec> episodes = EnumerateEpisodes(config);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!IsFinished(out, episodes[0]) && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_TRUE(IsFinished(out, episodes[0]));
+  ASSERT_TRUE(testing::PollUntil([&] { return IsFinished(out, episodes[0]); }));
   killpg(pid, SIGINT);
   EXPECT_EQ(Wait(pid), 130);
   const int finished_before = Rows(out);
@@ -211,12 +215,13 @@ TEST_F(SweepRun, SweepKilledWithSigkillLeavesNoChildAndResumes) {
   const fs::path out = dir / "out";
   const pid_t pid =
       Spawn({"sweep", file.string(), "--quiet", "--workers", "2", "--out", out.string()});
-  ASSERT_NE(WaitForChild(pid), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // Killed while a child runs an episode; the children die with it (PR_SET_PDEATHSIG), each
+  // once the kernel delivers its signal: polled until none is left.
+  ASSERT_NE(WaitForChild(pid, /*exec=*/true), 0);
   ::kill(pid, SIGKILL);
   Wait(pid);
-  std::this_thread::sleep_for(std::chrono::seconds(1));
-  EXPECT_FALSE(AnyProcessMentions(out.string())) << "a vfgrasp run of the killed sweep lives on";
+  EXPECT_TRUE(testing::PollUntil([&] { return !AnyProcessMentions(out.string()); }))
+      << "a vfgrasp run of the killed sweep lives on";
   // No episode folder without its params.json (a child that committed after the sweep died).
   for (const auto& entry : fs::directory_iterator(out / "episodes")) {
     if (entry.path().filename().string()[0] == '.') continue;
@@ -234,15 +239,9 @@ TEST_F(SweepRun, SweepKilledWithSigkillLeavesNoChildAndResumes) {
 TEST_F(SweepRun, AChildEndedBySigtermStopsTheSweepAndItsEpisodeStaysUnfinished) {
   const fs::path out = dir / "out";
   const pid_t pid = Spawn({"sweep", file.string(), "--quiet", "--out", out.string()});
-  const pid_t child = WaitForChild(pid);
-  ASSERT_NE(child, 0);
   // Once it is `vfgrasp run` (exec'd), as Slurm's signal finds it.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (
-      testing::ReadFile(fmt::format("/proc/{}/cmdline", child)).find(std::string("\0run\0", 5)) ==
-          std::string::npos &&
-      std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const pid_t child = WaitForChild(pid, /*exec=*/true);
+  ASSERT_NE(child, 0);
   ::kill(child, SIGTERM);
   EXPECT_EQ(Wait(pid), 130);
   EXPECT_EQ(HiddenEntries(out), "");  // the stopped episode's log is not left behind
