@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "control/controller_config.h"
+#include "control/controller_registry.h"
 #include "core/rotation.h"
 #include "support/paper_fixture.h"
 
