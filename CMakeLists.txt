@@ -29,6 +29,7 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio aruco)
 find_package(apriltag REQUIRED)
+find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
 if(VFGRASP_BUILD_PYTHON)
   # Debian's interpreter, where python3-numpy, python3-pytest and python3-opencv live.

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/error.h"
-#include "core/obj_file.h"
+#include "core/mesh_import.h"
 
 namespace vfg::cam {
 
@@ -59,7 +59,7 @@ Mesh FlatShadedMesh(const std::vector<Eigen::Vector3d>& positions,
 }
 
 Mesh LoadObjMesh(const std::filesystem::path& file) {
-  const vfg::ObjGeometry obj = vfg::ReadObjFile(file);
+  const vfg::MeshGeometry obj = vfg::ImportMesh(file);
   return FlatShadedMesh(obj.vertices, obj.triangles);
 }
 

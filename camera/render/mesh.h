@@ -1,6 +1,6 @@
 #pragma once
-// Triangle meshes for the renderer: the mesh type, flat shading, a small OBJ reader and the unit
-// primitives (box, sphere, cylinder) that scene shapes are scaled from.
+// Triangle meshes for the renderer: the mesh type, flat shading, mesh files (core/mesh_import.h)
+// and the unit primitives (box, sphere, cylinder) that scene shapes are scaled from.
 
 #include <Eigen/Core>
 #include <array>
@@ -31,9 +31,9 @@ struct Mesh {
 Mesh FlatShadedMesh(const std::vector<Eigen::Vector3d>& positions,
                     const std::vector<std::array<int, 3>>& triangles);
 
-/// Reads the vertices ("v") and faces ("f", polygons fanned into triangles) of a Wavefront OBJ
-/// file and returns it flat-shaded, in the file's units. Other statements are ignored. Throws
-/// vfg::Error naming the file and line for anything it cannot use.
+/// Reads a mesh file with vfg::ImportMesh (OBJ, STL, PLY, glTF/GLB, COLLADA; the name is from when
+/// only OBJ was read) and returns it flat-shaded, in the file's units. Throws vfg::Error
+/// "FILE: reason" for anything it cannot use.
 Mesh LoadObjMesh(const std::filesystem::path& file);
 
 /// Box with half-extents 1 (from -1 to +1 on each axis), flat faces.

@@ -14,6 +14,7 @@
 #include "app/run_command.h"
 #include "app/status_command.h"
 #include "app/sweep_command.h"
+#include "app/tags_command.h"
 #include "run/output_dir.h"
 #include "run/version.h"
 
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
   vfg::app::AddDatasetCommand(app, &chosen);
   vfg::app::AddMergeCommand(app, &chosen);
   vfg::app::AddStatusCommand(app, &chosen);
+  vfg::app::AddTagsCommand(app, &chosen);
   vfg::app::AddBenchCommands(app, &chosen);
   return vfg::app::ParseAndRun(app, chosen, argc, argv);
 }

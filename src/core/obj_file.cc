@@ -11,7 +11,7 @@
 
 namespace vfg {
 
-ObjGeometry ReadObjFile(const std::filesystem::path& file) {
+ObjGeometry ReadObjFile(const std::filesystem::path& file, std::size_t max_triangles) {
   std::ifstream in(file);
   if (!in) throw Error(fmt::format("{}: mesh file cannot be read", file.string()));
   ObjGeometry obj;
@@ -54,6 +54,11 @@ ObjGeometry ReadObjFile(const std::filesystem::path& file) {
       if (idx.size() < 3) fail("a face needs at least three corners");
       for (std::size_t k = 1; k + 1 < idx.size(); ++k)
         obj.triangles.push_back({idx[0], idx[k], idx[k + 1]});
+      if (obj.triangles.size() > max_triangles)
+        fail(fmt::format("more than {} triangles (the limit of a mesh file)", max_triangles));
+    } else if (tag == "mtllib") {
+      std::string name;
+      while (s >> name) obj.material_libraries.push_back(name);
     }
   }
   if (obj.triangles.empty()) throw Error(fmt::format("{}: mesh has no faces", file.string()));

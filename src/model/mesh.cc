@@ -1,6 +1,6 @@
 #include "model/mesh.h"
 
-#include "core/obj_file.h"
+#include "core/mesh_import.h"
 
 namespace vfg::model {
 
@@ -11,8 +11,8 @@ Eigen::Vector3d TriangleMesh::TriangleNormal(int t) const {
 }
 
 TriangleMesh LoadObj(const std::filesystem::path& file) {
-  ObjGeometry obj = ReadObjFile(file);
-  return TriangleMesh{std::move(obj.vertices), std::move(obj.triangles)};
+  MeshGeometry mesh = ImportMesh(file);
+  return TriangleMesh{std::move(mesh.vertices), std::move(mesh.triangles)};
 }
 
 }  // namespace vfg::model

@@ -1,5 +1,5 @@
 #pragma once
-// Triangle meshes read from Wavefront OBJ files (positions and faces only).
+// Triangle meshes read from mesh files through core/mesh_import.h (positions and faces).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -19,8 +19,8 @@ struct TriangleMesh {
   Eigen::Vector3d TriangleNormal(int t) const;
 };
 
-/// Reads an OBJ file with vfg::ReadObjFile (core/obj_file.h). Throws vfg::Error naming the file
-/// and line on malformed input.
+/// Reads any mesh file vfg::ImportMesh reads (core/mesh_import.h; the name is from OBJ days).
+/// Throws vfg::Error "FILE: reason" (with the line for OBJ).
 TriangleMesh LoadObj(const std::filesystem::path& file);
 
 }  // namespace vfg::model

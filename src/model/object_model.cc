@@ -1,12 +1,38 @@
 #include "model/object_model.h"
 
 #include <fmt/format.h>
-#include <urdf_parser/urdf_parser.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
 
 #include "core/error.h"
-#include "model/urdf_util.h"
+#include "model/mesh_checks.h"
+#include "model/object_urdf.h"
 
 namespace vfg::model {
+
+namespace {
+
+// Disagreement between a URDF <inertial> and the mesh's own above which a warning is printed.
+constexpr double kInertialWarnFraction = 0.01;
+
+Eigen::Matrix3d Diagonal(const Eigen::Vector3d& d) { return d.asDiagonal(); }
+
+// The URDF's inertial against the mesh's at the same mass: COM offset per bounding radius and
+// the relative (Frobenius) difference of the inertia tensors.
+void WarnIfInertialDisagrees(const ObjectUrdf& u, const MeshMassProperties& mesh, double radius) {
+  const double com = (mesh.com - u.inertial->com).norm() / radius;
+  const double inertia =
+      (mesh.inertia_com - Diagonal(u.inertial->inertia_diag)).norm() / mesh.inertia_com.norm();
+  if (com > kInertialWarnFraction || inertia > kInertialWarnFraction)
+    spdlog::warn(
+        "{}: the <inertial> disagrees with the mesh's own at {} kg (COM {:.2f} % of the bounding "
+        "radius apart, inertia {:.2f} % apart); using the URDF's (`vfgrasp tags {}` prints the "
+        "mesh's)",
+        u.urdf_file.string(), u.inertial->mass, 100 * com, 100 * inertia, u.urdf_file.string());
+}
+
+}  // namespace
 
 int RigidObjectModel::NearestFace(const Eigen::Vector3d& normal_O) const {
   int best = -1;
@@ -19,48 +45,36 @@ int RigidObjectModel::NearestFace(const Eigen::Vector3d& normal_O) const {
 }
 
 RigidObjectModel LoadObjectUrdf(const std::filesystem::path& urdf_file) {
-  const std::string file = urdf_file.string();
-  const auto fail = [&](const std::string& why) {
-    throw vfg::Error(fmt::format("{}: {}", file, why));
-  };
-  const urdf::ModelInterfaceSharedPtr urdf = ParseUrdfFile(urdf_file);
-  if (urdf->links_.size() != 1) fail("the object URDF must have exactly one link");
-  const urdf::LinkConstSharedPtr link = urdf->getRoot();
-
+  const ObjectUrdf u = ReadObjectUrdf(urdf_file);
   RigidObjectModel obj;
-  obj.name = link->name;
-  obj.urdf_file = std::filesystem::absolute(urdf_file);
-  if (!link->inertial || link->inertial->mass <= 0.0) fail("the object link needs a positive mass");
-  const MassProperties mp = ReadDiagonalInertial(*link, file);
-  if (mp.com.norm() > 1e-12)
-    fail("the inertial origin must be the link origin (body frame at the centre of mass)");
-  obj.mass = mp.mass;
-  obj.inertia_diag = mp.inertia_diag;
-
-  if (link->collision_array.size() != 1 ||
-      link->collision_array[0]->geometry->type != urdf::Geometry::MESH)
-    fail("the object link needs exactly one mesh collision");
-  if (ToIsometry(link->collision_array[0]->origin).matrix() != Eigen::Matrix4d::Identity())
-    fail("the collision mesh must sit at the link origin");
-  const auto& mesh = static_cast<const urdf::Mesh&>(*link->collision_array[0]->geometry);
-  obj.mesh_file = urdf_file.parent_path() / mesh.filename;
-  if (!std::filesystem::exists(obj.mesh_file))
-    fail(fmt::format("mesh '{}' does not exist", obj.mesh_file.string()));
-  obj.mesh = LoadObj(obj.mesh_file);
-  for (const urdf::VisualSharedPtr& v : link->visual_array)
-    if (v->material)
-      obj.rgba = Eigen::Vector4d(v->material->color.r, v->material->color.g, v->material->color.b,
-                                 v->material->color.a);
-
-  // Merge coplanar triangles into faces.
-  for (int t = 0; t < static_cast<int>(obj.mesh.triangles.size()); ++t) {
-    const Eigen::Vector3d n = obj.mesh.TriangleNormal(t);
-    const double offset = n.dot(obj.mesh.vertices[obj.mesh.triangles[t][0]]);
-    bool merged = false;
-    for (const ObjectFace& f : obj.faces)
-      merged = merged || (f.normal.dot(n) > 1.0 - 1e-9 && std::abs(f.offset - offset) < 1e-9);
-    if (!merged) obj.faces.push_back({n, offset});
+  obj.name = u.name;
+  obj.urdf_file = u.urdf_file;
+  obj.mesh_file = u.mesh_file;
+  obj.rgba = u.rgba;
+  obj.mesh = LoadScaledMesh(u.mesh_file, u.mesh_scale);
+  const MeshMassProperties mesh =
+      CheckSolidMesh(obj.mesh, ObjectMassSource(u), u.mesh_file.string());
+  const double radius = BoundingRadius(obj.mesh, mesh.com);
+  if (u.inertial) {
+    if (u.inertial->com.norm() > 1e-12)
+      throw vfg::Error(
+          fmt::format("{}: the inertial origin must be the link origin (body frame at "
+                      "the centre of mass)",
+                      urdf_file.string()));
+    WarnIfInertialDisagrees(u, mesh, radius);
+    obj.mass = u.inertial->mass;  // as written (the prism's Table 1)
+    obj.inertia_diag = u.inertial->inertia_diag;
+  } else {
+    if (!PrincipalAtOrigin(mesh, radius))
+      throw vfg::Error(fmt::format(
+          "{}: the mesh frame is not principal at the centre of mass (COM ({:.6g}, {:.6g}, "
+          "{:.6g}) m, or products of inertia); vfgrasp does not support that yet: move and turn "
+          "the mesh into its principal frame at the COM (`vfgrasp tags {}` prints both)",
+          u.mesh_file.string(), mesh.com.x(), mesh.com.y(), mesh.com.z(), u.mesh_file.string()));
+    obj.mass = mesh.mass;
+    obj.inertia_diag = mesh.inertia_com.diagonal();
   }
+  for (const PlanarFace& f : MergePlanarFaces(obj.mesh)) obj.faces.push_back({f.normal, f.offset});
   return obj;
 }
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 
+#include "model/mass_properties.h"
 #include "model/visual.h"
 
 namespace vfg::model {
@@ -18,13 +19,6 @@ urdf::ModelInterfaceSharedPtr ParseUrdfFile(const std::filesystem::path& file);
 
 /// urdfdom pose to an Eigen isometry.
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose);
-
-/// Mass, centre of mass (link frame) and diagonal inertia about the CoM.
-struct MassProperties {
-  double mass = 0.0;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();
-  Eigen::Vector3d inertia_diag = Eigen::Vector3d::Zero();
-};
 
 /// Reads a link's inertial; throws unless its axes are the link's and it is diagonal.
 MassProperties ReadDiagonalInertial(const urdf::Link& link, const std::string& file);

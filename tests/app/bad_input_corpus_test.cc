@@ -1056,6 +1056,57 @@ void PathsAndMessagesCases(const std::map<std::string, std::string>& base,
       {"sentinel/keep.txt/out' cannot be used: Not a directory"});
 }
 
+// Objects: `vfgrasp tags` and a scenario's object URDF on meshes that cannot be solids.
+void ObjectCases(const std::map<std::string, std::string>& base, std::vector<Case>* cases) {
+  const std::string cube_v =
+      "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n";
+  const std::string cube_f =
+      "f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\nf 1 5 3\n"
+      "f 3 5 7\nf 2 4 6\n";  // the last triangle, f 4 8 6, left out: open
+  const std::string inward_f =
+      "f 1 2 3\nf 2 4 3\nf 5 7 6\nf 6 7 8\nf 1 5 2\nf 2 5 6\nf 3 4 7\nf 4 8 7\nf 1 3 5\n"
+      "f 3 7 5\nf 2 6 4\nf 4 6 8\n";
+  const auto tags = [](const std::string& file) {
+    return std::vector<std::string>{"tags", kDir + "/" + file};
+  };
+  cases->push_back(
+      {"tags.missing_file", {}, tags("gone.stl"), {kDir + "/gone.stl", "does not exist"}});
+  cases->push_back({"tags.unreadable_format",
+                    {{"noise.stl", "this is not a mesh\n"}},
+                    tags("noise.stl"),
+                    {kDir + "/noise.stl", "cannot read this mesh"}});
+  cases->push_back({"tags.open_mesh",
+                    {{"open.obj", cube_v + cube_f}},
+                    tags("open.obj"),
+                    {kDir + "/open.obj", "the mesh is open"}});
+  cases->push_back({"tags.negative_volume",
+                    {{"inward.obj", cube_v + inward_f}},
+                    tags("inward.obj"),
+                    {kDir + "/inward.obj", "normals point inward", "reverse every face"}});
+  cases->push_back({"tags.missing_texture",
+                    {{"tex.mtl", "newmtl wood\nmap_Kd wood.png\n"},
+                     {"tex.obj", "mtllib tex.mtl\nusemtl wood\n" + cube_v + inward_f}},
+                    tags("tex.obj"),
+                    {kDir + "/tex.obj", "texture 'wood.png', which does not exist"}});
+  cases->push_back({"tags.mass_and_density",
+                    {{"cube.obj", cube_v + cube_f}},
+                    {"tags", kDir + "/cube.obj", "--mass", "1", "--density", "2"},
+                    {"--mass", "--density"}});
+  // A scenario whose object (no <inertial>) is an open mesh.
+  const std::string urdf =
+      "<robot name='o'><link name='o'><collision><geometry><mesh filename='open.obj'/>"
+      "</geometry></collision></link></robot>";
+  cases->push_back(
+      {"scenario.file.object_mesh_open",
+       {{"open.obj", cube_v + cube_f},
+        {"o.urdf", urdf},
+        {"scenario.yaml", Edit(base.at("scenario.yaml"),
+                               {"", "scenario.yaml", R, "  object:", "  object: o.urdf", "", ""})
+                              .text}},
+       CommandFor("scenario.yaml"),
+       {kDir + "/open.obj", "the mesh is open"}});
+}
+
 std::vector<Case> AllCases() {
   const std::map<std::string, std::string> base = BaseFiles();
   std::vector<Mutation> mutations;
@@ -1074,6 +1125,7 @@ std::vector<Case> AllCases() {
   HugeSweepCases(&cases);
   NameScriptAndShardCases(base, &cases);
   PathsAndMessagesCases(base, &cases);
+  ObjectCases(base, &cases);
   return cases;
 }
 

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
+#include <string>
 
 #include "core/error.h"
+#include "model/mass_properties.h"
 #include "support/paper_fixture.h"
 
 namespace vfg::model {
@@ -52,6 +55,70 @@ TEST(ObjectModel, MissingMeshIsAClearError) {
     FAIL();
   } catch (const vfg::Error& e) {
     EXPECT_NE(std::string(e.what()).find("missing.obj"), std::string::npos);
+  }
+}
+
+// An OBJ cube of side 2a centred on `c`, outward.
+std::string CubeObj(double a, const Eigen::Vector3d& c = Eigen::Vector3d::Zero()) {
+  std::string s;
+  for (int i = 0; i < 8; ++i)
+    s += "v " + std::to_string(c.x() + (i & 1 ? a : -a)) + " " +
+         std::to_string(c.y() + (i & 2 ? a : -a)) + " " + std::to_string(c.z() + (i & 4 ? a : -a)) +
+         "\n";
+  return s +
+         "f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\nf 1 5 3\n"
+         "f 3 5 7\nf 2 4 6\nf 4 8 6\n";
+}
+
+std::string UrdfOf(const std::string& mesh, const std::string& extra = "") {
+  return "<robot name=\"o\"><link name=\"o\">" + extra + "<collision><geometry><mesh filename=\"" +
+         mesh + "\"/></geometry></collision>" + "</link></robot>";
+}
+
+TEST(ObjectModel, WithoutAnInertialTheMeshGivesMassAndInertiaAtTheDefaultDensity) {
+  const auto dir = testing::FreshDir("object_no_inertial");
+  testing::WriteFile(dir / "cube.obj", CubeObj(0.5));  // 1 m cube in millimetres: scale 0.05
+  const RigidObjectModel obj = LoadObjectUrdf(
+      testing::WriteFile(dir / "o.urdf", UrdfOf("cube.obj\" scale=\"0.05 0.05 0.05")));
+  const double side = 0.05, m = kDefaultDensity * side * side * side;
+  EXPECT_NEAR(obj.mass, m, 1e-12);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(obj.inertia_diag[i], m * side * side / 6, 1e-15);
+  EXPECT_EQ(obj.faces.size(), 6u);
+}
+
+TEST(ObjectModel, AFrameOffTheCentreOfMassIsRefusedUntilSupported) {
+  const auto dir = testing::FreshDir("object_off_com");
+  testing::WriteFile(dir / "cube.obj", CubeObj(0.02, Eigen::Vector3d(0.01, 0, 0)));
+  try {
+    LoadObjectUrdf(testing::WriteFile(dir / "o.urdf", UrdfOf("cube.obj")));
+    FAIL();
+  } catch (const vfg::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cube.obj: the mesh frame is not principal"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ObjectModel, AnInwardMeshIsRefusedEvenWithAnInertial) {
+  const auto dir = testing::FreshDir("object_inward");
+  std::string obj = CubeObj(0.02);
+  for (std::size_t at = obj.find("f "); at != std::string::npos; at = obj.find("f ", at + 1)) {
+    const std::size_t end = obj.find('\n', at);
+    std::istringstream s(obj.substr(at + 2, end - at - 2));
+    int a, b, c;
+    s >> a >> b >> c;
+    obj.replace(at, end - at,
+                "f " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(b));
+  }
+  testing::WriteFile(dir / "cube.obj", obj);
+  const std::string inertial =
+      "<inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" "
+      "izz=\"1\"/></inertial>";
+  try {
+    LoadObjectUrdf(testing::WriteFile(dir / "o.urdf", UrdfOf("cube.obj", inertial)));
+    FAIL();
+  } catch (const vfg::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("normals point inward"), std::string::npos) << e.what();
   }
 }
 

@@ -1,0 +1,192 @@
+#include "app/tags_command.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/cli.h"
+#include "core/error.h"
+#include "core/mesh_import.h"
+#include "model/mesh_checks.h"
+#include "model/object_model.h"
+#include "model/object_urdf.h"
+
+namespace vfg::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The object as read: its mesh (in metres), where its mass comes from, and a URDF's inertial.
+struct LoadedObject {
+  model::TriangleMesh mesh;
+  std::string mesh_file;
+  model::MassSource source;
+  std::string source_text;  ///< where the mass came from, for the report
+  std::optional<model::MassProperties> urdf_inertial;
+};
+
+bool IsUrdf(const fs::path& file) { return file.extension() == ".urdf"; }
+
+// --density / --mass, else a URDF's <inertial> mass, else the default density.
+void ChooseMass(const TagsOptions& o, LoadedObject* obj) {
+  if (o.mass) {
+    obj->source = model::MassSource::Mass(*o.mass);
+    obj->source_text = "--mass";
+  } else if (o.density || !obj->urdf_inertial) {
+    const double rho = o.density.value_or(model::kDefaultDensity);
+    obj->source = model::MassSource::Density(rho);
+    obj->source_text = fmt::format("density {:g} kg/m^3{}", rho, o.density ? "" : " (default)");
+  } else {
+    obj->source = model::MassSource::Mass(obj->urdf_inertial->mass);
+    obj->source_text = "the URDF's <inertial>";
+  }
+}
+
+LoadedObject Load(const TagsOptions& o) {
+  LoadedObject obj;
+  if (IsUrdf(o.object)) {
+    const model::ObjectUrdf u = model::ReadObjectUrdf(o.object);
+    obj.mesh_file = u.mesh_file.string();
+    obj.mesh = model::LoadScaledMesh(u.mesh_file, u.mesh_scale);
+    obj.urdf_inertial = u.inertial;
+  } else {
+    obj.mesh_file = o.object.string();
+    obj.mesh = model::LoadScaledMesh(o.object, Eigen::Vector3d::Constant(LengthUnitScale(o.units)));
+  }
+  ChooseMass(o, &obj);
+  return obj;
+}
+
+std::string Vec(const Eigen::Vector3d& v, const char* format = "{:.6g}") {
+  return fmt::format("({}, {}, {})", fmt::format(fmt::runtime(format), v.x()),
+                     fmt::format(fmt::runtime(format), v.y()),
+                     fmt::format(fmt::runtime(format), v.z()));
+}
+
+void PrintMatrix(const char* title, const Eigen::Matrix3d& M) {
+  std::printf("%s\n", title);
+  for (int r = 0; r < 3; ++r)
+    std::printf("  %s\n",
+                fmt::format("{:13.6e} {:13.6e} {:13.6e}", M(r, 0), M(r, 1), M(r, 2)).c_str());
+}
+
+// Each planar face: outward normal, plane offset from the origin, area and triangle count.
+void PrintFaces(const model::TriangleMesh& mesh) {
+  const std::vector<model::PlanarFace> faces = model::MergePlanarFaces(mesh);
+  std::printf("planar faces: %zu (coplanar triangles merged)\n", faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    std::printf("  %2zu  normal %s  plane %s m from the origin  area %.6g m^2  (%d triangles)\n",
+                f + 1, Vec(faces[f].normal, "{:+.4f}").c_str(),
+                fmt::format("{:.6g}", faces[f].offset).c_str(), faces[f].area, faces[f].triangles);
+}
+
+// Whether the mesh frame can be the body frame, and the <inertial> that says so.
+void PrintFrame(const model::MeshMassProperties& p, double radius) {
+  const Eigen::Matrix3d& I = p.inertia_com;
+  if (model::PrincipalAtOrigin(p, radius)) {
+    std::printf("body frame: principal at the centre of mass (usable as the object frame)\n");
+    std::printf(
+        "URDF inertial:\n  %s\n",
+        fmt::format("<inertial><origin xyz=\"0 0 0\" rpy=\"0 0 0\"/><mass value=\"{:.9g}\"/>"
+                    "<inertia ixx=\"{:.9g}\" ixy=\"0\" ixz=\"0\" iyy=\"{:.9g}\" iyz=\"0\" "
+                    "izz=\"{:.9g}\"/></inertial>",
+                    p.mass, I(0, 0), I(1, 1), I(2, 2))
+            .c_str());
+    return;
+  }
+  std::printf(
+      "body frame: NOT principal at the centre of mass (COM %s m from the origin, largest "
+      "product of inertia %.3g kg m^2); vfgrasp's object frame must be: move the mesh by -COM and "
+      "turn it by the transpose of the principal axes\n",
+      fmt::format("{:.3g}", p.com.norm()).c_str(),
+      std::max({std::abs(I(0, 1)), std::abs(I(0, 2)), std::abs(I(1, 2))}));
+}
+
+void PrintUrdfComparison(const model::MassProperties& u, const model::MeshMassProperties& p,
+                         double radius) {
+  const Eigen::Matrix3d I_u = u.inertia_diag.asDiagonal();
+  const Eigen::Matrix3d I_mesh = u.mass / p.mass * p.inertia_com;  // the mesh at the URDF's mass
+  std::printf("URDF <inertial>: mass %.6g kg, COM %s m, inertia diagonal %s kg m^2\n", u.mass,
+              Vec(u.com).c_str(), Vec(u.inertia_diag).c_str());
+  std::printf(
+      "  against the mesh at that mass: COM %.3f %% of the bounding radius apart, inertia "
+      "%.3f %% apart\n",
+      100 * (p.com - u.com).norm() / radius, 100 * (I_mesh - I_u).norm() / I_mesh.norm());
+}
+
+void PrintReport(const TagsOptions& o, const LoadedObject& obj,
+                 const model::MeshMassProperties& p) {
+  const double radius = model::BoundingRadius(obj.mesh, p.com);
+  std::printf("object: %s\nmesh: %s\n", o.object.string().c_str(), obj.mesh_file.c_str());
+  std::printf("triangles: %zu, vertices: %zu (closed, outward)\n", obj.mesh.triangles.size(),
+              obj.mesh.vertices.size());
+  std::printf("volume: %.9g m^3\nmass: %.9g kg (%s)\n", p.volume, p.mass, obj.source_text.c_str());
+  std::printf("centre of mass: %s m (mesh frame); bounding radius %.6g m\n", Vec(p.com).c_str(),
+              radius);
+  PrintMatrix("inertia about the centre of mass [kg m^2] (mesh axes):", p.inertia_com);
+  std::printf("principal moments: %s kg m^2\n", Vec(p.principal_moments).c_str());
+  PrintMatrix("principal axes (columns, mesh frame):", p.principal_axes);
+  PrintFrame(p, radius);
+  if (obj.urdf_inertial) PrintUrdfComparison(*obj.urdf_inertial, p, radius);
+  PrintFaces(obj.mesh);
+  // Tag auto-placement (issue 26, `tags: auto`) goes here: the largest inscribed rectangle of
+  // each planar face, and `--out layout.yaml` written from it. Not in this build.
+  std::printf("tags: auto-placement is not in this build (--out comes with it)\n");
+}
+
+CLI::Validator PositiveFinite() {
+  return CLI::Validator(
+      [](std::string& input) -> std::string {
+        double value = 0.0;
+        if (CLI::detail::lexical_cast(input, value) && std::isfinite(value) && value > 0.0)
+          return {};
+        return "must be a finite number > 0, got '" + input + "'";
+      },
+      "X>0");
+}
+
+void BindTagsOptions(CLI::App* cmd, TagsOptions* o) {
+  cmd->add_option("object", o->object,
+                  "A mesh file (OBJ, STL, PLY, glTF/GLB, COLLADA) or a one-link URDF")
+      ->required()
+      ->check(ExistingFile());
+  auto* density = cmd->add_option("--density", o->density,
+                                  "Density [kg/m^3] (default 1000, or a URDF's <inertial> mass)")
+                      ->check(PositiveFinite());
+  cmd->add_option("--mass", o->mass, "Total mass [kg], instead of a density")
+      ->check(PositiveFinite())
+      ->excludes(density);
+  cmd->add_option("--units", o->units,
+                  fmt::format("Units of a mesh file's coordinates ({})", LengthUnitNames()))
+      ->capture_default_str()
+      ->check([](const std::string& u) -> std::string {
+        try {
+          LengthUnitScale(u);
+          return {};
+        } catch (const Error& e) {
+          return e.what();
+        }
+      });
+}
+
+}  // namespace
+
+int TagsCommand(const TagsOptions& options) {
+  const LoadedObject obj = Load(options);
+  const model::MeshMassProperties p = model::CheckSolidMesh(obj.mesh, obj.source, obj.mesh_file);
+  PrintReport(options, obj, p);
+  return 0;
+}
+
+void AddTagsCommand(CLI::App& app, CommandRun* chosen) {
+  AddCommand(app, "tags",
+             "What vfgrasp makes of an object (mesh file or URDF): volume, mass, centre of mass, "
+             "inertia, principal axes, planar faces",
+             BindTagsOptions, TagsCommand, chosen);
+}
+
+}  // namespace vfg::app
