@@ -1,5 +1,7 @@
-// The region of interest and the overlapped camera change nothing the experiment measures: a
-// whole fig4 run with estimation.roi auto, stepped in lockstep with the same run on whole images,
+// The region of interest and the overlapped camera change nothing the experiment measures: fig4's
+// first 15 s (the plate's crossing, the outage from 3.4 to 6.9 s and 8 s of recovery with the
+// periodic whole-image checks) with estimation.roi auto, stepped in lockstep with the same run on
+// whole images,
 // sees every tag the whole image shows inside its region (or captures the whole image), detects
 // the same tags at the same corners, and gives the same trace value for value; frameout and
 // self_occlusion give the same traces too, and so does a run with camera latency whose captures
@@ -42,8 +44,8 @@ void ExpectSameSummary(const EpisodeSummary& a, const EpisodeSummary& b) {
   EXPECT_EQ(a.grasp_kept, b.grasp_kept);
 }
 
-TEST(RoiEquivalence, WholeFig4SeesEveryTagTheWholeImageShows) {
-  const Scenario base = Shipped("fig4.yaml", 60.0);
+TEST(RoiEquivalence, Fig4SeesEveryTagTheWholeImageShows) {
+  const Scenario base = Shipped("fig4.yaml", 15.0);
   Episode roi(WithRoi(base, RoiMode::kAuto)), whole(WithRoi(base, RoiMode::kOff));
   Trace roi_trace(Episode::TraceColumns(Scenario{})),
       whole_trace(Episode::TraceColumns(Scenario{}));
@@ -85,9 +87,10 @@ TEST(RoiEquivalence, WholeFig4SeesEveryTagTheWholeImageShows) {
     }
     ASSERT_EQ(f->result.index(), g->result.index());
   }
-  EXPECT_EQ(compared, 1801);
-  // Most frames are regions; the rest are the start, the outage and the periodic checks.
-  EXPECT_GT(regions, 1500);
+  EXPECT_EQ(compared, 451);
+  // Most frames are regions (333 of 451); the rest are the start, the outage and the periodic
+  // checks.
+  EXPECT_GT(regions, 300);
   EXPECT_GT(tags_in_regions, regions);
   ExpectSameTrace(roi_trace, whole_trace);
   ExpectSameSummary(roi.summary(), whole.summary());

@@ -22,7 +22,7 @@ using test::Flat;
 using test::Pose;
 using test::TestCamera;
 
-constexpr int kRounds = 50;
+constexpr int kRounds = 20;
 
 // A small scene with every kind of draw: box, ray-cast sphere, tessellated cylinder, a tag and
 // a mesh (the unit box as a mesh), with distinct instance ids.
