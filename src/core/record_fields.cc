@@ -1,8 +1,24 @@
 #include "core/record_fields.h"
 
+namespace vfg {
+
+nlohmann::json LegendJson(const std::map<int, std::string>& legend) {
+  nlohmann::json j;
+  for (const auto& [code, name] : legend) j[std::to_string(code)] = name;
+  return j;
+}
+
+}  // namespace vfg
+
 namespace vfg::record_detail {
 
-void JsonReader::Version(const char* key, int version) const {
+void JsonReader::Version(const char* key, int version, const RecordFormat& f) const {
+  if (!Wanted(f)) return;
+  if (!j_.contains(key))  // the files written before their layout had a version
+    throw vfg::Error(fmt::format(
+        "{}: no {} (this vfgrasp reads {}): written by an older vfgrasp; run it again with "
+        "this one",
+        file_, Path(key), version));
   const std::int64_t found = WholeNumber(key, At(key));
   if (found == version) return;
   throw vfg::Error(fmt::format(

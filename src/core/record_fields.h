@@ -4,7 +4,7 @@
 //
 //   template <class Self, class V>
 //   void FieldsOf(Self& s, V& v) {             // or a static Fields(Self&, V&) in the struct
-//     v.Version("schema_version", kVersion);   // written; a reader refuses another version
+//     v.Version("schema_version", kVersion, Essential());  // a reader refuses another version
 //     v("status", s.status, Essential());      // also in the short record (an error summary)
 //     v("wall_time_s", s.wall_time_s, CsvNumber("{:.4f}"));
 //     v.Section("stage_wall_time_s", s.stage_times);
@@ -20,10 +20,10 @@
 //
 // Field types: double (not finite: null in JSON, an empty CSV cell), float, bool, integers,
 // std::string, std::optional<double>, enums with a name table (by name), std::map<enum, count>
-// (an object by name; or, written only, [value, count] pairs with AsValuePairs()),
-// std::vector<double>, std::vector<std::string>, std::vector<std::pair<double, double>> (a list
-// of [a, b]), and nested records with lists of their own (Section, List). A CSV row takes the
-// scalar ones (bool as 1/0, enums by name, numbers by their CsvNumber format).
+// (an object keyed by the enum's names), std::vector<double>, std::vector<std::string>,
+// std::vector<std::pair<double, double>> (a list of [a, b]), and nested records with lists of their
+// own (Section, List). A CSV row takes the scalar ones (bool as 1/0, enums by name, numbers by
+// their CsvNumber format).
 
 #include <fmt/format.h>
 
@@ -49,15 +49,17 @@ struct RecordFormat {
   const char* csv_number = "{:.9g}";  ///< a number's CSV cell (fmt format)
   bool essential = false;             ///< also in the short record (RecordPart::kEssential)
   std::size_t written_from = 0;       ///< a list left out with fewer entries than this
-  bool value_pairs = false;           ///< a map written as [enum value, count] pairs
 };
 inline RecordFormat Essential() { return {.essential = true}; }
 inline RecordFormat CsvNumber(const char* format) { return {.csv_number = format}; }
 inline RecordFormat WrittenFrom(std::size_t entries) { return {.written_from = entries}; }
-inline RecordFormat AsValuePairs() { return {.value_pairs = true}; }
 
 /// The whole record, or only its essential fields (e.g. the summary of a run that failed).
 enum class RecordPart { kAll, kEssential };
+
+/// A legend of a numeric column (code -> name) as a JSON object {"0": name, ...} (a Derived
+/// field's value).
+nlohmann::json LegendJson(const std::map<int, std::string>& legend);
 
 namespace record_detail {
 
@@ -94,7 +96,6 @@ nlohmann::json ToJson(const T& v, const RecordFormat& f) {
   } else if constexpr (std::is_enum_v<T>) {
     return EnumName(v);
   } else if constexpr (kIsEnumMap<T>) {
-    if (f.value_pairs) return v;  // nlohmann's form of a map with non-string keys
     nlohmann::json j = nlohmann::json::object();
     for (const auto& [key, count] : v) j[EnumName(key)] = count;
     return j;
@@ -115,7 +116,9 @@ class JsonWriter {
   void operator()(const char* key, const T& value, const RecordFormat& f = {}) {
     if (Wanted(f)) json_[key] = ToJson(value, f);
   }
-  void Version(const char* key, int version) { json_[key] = version; }
+  void Version(const char* key, int version, const RecordFormat& f = {}) {
+    if (Wanted(f)) json_[key] = version;
+  }
   void Columns(const std::vector<std::pair<std::string, std::string>>&) {}  // CSV only
   void Derived(const char* key, const nlohmann::json& value, const RecordFormat& f = {}) {
     if (Wanted(f)) json_[key] = value;
@@ -143,7 +146,7 @@ class JsonReader {
   void operator()(const char* key, T& value, const RecordFormat& f = {}) {
     if (Wanted(f)) Read(key, At(key), value, f);
   }
-  void Version(const char* key, int version) const;
+  void Version(const char* key, int version, const RecordFormat& f = {}) const;
   void Derived(const char*, const nlohmann::json&, const RecordFormat& = {}) {}
   void Columns(const std::vector<std::pair<std::string, std::string>>&) {}  // CSV only
   template <class S>
@@ -224,7 +227,8 @@ nlohmann::json RecordToJson(const S& s, RecordPart part = RecordPart::kAll) {
 
 /// Reads the record's listed fields (all of them, or its essential ones) from `j`; `file` names
 /// it in errors. Throws vfg::Error "FILE: key 'k' is missing", "... must be a number, got ...",
-/// or "FILE: schema_version 0 (this vfgrasp reads 1) ...".
+/// "FILE: schema_version 0 (this vfgrasp reads 1) ..." or, for a file without one, "FILE: no
+/// schema_version (this vfgrasp reads 1): written by an older vfgrasp ...".
 template <class S>
 void RecordFromJson(const nlohmann::json& j, const std::string& file, S& s,
                     RecordPart part = RecordPart::kAll) {
@@ -318,7 +322,7 @@ void record_detail::JsonReader::Read(const char* key, const nlohmann::json& j, T
     if (!j.is_string()) Fail(key, "a string", j);
     value = j.get<std::string>();
   } else if constexpr (kIsEnumMap<T>) {
-    if (f.value_pairs || !j.is_object()) Fail(key, "an object of counts by name", j);
+    if (!j.is_object()) Fail(key, "an object of counts by name", j);
     value.clear();
     for (const auto& item : j.items())
       value[Enum<typename T::key_type>(key, nlohmann::json(item.key()))] =

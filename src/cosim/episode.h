@@ -17,6 +17,7 @@
 #include "control/controller.h"
 #include "control/controller_registry.h"
 #include "core/enum_names.h"
+#include "core/record_fields.h"
 #include "cosim/camera_rig.h"
 #include "cosim/camera_video.h"
 #include "cosim/grasp_checks.h"
@@ -44,6 +45,19 @@ struct StageTimes {
   /// Waiting for captures developed on the second thread (render, detect and pose then ran
   /// there, alongside physics and control).
   double camera_wait = 0;
+
+  // summary.json's stage_wall_time_s, one line each (core/record_fields.h).
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("physics", s.physics);
+    v("control", s.control);
+    v("scene", s.scene);
+    v("render", s.render);
+    v("detect", s.detect);
+    v("pose", s.pose);
+    v("video", s.video);
+    v("camera_wait", s.camera_wait);
+  }
 };
 
 /// One camera of the rig over a run.
@@ -54,7 +68,22 @@ struct CameraStats {
   std::map<cam::UnavailableReason, int> unavailable_reasons;  ///< its own, per frame
   /// Fused measurements that used its tags (rigs of two or more estimating cameras).
   std::int64_t fused_contributions = 0;
+
+  // An entry of summary.json's cameras, one line each (core/record_fields.h).
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("name", s.name);
+    v("role", s.role);
+    v("frames", s.frames);
+    v("valid_frames", s.valid_frames);
+    v("unavailable_reasons", s.unavailable_reasons);
+    v("fused_contributions", s.fused_contributions);
+  }
 };
+
+/// Version of summary.json's layout (its `schema_version`); raised when a key changes meaning
+/// or goes away.
+inline constexpr int kSummarySchemaVersion = 1;
 
 struct EpisodeSummary {
   RunStatus status = RunStatus::kOk;
@@ -83,6 +112,49 @@ struct EpisodeSummary {
   /// Per camera of the rig, in rig order (the counters above add up its estimating cameras).
   std::vector<CameraStats> cameras;
   StageTimes stage_times;
+
+  // summary.json's fields, one line each: key, member, how it is written (core/record_fields.h);
+  // the Python module's summary dict and ReadSummary (sweeps, merges) walk the same list. An
+  // error summary (RecordPart::kEssential) has the Essential() ones.
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v.Version("schema_version", kSummarySchemaVersion, Essential());
+    v("status", s.status, Essential());
+    v("status_detail", s.status_detail, Essential());
+    v("grasp_kept", s.grasp_kept, Essential());
+    v("final_position_error_m", s.final_position_error_m);
+    v("final_attitude_error_deg", s.final_attitude_error_deg);
+    v("time_to_converge_s", s.time_to_converge_s);
+    v("min_dr_m", s.min_dr_m);
+    v("max_dr_m", s.max_dr_m);
+    v("sim_time_s", s.sim_time_s);
+    v("wall_time_s", s.wall_time_s);
+    v("real_time_factor", s.real_time_factor);
+    v("physics_steps", s.physics_steps);
+    v("control_steps", s.control_steps);
+    v("slip_steps", s.slip_steps);
+    v("max_tangential_over_normal", s.max_tangential_over_normal);
+    v("controller", s.controller);
+    v("unavailable_intervals", s.outage.unavailable_intervals);
+    v("longest_outage_s", s.outage.longest_outage_s);
+    v("switch_count", s.switch_count);
+    v("max_switch_torque_jump_ratio", s.outage.max_loss_torque_jump_ratio);
+    v("max_recovery_torque_jump_ratio", s.outage.max_recovery_torque_jump_ratio);
+    v("position_error_at_loss_m", s.outage.position_error_at_loss_m);
+    v("position_error_at_recovery_m", s.outage.position_error_at_recovery_m);
+    v("max_position_error_during_outage_m", s.outage.max_position_error_during_outage_m);
+    v("camera_frames", s.camera_frames);
+    v("valid_frames", s.valid_frames);
+    v("unavailable_reasons", s.unavailable_reasons);
+    v("capture_extents", s.capture_extents);
+    v("region_pixels", s.region_pixels);
+    v.List("cameras", s.cameras, WrittenFrom(2));
+    v.Derived("trace_unavailable_reason_codes", LegendJson(AvailabilityCodeLegend()));
+    v.Derived("trace_mode_codes", LegendJson(EnumCodeLegend<control::ControlMode>()));
+    v.Section("stage_wall_time_s", s.stage_times);
+    v("overlapped_frames", s.overlapped_frames);
+    v.Section("equilibrium", s.equilibrium);
+  }
 };
 
 /// What a run writes besides its summary (all optional).

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "control/controller.h"
+#include "core/record_fields.h"
 #include "cosim/scenario.h"
 #include "model/hand_arm_model.h"
 #include "model/object_model.h"
@@ -33,6 +34,17 @@ struct EquilibriumCheck {
   std::vector<double> tangential_over_normal;  ///< |f_t,i| / f_i
   double max_law_error = 0.0;                  ///< max_i |f_i - k dr_i^2| / f_i
   double max_balance_error = 0.0;              ///< max_i |f_i - balance_i| / balance_i
+
+  // summary.json's equilibrium block, one line each (core/record_fields.h).
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("normal_force_N", s.normal_force_N);
+    v("k_dr2_N", s.k_dr2_N);
+    v("pure_normal_balance_N", s.balance_force_N);
+    v("tangential_over_normal", s.tangential_over_normal);
+    v("max_law_error", s.max_law_error);
+    v("max_balance_error", s.max_balance_error);
+  }
 };
 
 EquilibriumCheck CheckEquilibrium(const sim::Simulation& sim);

@@ -21,12 +21,6 @@ nlohmann::json Mat(const Eigen::Matrix3d& m) {
 
 }  // namespace
 
-nlohmann::json LegendJson(const std::map<int, std::string>& legend) {
-  nlohmann::json j;
-  for (const auto& [code, name] : legend) j[std::to_string(code)] = name;
-  return j;
-}
-
 nlohmann::json SummaryToJson(const EpisodeSummary& s) { return RecordToJson(s); }
 
 nlohmann::json ErrorSummaryJson(const std::string& detail) {

@@ -29,10 +29,16 @@ nlohmann::json ReadJsonFile(const fs::path& file) {
   }
 }
 
-// An episode's line in the manifest: the Essential() fields of its scene_episode.json.
-nlohmann::json ManifestLine(const nlohmann::json& scene, const fs::path& file) {
+// A committed scene's scene_episode.json, read whole from its list (EpisodeResult::Fields): a
+// missing key, a wrong type or another layout (schema_version) is an error naming the file.
+EpisodeResult ReadSceneEpisode(const fs::path& file) {
   EpisodeResult r;
-  RecordFromJson(scene, file.string(), r, RecordPart::kEssential);
+  RecordFromJson(ReadJsonFile(file), file.string(), r);
+  return r;
+}
+
+// An episode's line in the manifest: the Essential() fields of its scene_episode.json.
+nlohmann::json ManifestLine(const EpisodeResult& r) {
   return RecordToJson(r, RecordPart::kEssential);
 }
 
@@ -144,16 +150,7 @@ void CopySharedFiles(const fs::path& from, const fs::path& to) {
 // to "N-1", N the episode's images). Throws vfg::Error naming the file.
 void CheckScene(const fs::path& scene) {
   const fs::path episode_file = scene / kSceneEpisodeFile;
-  const nlohmann::json episode = ReadJsonFile(episode_file);
-  (void)ManifestLine(episode, episode_file);
-  std::int64_t images = -1;
-  try {
-    (void)episode.at("truncated_images").get<std::int64_t>();
-    images = episode.at("images").get<std::int64_t>();
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(
-        fmt::format("{}: not a scene's episode record: {}", episode_file.string(), e.what()));
-  }
+  const std::int64_t images = ReadSceneEpisode(episode_file).frames;
   if (images < 0) throw Error(fmt::format("{}: images is negative", episode_file.string()));
   for (const char* name : kSceneImageMaps) {
     const fs::path file = scene / name;
@@ -284,10 +281,10 @@ bool FinalizeDataset(const fs::path& dir) {
   std::int64_t images = 0, truncated = 0;
   for (int e = 0; e < plan.episodes; ++e) {
     if (!SceneCommitted(dir, plan, e)) return false;
-    const nlohmann::json scene = ReadJsonFile(SceneDir(dir, plan, e) / "scene_episode.json");
-    episodes.push_back(ManifestLine(scene, SceneDir(dir, plan, e) / kSceneEpisodeFile));
-    images += scene.at("images").get<std::int64_t>();
-    truncated += scene.at("truncated_images").get<std::int64_t>();
+    const EpisodeResult scene = ReadSceneEpisode(SceneDir(dir, plan, e) / kSceneEpisodeFile);
+    episodes.push_back(ManifestLine(scene));
+    images += scene.frames;
+    truncated += scene.truncated_images;
   }
   manifest["episodes"] = episodes;
   manifest["images"] = images;

@@ -11,6 +11,11 @@
 
 namespace vfg::dataset {
 
+/// Version of scene_episode.json's layout (its `schema_version`). 2: unavailable_reasons is an
+/// object of counts keyed by the reason's name; the files before it (version 1, no
+/// schema_version) wrote [[reason value, count], ...].
+inline constexpr int kSceneEpisodeSchemaVersion = 2;
+
 struct EpisodeResult {
   int episode = 0;
   int scene_id = 0;
@@ -26,6 +31,7 @@ struct EpisodeResult {
   // scene_episode.json's fields, one line each (core/record_fields.h).
   template <class Self, class V>
   static void Fields(Self& r, V& v) {
+    v.Version("schema_version", kSceneEpisodeSchemaVersion);  // not in the manifest's lines
     v("episode", r.episode, Essential());
     v("scene_id", r.scene_id, Essential());
     v("seed", r.seed);
@@ -37,7 +43,7 @@ struct EpisodeResult {
     v("sim_time_s", r.summary.sim_time_s, Essential());
     v("camera_frames", r.summary.camera_frames, Essential());
     v("valid_frames", r.summary.valid_frames);
-    v("unavailable_reasons", r.summary.unavailable_reasons, AsValuePairs());
+    v("unavailable_reasons", r.summary.unavailable_reasons);
     v("switch_count", r.summary.switch_count);
     v("images", r.frames, Essential());
     v("truncated_images", r.truncated_images);

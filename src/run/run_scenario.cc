@@ -38,13 +38,15 @@ void AddPlots(const cosim::Scenario& scenario, const std::filesystem::path& dir,
   if (!problem.empty()) spdlog::warn("plot not written: {}", problem);
   if (!scenario.has_camera()) return;
   const Eigen::Matrix3d& R_d = scenario.controller.R_d;
-  const std::string fig4 =
-      RunPlotScript("plot_fig4.py", {trace, (dir / "fig4.png").string(), scenario.name,
-                                     fmt::format("{}", scenario.controller.x_d.x()),
-                                     fmt::format("{},{},{}", R_d(0, 0), R_d(1, 0), R_d(2, 0))});
-  (*summary_json)["fig4"] = fig4.empty() ? "fig4.png" : "not written: " + fig4;
-  if (!fig4.empty()) std::filesystem::remove(dir / "fig4.png", ignored);
-  if (!fig4.empty()) spdlog::warn("fig4 not written: {}", fig4);
+  // The object's and the virtual frame's position and attitude over time with the
+  // Available/Unavailable band and the control target (laid out like the paper's Fig. 4).
+  const std::string timeline =
+      RunPlotScript("plot_timeline.py", {trace, (dir / "timeline.png").string(), scenario.name,
+                                         fmt::format("{}", scenario.controller.x_d.x()),
+                                         fmt::format("{},{},{}", R_d(0, 0), R_d(1, 0), R_d(2, 0))});
+  (*summary_json)["timeline"] = timeline.empty() ? "timeline.png" : "not written: " + timeline;
+  if (!timeline.empty()) std::filesystem::remove(dir / "timeline.png", ignored);
+  if (!timeline.empty()) spdlog::warn("timeline not written: {}", timeline);
 }
 
 }  // namespace

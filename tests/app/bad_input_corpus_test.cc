@@ -929,8 +929,11 @@ void NameScriptAndShardCases(const std::map<std::string, std::string>& base,
   const std::string plan =
       R"({"episodes": 1, "first_scene_id": 0, "manifest_head": {"name": "d"}, "split": "train"})";
   const std::string episode =
-      R"({"episode": 0, "scene_id": 0, "status": "ok", "images": 1, "camera_frames": 1,
-          "sim_time_s": 1.0, "truncated_images": 0})";
+      R"({"schema_version": 2, "episode": 0, "scene_id": 0, "seed": 1, "base_scenario": "s.yaml",
+          "overrides": [], "status": "ok", "status_detail": "", "grasp_kept": true,
+          "sim_time_s": 1.0, "camera_frames": 1, "valid_frames": 1,
+          "unavailable_reasons": {"no_tag": 1}, "switch_count": 0, "images": 1,
+          "truncated_images": 0, "save_every_k_frames": 1, "cameras": ["front"]})";
   std::map<std::string, std::string> dataset_shard = {
       {"d0/.vfgrasp-result", "dataset\n"},
       {"d0/.vfgrasp-dataset-plan.json", plan},
@@ -950,6 +953,16 @@ void NameScriptAndShardCases(const std::map<std::string, std::string>& base,
                       files,
                       {"merge", kDir + "/d0", "--out", kDir + "/merged"},
                       {kDir + "/d0/train/000000/scene_gt.json", "one entry per image"}});
+    // scene_episode.json as vfgrasp wrote it before schema_version 2: no version, the reasons
+    // as [[value, count]] pairs.
+    files = dataset_shard;
+    files["d0/train/000000/scene_episode.json"] =
+        Swap(Swap(episode, R"("schema_version": 2, )", ""), R"({"no_tag": 1})", "[[1, 1]]");
+    cases->push_back({"merge.dataset_scene_episode_before_schema_version_2",
+                      files,
+                      {"merge", kDir + "/d0", "--out", kDir + "/merged"},
+                      {kDir + "/d0/train/000000/scene_episode.json",
+                       "no schema_version (this vfgrasp reads 2): written by an older vfgrasp"}});
     files = dataset_shard;
     files.erase("d0/train/000000/scene_tags.json");
     cases->push_back({"merge.dataset_scene_tags_missing",

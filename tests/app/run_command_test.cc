@@ -60,6 +60,25 @@ TEST(RunCommand, WritesTraceSummaryManifestAndPlot) {
   EXPECT_TRUE(manifest.contains("vfgrasp_version"));
 }
 
+// A run with a camera draws timeline.png (positions, attitudes, availability and the control
+// target against time) and links it from summary.json; none is named after a figure of the paper.
+TEST(RunCommand, ACameraRunDrawsItsTimeline) {
+  const auto dir = testing::FreshDir("run_timeline");
+  RunOptions options;
+  options.scenario = ShortScenario(dir, "fig4.yaml", 0.5);
+  options.out = dir / "out";
+  options.quiet = true;
+  options.no_video = true;
+  EXPECT_EQ(RunCommand(options), 0);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "out" / "timeline.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "fig4.png"));
+  const auto summary = nlohmann::json::parse(testing::ReadFile(dir / "out" / "summary.json"));
+  EXPECT_EQ(summary["timeline"], "timeline.png");
+  EXPECT_EQ(summary["plot"], "plot.png");
+  EXPECT_FALSE(summary.contains("fig4"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(RunCommand, DroppedGraspEndsWithStatusAndNonZeroExit) {
   const auto dir = testing::FreshDir("run_dropped");
   const auto scenario = ShortScenario(dir, "paper_table2.yaml", 4.0);

@@ -140,13 +140,18 @@ TEST(SummaryJson, NestedKeysAreNamedByTheirPath) {
 }
 
 TEST(SummaryJson, AMissingKeyIsAClearErrorNotADefault) {
-  for (const char* key : {"status", "schema_version", "switch_count", "sim_time_s",
-                          "unavailable_intervals", "final_position_error_m", "grasp_kept"}) {
+  for (const char* key : {"status", "switch_count", "sim_time_s", "unavailable_intervals",
+                          "final_position_error_m", "grasp_kept"}) {
     nlohmann::json j = SummaryToJson(Example());
     j.erase(key);
     EXPECT_EQ(ErrorOf(j), std::string("run/summary.json: key '") + key +
                               "' is missing (written by another vfgrasp version?)");
   }
+  nlohmann::json j = SummaryToJson(Example());
+  j.erase("schema_version");
+  EXPECT_EQ(ErrorOf(j),
+            "run/summary.json: no schema_version (this vfgrasp reads 1): written by an older "
+            "vfgrasp; run it again with this one");
 }
 
 TEST(SummaryJson, WrongTypesUnknownStatusesAndOtherVersionsAreRefused) {

@@ -1,4 +1,5 @@
 """load_scenario: overrides, the strict validation of the CLI, raised as vfgrasp.ConfigError."""
+import json
 import pathlib
 
 import pytest
@@ -60,6 +61,11 @@ def test_run_returns_the_summary_and_the_trace(experiment, tmp_path):
     header = (out / "trace.csv").read_text().splitlines()[0].split(",")
     assert header == list(vfgrasp.TRACE_COLUMNS)
     assert (written["trace"]["x"] == trace["x"]).all()
+    # The summary dict has summary.json's keys (one list writes both), but the links summary.json
+    # adds to the files beside it.
+    on_disk = json.loads((out / "summary.json").read_text())
+    assert set(written["summary"]) == set(on_disk) - {"scenario", "plot"}
+    assert written["summary"]["camera_frames"] == on_disk["camera_frames"] == 0
 
 
 def test_paths_may_be_path_like_and_overrides_a_tuple(experiment, tmp_path):

@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""The paper's Fig. 4 for one vfgrasp run with a camera: x-position and attitude (components of
-the x axis r_x) of the real object and of the virtual frame against time, an Available /
-Unavailable band and a Control Target row; the quantity under control is drawn solid, the other
-dashed. Usage: plot_fig4.py trace.csv out.png [title] [x_d_x] [r_xd_x,r_xd_y,r_xd_z]
+"""timeline.png of one vfgrasp run with a camera, laid out like the paper's Fig. 4: x-position
+and attitude (components of the x axis r_x) of the real object and of the virtual frame against
+time, an Available / Unavailable band and a Control Target row; the quantity under control is
+drawn solid, the other dashed. `vfgrasp run` calls it for every scenario with a camera (fig4's
+is the paper's Fig. 4). Usage: plot_timeline.py trace.csv out.png [title] [x_d_x]
+[r_xd_x,r_xd_y,r_xd_z]
 """
 import math
 import sys
