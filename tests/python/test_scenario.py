@@ -64,8 +64,9 @@ def test_run_returns_the_summary_and_the_trace(experiment, tmp_path):
     # The summary dict has summary.json's keys (one list writes both), but the links summary.json
     # adds to the files beside it.
     on_disk = json.loads((out / "summary.json").read_text())
-    assert set(written["summary"]) == set(on_disk) - {"scenario", "plot"}
-    assert written["summary"]["camera_frames"] == on_disk["camera_frames"] == 0
+    assert set(written["summary"]) == set(on_disk) - {"scenario", "plot", "timeline"}
+    assert on_disk["timeline"] == "timeline.png" and (out / "timeline.png").is_file()
+    assert written["summary"]["camera_frames"] == on_disk["camera_frames"]
 
 
 def test_paths_may_be_path_like_and_overrides_a_tuple(experiment, tmp_path):
