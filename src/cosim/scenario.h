@@ -77,7 +77,8 @@ struct Termination {
 
 struct OutputOptions {
   double trace_rate_hz = 100.0;  ///< rows per simulated second in trace.csv
-  bool plot = true;  ///< write plot.png (and timeline.png with a camera; /usr/bin/python3 + matplotlib)
+  bool plot =
+      true;  ///< write plot.png (and timeline.png with a camera; /usr/bin/python3 + matplotlib)
   bool video = true;  ///< write camera.mp4 when there is a camera
 
   template <class Self, class V>
