@@ -15,6 +15,7 @@
 #include "camera/auto_exposure.h"
 #include "core/config_node.h"
 #include "core/field_list.h"
+#include "core/rotation.h"
 #include "core/time.h"
 
 namespace vfg::cam {
@@ -41,6 +42,8 @@ struct Intrinsics {
     v("cx", s.cx);
     v("cy", s.cy);
   }
+  /// cx, cy not given: the image centre.
+  void Complete(const vfg::ConfigNode& given);
   void Check(FieldChecker& c) const;
 };
 
@@ -63,11 +66,32 @@ struct Distortion {
   }
 };
 
+/// The near and far clip planes along the optical axis [m] (`clip: {near, far}`).
+struct ClipPlanes {
+  double near_m = 0.05;
+  double far_m = 10.0;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("near", s.near_m, Above(0, "m"));
+    v("far", s.far_m, Above(0, "m"));  // and > near
+  }
+  void Check(FieldChecker& c) const;
+};
+
 /// Where the camera is: fixed in the world, or riding on a named link with an offset.
 struct CameraMount {
   /// Empty: fixed in the world and `pose` is X_WC. Otherwise the link's name and `pose` is X_LC.
   std::string link;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+
+  /// `pose` is required (position plus look_at/up or rotation); read over a camera file's mount
+  /// (a scenario moving the camera), `link` keeps the file's when not given.
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v("link", s.link);
+    v("pose", s.pose, NoRule().Required());
+  }
 };
 
 /// When images are taken and delivered. Capture i happens at offset + i / fps (integer us).
@@ -117,41 +141,32 @@ struct CameraConfig {
   std::string name = "camera";
   Intrinsics intrinsics;
   Distortion distortion;
-  double near_m = 0.05;
-  double far_m = 10.0;
+  ClipPlanes clip;
   CameraMount mount;
   CameraTiming timing;
   ImageRealism realism;
 
-  /// The keys with a field list (`clip: {near, far}` and `mount` are read beside it; parsing
-  /// reads the sections one by one, the intrinsics' defaults depending on the image size).
+  /// The field list (core/field_list.h): a camera file's keys.
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("name", s.name);
     v.Section("intrinsics", s.intrinsics, true);
     v.Section("distortion", s.distortion);
+    v.Section("clip", s.clip);
+    v.Section("mount", s.mount, true);
     v.Section("timing", s.timing);
     v.Section("realism", s.realism);
   }
-  /// The clip planes, and blur sub-frames only with an exposure.
+  /// Blur sub-frames only with an exposure.
   void Check(FieldChecker& c) const;
   /// Throws vfg::Error naming the first field out of range (a camera built in code).
   void Validate() const;
 };
 
-/// Reads and validates a camera from a YAML mapping (fields documented in camera/README.md).
-CameraConfig ParseCameraConfig(const vfg::ConfigNode& node);
-
-/// Reads a `mount:` mapping: `link` (optional, keeps `base`'s) and `pose` (required: position
-/// plus look_at/up or rotation). Used by camera files and by scenarios that move the camera.
-CameraMount ParseCameraMount(const vfg::ConfigNode& node, const CameraMount& base);
-
-/// Loads and validates a camera YAML file.
+/// Loads and validates a camera YAML file (fields documented in camera/README.md).
 CameraConfig LoadCameraConfig(const std::filesystem::path& file);
 
-/// Camera orientation looking from `eye` at `target` with image "up" as close to `up` as possible.
-/// Returns X_WC in OpenCV's camera frame (z toward the target, y down in the image).
-Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
-                         const Eigen::Vector3d& up);
+/// X_WC looking from `eye` at `target` (core/rotation.h).
+using vfg::LookAt;
 
 }  // namespace vfg::cam

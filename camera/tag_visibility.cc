@@ -68,7 +68,8 @@ std::vector<TagVisibility> ComputeTagVisibility(const CameraConfig& camera, cons
     // its printed side (-z_T) toward the camera.
     const auto printed = TagCornersInTag(tag.size_m * 10.0 / 8.0);
     bool in_front = true;
-    for (const Eigen::Vector3d& c : printed) in_front = in_front && (X_CT * c).z() > camera.near_m;
+    for (const Eigen::Vector3d& c : printed)
+      in_front = in_front && (X_CT * c).z() > camera.clip.near_m;
     const Eigen::Vector3d outward = -X_CT.linear().col(2);
     v.faces_camera = in_front && outward.dot(-X_CT.translation()) > 0.0;
     std::vector<cv::Point2d> projected;

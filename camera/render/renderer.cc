@@ -136,9 +136,10 @@ void ValidateCamera(const CameraConfig& c) {
   if (!(std::isfinite(k.fx) && k.fx > 0.0 && std::isfinite(k.fy) && k.fy > 0.0))
     fail("fx and fy must be finite and > 0");
   if (!std::isfinite(k.cx) || !std::isfinite(k.cy)) fail("cx and cy must be finite");
-  if (!(std::isfinite(c.near_m) && c.near_m > 0.0 && std::isfinite(c.far_m) && c.far_m > c.near_m))
-    fail(fmt::format("clip planes must satisfy 0 < near < far, got near {} far {}", c.near_m,
-                     c.far_m));
+  if (!(std::isfinite(c.clip.near_m) && c.clip.near_m > 0.0 && std::isfinite(c.clip.far_m) &&
+        c.clip.far_m > c.clip.near_m))
+    fail(fmt::format("clip planes must satisfy 0 < near < far, got near {} far {}", c.clip.near_m,
+                     c.clip.far_m));
   if (!c.distortion.Coefficients().allFinite()) fail("distortion coefficients must be finite");
 }
 
@@ -376,7 +377,8 @@ Renderer::Impl::Impl(const CameraConfig& camera_config, const RendererOptions& r
 
   // The projection every program uses (they are built on first use, Program()); the variants
   // without fill light and shadows now, so that shader errors show at construction.
-  clip_from_camera = GlClipFromCamera(render_k, camera.near_m, camera.far_m).cast<float>();
+  clip_from_camera =
+      GlClipFromCamera(render_k, camera.clip.near_m, camera.clip.far_m).cast<float>();
   for (gl::Surface surface : {gl::Surface::kPlain, gl::Surface::kTagTextured, gl::Surface::kSphere})
     for (bool full : {false, true}) Program(surface, full, Scene());
 
@@ -492,7 +494,8 @@ void Renderer::Impl::ForgetUnusedMeshes() {
 template <typename SupportFunction>
 bool Renderer::Impl::InView(const Eigen::Vector3d& centre_C, const SupportFunction& support) const {
   const double depth_extent = support(Eigen::Vector3d::UnitZ());
-  if (centre_C.z() + depth_extent < camera.near_m || centre_C.z() - depth_extent > camera.far_m)
+  if (centre_C.z() + depth_extent < camera.clip.near_m ||
+      centre_C.z() - depth_extent > camera.clip.far_m)
     return false;
   for (const Eigen::Vector3d& n : side_planes)
     if (n.dot(centre_C) < -support(n)) return false;
@@ -502,7 +505,7 @@ bool Renderer::Impl::InView(const Eigen::Vector3d& centre_C, const SupportFuncti
 bool Renderer::Impl::RayCastable(const SceneShape& shape, const Eigen::Vector3d& centre_C) const {
   // The quad around the sphere must lie wholly beyond the near plane.
   return options.ray_cast_spheres && shape.kind == ShapeKind::kSphere &&
-         centre_C.z() - 2.0 * shape.radius_m > camera.near_m;
+         centre_C.z() - 2.0 * shape.radius_m > camera.clip.near_m;
 }
 
 const GpuGeometry* Renderer::Impl::GeometryOf(const SceneShape& shape,
@@ -545,7 +548,7 @@ const GpuGeometry* Renderer::Impl::GeometryOf(const SceneShape& shape,
     };
     if (!InView(centre_C, cylinder_support)) return nullptr;
   }
-  const double nearest_z = std::max(centre_C.z() - radius, camera.near_m);
+  const double nearest_z = std::max(centre_C.z() - radius, camera.clip.near_m);
   const double focal = std::max(render_k.fx, render_k.fy);
   const double tolerance =
       std::min(options.max_facet_error_m, options.max_facet_error_px * nearest_z / focal);

@@ -43,7 +43,13 @@ class JsonWriter {
  public:
   template <class T>
   void operator()(const char* key, const T& value, const FieldRule& = {}) {
-    json_[key] = ToJson(value);
+    if constexpr (std::is_same_v<T, Eigen::Isometry3d>) {
+      // A pose is echoed resolved (a look_at as its rotation), beside its siblings.
+      json_["position"] = ToJson(Eigen::Vector3d(value.translation()));
+      json_["rotation"] = ToJson(Eigen::Matrix3d(value.linear()));
+    } else {
+      json_[key] = ToJson(value);
+    }
   }
   void Microseconds(const char* key, std::int64_t value_us, const FieldRule& = {}) {
     json_[key] = UsToSeconds(value_us);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/rotation.h"
+
 namespace vfg {
 namespace {
 
@@ -73,6 +75,36 @@ std::vector<double> ReadPair(const ConfigNode& node, const char* key, bool whole
   if (whole && (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1])))
     node.Fail(key, fmt::format("needs {}", what));
   return v;
+}
+
+Eigen::Isometry3d ReadPose(const ConfigNode& pose) {
+  const Eigen::Vector3d position = pose.Get<Eigen::Vector3d>("position");
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (pose.Has("look_at")) {
+    pose.Require(!pose.Has("rotation"), "rotation",
+                 "give either 'look_at' or 'rotation', not both");
+    const Eigen::Vector3d target = pose.Get<Eigen::Vector3d>("look_at");
+    const Eigen::Vector3d up = pose.Get<Eigen::Vector3d>("up", Eigen::Vector3d(0, 0, 1));
+    pose.Require((target - position).norm() > 1e-9, "look_at", "must differ from 'position'");
+    pose.Require(((target - position).normalized().cross(up.normalized())).norm() > 1e-6, "up",
+                 "must not be parallel to the viewing direction");
+    X = LookAt(position, target, up);
+  } else {
+    const Eigen::Matrix3d R = pose.Get<Eigen::Matrix3d>("rotation");
+    pose.Require(IsRotation(R, 1e-6), "rotation",
+                 "must be a rotation matrix (orthonormal, det +1)");
+    X.linear() = R;
+    X.translation() = position;
+  }
+  pose.Finish();
+  return X;
+}
+
+std::string PoseProblem(const Eigen::Isometry3d& X) {
+  if (!X.matrix().allFinite()) return "must be finite";
+  if (!IsRotation(X.linear(), 1e-6))
+    return "rotation must be a rotation matrix (orthonormal, det +1)";
+  return "";
 }
 
 }  // namespace fields_detail

@@ -18,11 +18,18 @@
 // Field types: double, int, std::int64_t, std::uint64_t, bool, std::string, Eigen::Vector3d,
 // Eigen::Vector2d/2i, Eigen::Matrix3d, std::vector<std::string>, std::filesystem::path (an
 // existing file), Interval/IntRange (core/interval.h: [lo, hi], the rule on both ends), enums
-// with a name table (core/enum_names.h), and nested structs with Fields of their own (Section).
+// with a name table (core/enum_names.h), Eigen::Isometry3d (a pose: {position, rotation} or
+// {position, look_at, up}; echoed resolved, as `position` and `rotation` beside its siblings),
+// nested structs with Fields of their own (Section) and lists of them (List).
+//
+// A struct fills what follows from the keys given (an image centre from the image size when no
+// centre is given, a normal made unit) in `void Complete(const ConfigNode& given)`, called after
+// its keys are read and before Check.
 
 #include <fmt/format.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -121,6 +128,11 @@ std::string RangeProblem(const Range<T>& r, const FieldRule& rule) {
 
 // Two numbers of a YAML list [a, b]; whole numbers if `whole`.
 std::vector<double> ReadPair(const ConfigNode& node, const char* key, bool whole);
+// A pose mapping: `position` and either `rotation` (3x3, columns the frame's axes) or `look_at`
+// (+ `up`, default +z: LookAt of core/rotation.h).
+Eigen::Isometry3d ReadPose(const ConfigNode& node);
+// Why `X` is not a pose (its rotation part not a rotation matrix), or "".
+std::string PoseProblem(const Eigen::Isometry3d& X);
 
 template <class T>
 bool EntriesAdmitted(const T& v, const FieldRule& rule) {
@@ -132,6 +144,10 @@ bool EntriesAdmitted(const T& v, const FieldRule& rule) {
 template <class S>
 concept HasCheck = requires(const S& s, FieldChecker& c) {
   s.Check(c);
+};
+template <class S>
+concept HasComplete = requires(S& s, const ConfigNode& node) {
+  s.Complete(node);
 };
 
 // Reads each listed field present in a node (and insists on the required ones).
@@ -165,6 +181,8 @@ class Reader {
     } else if constexpr (kIsRange<T>) {
       const std::vector<double> v = ReadPair(node_, key, std::is_same_v<T, IntRange>);
       value = {static_cast<decltype(value.lo)>(v[0]), static_cast<decltype(value.lo)>(v[1])};
+    } else if constexpr (std::is_same_v<T, Eigen::Isometry3d>) {
+      value = ReadPose(node_.Child(key));
     } else {
       value = node_.Get<T>(key);
     }
@@ -237,6 +255,8 @@ class Validator {
       if (rule.required || !value.empty())
         if (const std::string problem = RegularFileProblem(value); !problem.empty())
           Fail(key, "= " + value.string() + ": " + problem);
+    } else if constexpr (std::is_same_v<T, Eigen::Isometry3d>) {
+      if (const std::string problem = PoseProblem(value); !problem.empty()) Fail(key, problem);
     }
   }
 
@@ -288,10 +308,12 @@ void CheckFieldsAt(const ConfigNode& node, const S& s) {
   }
 }
 
-/// ReadListedFields, CheckFieldsAt, and any key not listed refused (ConfigNode::Finish).
+/// ReadListedFields, the struct's Complete (if it has one), CheckFieldsAt, and any key not listed
+/// refused (ConfigNode::Finish).
 template <class S>
 void ReadFields(const ConfigNode& node, S& s) {
   ReadListedFields(node, s);
+  if constexpr (fields_detail::HasComplete<S>) s.Complete(node);
   CheckFieldsAt(node, s);
   node.Finish();
 }

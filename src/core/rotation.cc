@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
+
 namespace vfg {
 
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
@@ -43,6 +45,26 @@ Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
           Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                         const Eigen::Vector3d& up) {
+  const Eigen::Vector3d z = (target - eye).normalized();
+  Eigen::Vector3d x = z.cross(up);
+  if (x.norm() < 1e-9) throw vfg::Error("LookAt: 'up' is parallel to the viewing direction");
+  x.normalize();
+  const Eigen::Vector3d y = z.cross(x);  // image down
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  X_WC.linear().col(0) = x;
+  X_WC.linear().col(1) = y;
+  X_WC.linear().col(2) = z;
+  X_WC.translation() = eye;
+  return X_WC;
+}
+
+bool IsRotation(const Eigen::Matrix3d& R, double tolerance) {
+  return (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < tolerance &&
+         R.determinant() > 0.0;
 }
 
 }  // namespace vfg

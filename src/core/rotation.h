@@ -24,6 +24,15 @@ double RotationDistance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B);
 /// Rotation from roll, pitch, yaw as in URDF: R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy);
 
+/// A pose looking from `eye` at `target` with image "up" as close to `up` as possible, in
+/// OpenCV's camera frame (z toward the target, x right, y down in the image). Throws vfg::Error
+/// when `up` is parallel to the viewing direction.
+Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                         const Eigen::Vector3d& up);
+
+/// Whether R is a rotation matrix: orthonormal to `tolerance` (Frobenius) with det +1.
+bool IsRotation(const Eigen::Matrix3d& R, double tolerance);
+
 /// Radians to degrees.
 inline double Degrees(double radians) { return radians * 57.29577951308232; }
 

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 
 namespace vfg::cosim {
@@ -70,89 +69,51 @@ std::vector<CameraSetup> ParseCameras(const vfg::ConfigNode& root) {
 }
 
 void CameraSetup::Check(FieldChecker& c) const {
+  camera.Check(c);  // the camera's rules, its file's values with this entry's over them
   c.Require(IsCameraName(name), "name",
             "must be 1 to 32 characters of a-z, 0-9 and _ (it names trace columns)");
   c.Require(look_at_path.empty() || camera.mount.link.empty(), "look_at_path",
             "a look-at path needs a camera fixed in the world");
+  CheckKeyframes(c, "look_at_path", look_at_path, false);
 }
 
 CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
+  // The entry's keys are read over its camera file's camera.
   CameraSetup s;
-  ReadListedFields(node, s);
-  s.camera = cam::LoadCameraConfig(s.model_file);
-  // The scenario may change the camera file's timing and image realism (sweeps vary them).
-  if (auto t = node.MaybeChild("timing")) s.camera.timing = ReadFieldsOver(*t, s.camera.timing);
-  if (auto r = node.MaybeChild("realism")) s.camera.realism = ReadFieldsOver(*r, s.camera.realism);
-  CheckFieldsAt(node, s.camera);  // the rules across them (a blur needs an exposure)
-  // ... and where the camera is (datasets jitter it).
-  const std::optional<vfg::ConfigNode> mount = node.MaybeChild("mount");
-  if (mount) s.camera.mount = cam::ParseCameraMount(*mount, s.camera.mount);
-  s.mount_link_place = mount && mount->Has("link") ? mount->Place("link") : node.Place("model");
+  s.camera = cam::LoadCameraConfig(node.GetExistingFile("model"));
+  ReadFields(node, s);
   s.tags = cam::LoadTagLayout(s.tags_file);
-  if (node.Has("look_at_path")) s.look_at_path = ParseKeyframePath(node, "look_at_path", "look_at");
-  CheckFieldsAt(node, s);
-  node.Finish();
+  const std::optional<vfg::ConfigNode> mount = node.MaybeChild("mount");
+  s.mount_link_place = mount && mount->Has("link") ? mount->Place("link") : node.Place("model");
   return s;
 }
 
-void OccluderSpec::Check(FieldChecker& c) const {
-  c.Require(half_extents_m.minCoeff() > 0.0, "size", "extents must be > 0 m");
-  c.Require(!path.empty(), "path", "needs at least one keyframe");
-}
+void OccluderSpec::Check(FieldChecker& c) const { CheckKeyframes(c, "path", path, true); }
 
 void SceneLook::Check(FieldChecker& c) const {
   c.Require(light_direction.norm() > 1e-9, "light_direction", "must not be zero");
   c.Require(fill_light_direction.norm() > 1e-9, "fill_light_direction", "must not be zero");
 }
 
+void SceneLook::Complete(const vfg::ConfigNode& given) { table = given.Has("table_top_z_m"); }
+
+void Backdrop::Complete(const vfg::ConfigNode&) { normal.normalize(); }
+
 void Backdrop::Check(FieldChecker& c) const {
   c.Require(normal.norm() > 1e-9, "normal", "must not be zero");
   c.Require(up.cross(normal).norm() > 1e-6 * up.norm() * normal.norm(), "up",
             "must not be zero or parallel to 'normal'");
-  c.Require(tiles_u >= 1 && tiles_v >= 1 && tiles_u <= 256 && tiles_v <= 256, "tiles",
-            "needs two whole numbers in [1, 256]");
   c.Require((color_max - color_min).minCoeff() >= 0.0f, "color_max",
             "must be >= color_min in every channel");
 }
 
-SceneLook ParseSceneLook(const vfg::ConfigNode& node) {
-  SceneLook look;
-  look.table = node.Has("table_top_z_m");
-  ReadListedFields(node, look);
-  if (auto b = node.MaybeChild("backdrop")) look.backdrop = ParseBackdrop(*b);
-  CheckFieldsAt(node, look);
-  node.Finish();
-  return look;
-}
-
-Backdrop ParseBackdrop(const vfg::ConfigNode& node) {
-  Backdrop b;
-  ReadListedFields(node, b);
-  const std::vector<double> tiles = node.Get<std::vector<double>>(
-      "tiles", {static_cast<double>(b.tiles_u), static_cast<double>(b.tiles_v)});
-  node.Require(tiles.size() == 2 && tiles[0] == std::floor(tiles[0]) &&
-                   tiles[1] == std::floor(tiles[1]) && tiles[0] >= 1 && tiles[1] >= 1 &&
-                   tiles[0] <= 256 && tiles[1] <= 256,
-               "tiles", "needs two whole numbers in [1, 256]");
-  b.tiles_u = static_cast<int>(tiles[0]);
-  b.tiles_v = static_cast<int>(tiles[1]);
-  CheckFieldsAt(node, b);
-  b.normal.normalize();
-  node.Finish();
-  return b;
-}
-
-std::vector<OccluderSpec> ParseOccluders(const vfg::ConfigNode& root) {
+std::vector<OccluderSpec> ReadOccluders(const vfg::ConfigNode& root) {
   std::vector<OccluderSpec> out;
   if (!root.Has("occluders")) return out;
   for (const vfg::ConfigNode& o : root.Children("occluders")) {
     OccluderSpec s;
     s.name = fmt::format("occluder{}", out.size());
-    ReadListedFields(o, s);
-    s.half_extents_m = o.Get<Eigen::Vector3d>("size") / 2;
-    s.path = ParseKeyframePath(o, "path", "position");
-    CheckFieldsAt(o, s);
-    o.Finish();
+    ReadFields(o, s);
     out.push_back(s);
   }
   root.Require(out.size() <= 50, "occluders", "at most 50 occluders");
@@ -163,7 +124,7 @@ std::vector<OccluderPose> OccludersAt(const std::vector<OccluderSpec>& specs, do
   std::vector<OccluderPose> poses;
   for (const OccluderSpec& s : specs) {
     OccluderPose p;
-    p.half_extents_m = s.half_extents_m;
+    p.half_extents_m = s.size_m / 2;
     p.rgb = s.rgb;
     p.X_WS.translation() = s.path.At(t_s);
     poses.push_back(p);

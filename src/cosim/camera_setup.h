@@ -34,18 +34,19 @@ namespace vfg::cosim {
 
 /// A box whose centre follows a keyframe path (axes aligned with the world).
 struct OccluderSpec {
-  std::string name;
-  Eigen::Vector3d half_extents_m = Eigen::Vector3d::Constant(0.05);
+  std::string name;                                         ///< "occluder<i>" when not given
+  Eigen::Vector3d size_m = Eigen::Vector3d::Constant(0.1);  ///< full extents [m]
   Eigen::Vector3f rgb = Eigen::Vector3f(0.2f, 0.25f, 0.3f);
-  KeyframePath path;
+  KeyframePath<kPositionKey> path;
 
-  /// The field list; `size` (full extents, kept as half extents) and `path` are read beside it.
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("name", s.name);
+    v("size", s.size_m, Above(0, "m").Required());
     v("color", s.rgb, Between(0, 1));
+    v.List("path", s.path.keys, true);
   }
-  /// Positive extents and a path to follow.
+  /// A path of at least one keyframe, its times increasing.
   void Check(FieldChecker& c) const;
 };
 
@@ -71,13 +72,13 @@ struct CameraSetup {
   cam::CameraConfig camera;
   cam::TagLayout tags;
   /// When not empty, the camera keeps its position and turns to look at this moving point.
-  KeyframePath look_at_path;
+  KeyframePath<kLookAtKey> look_at_path;
   /// Where the mount link was given (the entry's mount.link, or its model whose file gives it),
   /// for the error when the hand-arm has no such link.
   vfg::ConfigPlace mount_link_place;
 
-  /// The field list; the camera file's `timing`, `realism` and `mount` overrides and the
-  /// `look_at_path` are read beside it.
+  /// The field list; `timing`, `realism` and `mount` are read over the camera file's (sweeps
+  /// vary the timing and realism, datasets jitter the mount).
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("name", s.name);
@@ -85,9 +86,13 @@ struct CameraSetup {
     v("frusta", s.frusta);
     v("model", s.model_file, NoRule().Required());
     v("tags", s.tags_file, NoRule().Required());
+    v.Section("timing", s.camera.timing);
+    v.Section("realism", s.camera.realism);
+    v.Section("mount", s.camera.mount);
+    v.List("look_at_path", s.look_at_path.keys);
   }
-  /// Blur needs an exposure; a look-at path needs a camera fixed in the world; a name that can
-  /// name trace columns.
+  /// The camera's rules (blur needs an exposure); a look-at path needs a camera fixed in the
+  /// world; a name that can name trace columns.
   void Check(FieldChecker& c) const;
 };
 
@@ -98,12 +103,8 @@ CameraSetup ParseCameraSetup(const vfg::ConfigNode& node);
 /// least one estimating camera. An override of `cameras` (a sweep's rig axis, --set) replaces
 /// the file's `camera:`. Empty when the scenario has neither key.
 std::vector<CameraSetup> ParseCameras(const vfg::ConfigNode& root);
-/// Reads `scene:` over the defaults.
-SceneLook ParseSceneLook(const vfg::ConfigNode& node);
-/// Reads `scene.backdrop:`.
-Backdrop ParseBackdrop(const vfg::ConfigNode& node);
-/// Reads `occluders:`.
-std::vector<OccluderSpec> ParseOccluders(const vfg::ConfigNode& root);
+/// Reads `occluders:` (at most 50; an occluder without a name is "occluder<i>").
+std::vector<OccluderSpec> ReadOccluders(const vfg::ConfigNode& root);
 
 /// Occluder poses at time t.
 std::vector<OccluderPose> OccludersAt(const std::vector<OccluderSpec>& specs, double t_s);

@@ -23,7 +23,7 @@ std::vector<std::optional<cv::Point2d>> Project(const cam::CameraConfig& camera,
   std::vector<std::optional<cv::Point2d>> out;
   for (const Eigen::Vector3d& p : p_W) {
     const Eigen::Vector3d q = X_WC.inverse() * p;
-    if (q.z() < camera.near_m) {
+    if (q.z() < camera.clip.near_m) {
       out.emplace_back();
       continue;
     }

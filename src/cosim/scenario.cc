@@ -12,6 +12,7 @@
 #include "core/config_file_cache.h"
 #include "core/error.h"
 #include "core/path_name.h"
+#include "core/rotation.h"
 #include "core/time.h"
 #include "cosim/estimator.h"
 #include "model/joint_groups.h"
@@ -90,12 +91,12 @@ const std::vector<ScenarioPart>& ScenarioParts() {
       {"scene",
        {"scene"},
        [](const vfg::ConfigNode& root, Scenario* sc) {
-         if (auto look = root.MaybeChild("scene")) sc->look = ParseSceneLook(*look);
+         if (auto look = root.MaybeChild("scene")) ReadFields(*look, sc->look);
        },
        [](const Scenario& from, Scenario* to) { to->look = from.look; }},
       {"occluders",
        {"occluders"},
-       [](const vfg::ConfigNode& root, Scenario* sc) { sc->occluders = ParseOccluders(root); },
+       [](const vfg::ConfigNode& root, Scenario* sc) { sc->occluders = ReadOccluders(root); },
        [](const Scenario& from, Scenario* to) { to->occluders = from.occluders; }},
   };
   return parts;
@@ -190,10 +191,7 @@ void InitialState::Check(FieldChecker& c) const {
   c.Require(object_position.norm() <= kMaxWorkspaceRadiusM, "object_position",
             fmt::format("must be within {} m of the world origin (the hand-arm's base)",
                         kMaxWorkspaceRadiusM));
-  const Eigen::Matrix3d& R = object_rotation;
-  c.Require(
-      (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9 && R.determinant() > 0.0,
-      "object_rotation", "must be a rotation matrix");
+  c.Require(IsRotation(object_rotation, 1e-9), "object_rotation", "must be a rotation matrix");
 }
 
 void EstimationOptions::Check(FieldChecker& c) const {
@@ -245,7 +243,6 @@ void Scenario::Validate() const {
   ValidateFields(look, "scene");
   for (std::size_t i = 0; i < occluders.size(); ++i)
     ValidateFields(occluders[i], fmt::format("occluders[{}]", i));
-  if (look.backdrop) ValidateFields(*look.backdrop, "scene.backdrop");
 }
 
 Scenario ParseScenario(const vfg::ConfigNode& root) {

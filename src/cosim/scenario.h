@@ -141,8 +141,9 @@ struct Scenario {
   std::vector<OccluderSpec> occluders;
   EstimationOptions estimation;
 
-  /// The top-level keys with a field list (the sections below are read and echoed by hand:
-  /// initial_state, controller, camera, scene, occluders).
+  /// The top-level keys read here; initial_state, controller, camera(s), scene and occluders
+  /// are read in parts of their own (ScenarioParts, scenario.cc), each from its own field list
+  /// but for the joint-group keys of initial_state and controller and controller.R_d.
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("name", s.name, NoRule().Required());

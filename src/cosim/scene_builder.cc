@@ -32,9 +32,9 @@ std::vector<cam::SceneShape> BackdropShapes(const Backdrop& b) {
   const Eigen::Vector3d u = v.cross(b.normal);
   std::vector<std::vector<Eigen::Vector3d>> positions(palette.size());
   std::vector<std::vector<std::array<int, 3>>> triangles(palette.size());
-  const double du = b.size_m.x() / b.tiles_u, dv = b.size_m.y() / b.tiles_v;
-  for (int j = 0; j < b.tiles_v; ++j) {
-    for (int i = 0; i < b.tiles_u; ++i) {
+  const double du = b.size_m.x() / b.tiles.x(), dv = b.size_m.y() / b.tiles.y();
+  for (int j = 0; j < b.tiles.y(); ++j) {
+    for (int i = 0; i < b.tiles.x(); ++i) {
       const std::size_t c = static_cast<std::size_t>(rng() % palette.size());
       const Eigen::Vector3d corner =
           b.center_m + (i * du - 0.5 * b.size_m.x()) * u + (j * dv - 0.5 * b.size_m.y()) * v;

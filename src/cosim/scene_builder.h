@@ -48,24 +48,26 @@ struct Backdrop {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   ///< unit normal toward the scene (world)
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< the tile columns run along up's projection
   Eigen::Vector2d size_m = Eigen::Vector2d(4.0, 3.0);  ///< extents along rows and columns [m]
-  int tiles_u = 16, tiles_v = 12;                      ///< tiles along the rows and the columns
+  Eigen::Vector2i tiles = Eigen::Vector2i(16, 12);     ///< tiles along the rows and the columns
   Eigen::Vector3f color_min = Eigen::Vector3f::Constant(0.1f);
   Eigen::Vector3f color_max = Eigen::Vector3f::Constant(0.9f);
   int colors = 8;  ///< palette size (one mesh, so one draw call, per palette colour)
   std::uint64_t seed = 1;
 
-  /// The field list (core/field_list.h); `tiles: [u, v]` is read beside it.
+  /// The field list (core/field_list.h).
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("center", s.center_m, NoRule().Required());
-    v("normal", s.normal, NoRule().Required());  // normalised after reading
+    v("normal", s.normal, NoRule().Required());  // made unit after reading (Complete)
     v("up", s.up);
     v("size", s.size_m, Above(0, "m").Required());
+    v("tiles", s.tiles, Between(1, 256));
     v("color_min", s.color_min, Between(0, 1));
     v("color_max", s.color_max, Between(0, 1));
     v("colors", s.colors, Between(1, 64));
     v("seed", s.seed);
   }
+  void Complete(const vfg::ConfigNode& given);
   void Check(FieldChecker& c) const;
 };
 
@@ -88,7 +90,7 @@ struct SceneLook {
   Eigen::Vector3f table_rgb = Eigen::Vector3f(0.45f, 0.42f, 0.38f);
   std::optional<Backdrop> backdrop;
 
-  /// The field list; `table` is true when `table_top_z_m` is given, `backdrop` read beside it.
+  /// The field list; `table` is true when `table_top_z_m` is given (Complete).
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("background", s.background_rgb, Between(0, 1));
@@ -100,7 +102,9 @@ struct SceneLook {
     v("shadows", s.shadows);
     v("table_top_z_m", s.table_top_z_m);
     v("table_color", s.table_rgb, Between(0, 1));
+    v.Section("backdrop", s.backdrop);
   }
+  void Complete(const vfg::ConfigNode& given);
   void Check(FieldChecker& c) const;
 };
 

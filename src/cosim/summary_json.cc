@@ -52,20 +52,14 @@ EpisodeSummary ReadSummary(const nlohmann::json& j, const std::string& file) {
 
 namespace {
 
-// One camera as summary.json's scenario echo lists it.
-nlohmann::json CameraToJson(const CameraSetup& setup) {
-  const cam::CameraConfig& c = setup.camera;
-  nlohmann::json j = FieldsToJson(c);
-  j["model"] = setup.model_file.string();
-  j["tags"] = setup.tags_file.string();
-  j["clip"] = {c.near_m, c.far_m};
-  j["mount"] = {{"link", c.mount.link},
-                {"position", Vec(c.mount.pose.translation())},
-                {"rotation", Mat(c.mount.pose.linear())}};
-  nlohmann::json path = nlohmann::json::array();
-  for (const Keyframe& k : setup.look_at_path.keys())
-    path.push_back({{"t", k.t_s}, {"look_at", Vec(k.value)}});
-  j["look_at_path"] = path;
+// One camera as the scenario echo lists it: its camera file's fields with its entry's over them
+// (the entry's name, role and frusta only for a camera of a rig).
+nlohmann::json CameraToJson(const CameraSetup& setup, bool in_rig) {
+  nlohmann::json j = FieldsToJson(setup.camera);
+  nlohmann::json entry = FieldsToJson(setup);
+  if (!in_rig)
+    for (const char* key : {"name", "role", "frusta"}) entry.erase(key);
+  j.update(entry);
   return j;
 }
 
@@ -82,34 +76,16 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   j["controller"]["R_d_given"] = Mat(k.R_d_given);
   j["controller"]["R_d"] = Mat(k.R_d);
   j["controller"]["R_d_projection_residual"] = k.R_d_projection_residual;
-  if (s.has_camera()) j["camera"] = CameraToJson(s.main_camera());
+  if (s.has_camera()) j["camera"] = CameraToJson(s.main_camera(), false);
   if (s.cameras.size() > 1) {
     j["cameras"] = nlohmann::json::array();
-    for (const CameraSetup& c : s.cameras) {
-      nlohmann::json cj = CameraToJson(c);
-      cj["name"] = c.name;
-      cj["role"] = EnumName(c.role);
-      cj["frusta"] = c.frusta;
-      j["cameras"].push_back(cj);
-    }
+    for (const CameraSetup& c : s.cameras) j["cameras"].push_back(CameraToJson(c, true));
   }
   j["scene"] = FieldsToJson(s.look);
   j["scene"]["table"] = s.look.table;
-  if (const std::optional<Backdrop>& b = s.look.backdrop) {
-    j["scene"]["backdrop"] = FieldsToJson(*b);
-    j["scene"]["backdrop"]["tiles"] = {b->tiles_u, b->tiles_v};
-  }
-  nlohmann::json occluders = nlohmann::json::array();
-  for (const OccluderSpec& o : s.occluders) {
-    nlohmann::json path = nlohmann::json::array();
-    for (const Keyframe& k : o.path.keys())
-      path.push_back({{"t", k.t_s}, {"position", Vec(k.value)}});
-    occluders.push_back({{"name", o.name},
-                         {"size", Vec(2 * o.half_extents_m)},
-                         {"color", Vec(o.rgb.cast<double>())},
-                         {"path", path}});
-  }
-  j["occluders"] = occluders;
+  if (!s.look.backdrop) j["scene"].erase("backdrop");
+  j["occluders"] = nlohmann::json::array();
+  for (const OccluderSpec& o : s.occluders) j["occluders"].push_back(FieldsToJson(o));
   return j;
 }
 

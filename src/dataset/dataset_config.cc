@@ -29,7 +29,7 @@ void CheckAgainstCamera(const Randomization& r, const cosim::CameraSetup& camera
   if (r.backdrop) {
     c.Require(fixed, "randomize.backdrop",
               "a backdrop is placed from the camera's pose: it needs a camera fixed in the world");
-    const double far = 0.95 * camera.camera.far_m;
+    const double far = 0.95 * camera.camera.clip.far_m;
     c.Require(
         r.backdrop->distance_m.hi <= far, "randomize.backdrop.distance_m",
         fmt::format("must end before 0.95 x the camera's far plane ({} m)", FormatNumber(far)));

@@ -135,7 +135,7 @@ void FrameLabeler::RenderSilhouette(const cosim::CapturedFrame& frame,
   bool reaches_border = false;
   for (const Eigen::Vector3d& v : hull_O_) {
     const Eigen::Vector3d p = X_CO * v;
-    if (p.z() <= camera_.near_m) return;  // clipped by the near plane: in-image part only
+    if (p.z() <= camera_.clip.near_m) return;  // clipped by the near plane: in-image part only
     projected.emplace_back(k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy);
     const cv::Point2d& q = projected.back();
     reaches_border =
@@ -239,7 +239,7 @@ void FrameLabeler::LabelTags(const cosim::CapturedFrame& frame, const Eigen::Iso
   std::vector<bool> in_front(n, true);
   for (std::size_t i = 0; i < n; ++i)
     for (const Eigen::Vector3d& c : cam::TagCornersInObject(tags_.tags[i]))
-      in_front[i] = in_front[i] && (X_CO * c).z() > camera_.near_m;
+      in_front[i] = in_front[i] && (X_CO * c).z() > camera_.clip.near_m;
 
   const cam::ObjectPoseMeasurement* measurement = cam::Measurement(frame.result);
   const std::vector<cam::TagRejection>& rejected =

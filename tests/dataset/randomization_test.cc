@@ -75,7 +75,7 @@ TEST_F(Randomisation, EveryEpisodeIsAValidScenarioInsideTheRanges) {
     EXPECT_NEAR(s.look.backdrop->normal.dot(-X.linear().col(2)), 1.0, 1e-9);
     // One occluder crossing the line of sight within the episode.
     ASSERT_EQ(s.occluders.size(), 1u);
-    EXPECT_LE(s.occluders[0].half_extents_m.maxCoeff(), 0.05 + 1e-12);
+    EXPECT_LE(s.occluders[0].size_m.maxCoeff() / 2, 0.05 + 1e-12);  // half extents
     // Noise and blur.
     const cam::CameraConfig& c = s.cameras.front().camera;
     EXPECT_GE(c.realism.noise_sigma, 1.0);

@@ -24,8 +24,8 @@ inline CameraConfig TestCamera(int width, int height, double fx, double fy, doub
   c.intrinsics.fy = fy;
   c.intrinsics.cx = cx;
   c.intrinsics.cy = cy;
-  c.near_m = 0.05;
-  c.far_m = 20.0;
+  c.clip.near_m = 0.05;
+  c.clip.far_m = 20.0;
   return c;
 }
 

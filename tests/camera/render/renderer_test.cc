@@ -563,7 +563,7 @@ TEST(Renderer, ImpossibleRequestsFailClearly) {
   ExpectErrorMentioning([&] { Renderer r(TestCamera(40000, 16, 100, 100, 10, 8)); }, "exceeds");
   // Nonsense cameras and options.
   CameraConfig bad = camera;
-  bad.far_m = bad.near_m;
+  bad.clip.far_m = bad.clip.near_m;
   ExpectErrorMentioning([&] { Renderer r(bad); }, "near < far");
   RendererOptions no_tolerance;
   no_tolerance.max_facet_error_px = 0.0;
@@ -599,7 +599,7 @@ TEST(Renderer, ImpossibleRequestsFailClearly) {
 // that is not edge-on keeps the anisotropic filter.
 TEST(Renderer, EdgeOnTagsRenderWithoutTheAnisotropicLoop) {
   CameraConfig camera = TestCamera(640, 480, 700.0, 700.0, 319.5, 239.5);
-  camera.far_m = 10.0;
+  camera.clip.far_m = 10.0;
   Eigen::Isometry3d X_CT = Eigen::Isometry3d::Identity();
   X_CT.matrix().topRows<3>() << -0.17410996161540052, 0.033592839975612951, 0.98415305840537648,
       -0.12527656547084406, -0.84630420850541621, -0.51605887807081219, -0.13210761155329309,
