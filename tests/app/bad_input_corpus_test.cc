@@ -656,7 +656,7 @@ void CommandLineCases(std::vector<Case>* cases) {
   set("auto_exposure_speed", "camera.realism.auto_exposure.speed=2",
       {"key 'camera.realism.auto_exposure.speed'", "must be in (0, 1]"});
   set("rig_missing", "cameras=/nonexistent/rig.yaml", {"key 'cameras'", "/nonexistent/rig.yaml"});
-  set("rig_bad_role", "cameras=[{name: a, role: watch, model: x, tags: y}]",
+  set("rig_bad_role", "cameras=[{name: a, role: watch, model: camera.yaml, tags: tags.yaml}]",
       {"key 'cameras[0].role'", "watch"});
   set("rig_unnamed", "cameras=[{model: x, tags: y}]", {"each camera of a rig needs a name"});
 
