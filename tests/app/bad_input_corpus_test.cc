@@ -379,6 +379,9 @@ void CameraMutations(std::vector<Mutation>* m) {
       {"camera.value.rotation_scaled", c, R,
        "    look_at:", "    rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 2]]", "mount.pose.rotation",
        "must be a rotation matrix"},
+      {"camera.type.clip_list", c, R, "clip:", "clip: [0.05, 10.0]", "clip", "expected a mapping"},
+      {"camera.value.clip_far_below_near", c, R, "clip:", "clip: {near: 1.0, far: 0.5}", "clip.far",
+       "greater than 'near'"},
       {"camera.value.fps_zero", c, R, timing, "timing: {fps: 0}", "timing.fps", "(0, 1000]"},
       {"camera.value.latency_huge", c, R, timing, "timing: {fps: 30.0, latency_s: 1e300}",
        "timing.latency_s", "outside"},
@@ -653,7 +656,7 @@ void CommandLineCases(std::vector<Case>* cases) {
   set("auto_exposure_speed", "camera.realism.auto_exposure.speed=2",
       {"key 'camera.realism.auto_exposure.speed'", "must be in (0, 1]"});
   set("rig_missing", "cameras=/nonexistent/rig.yaml", {"key 'cameras'", "/nonexistent/rig.yaml"});
-  set("rig_bad_role", "cameras=[{name: a, role: watch, model: x, tags: y}]",
+  set("rig_bad_role", "cameras=[{name: a, role: watch, model: camera.yaml, tags: tags.yaml}]",
       {"key 'cameras[0].role'", "watch"});
   set("rig_unnamed", "cameras=[{model: x, tags: y}]", {"each camera of a rig needs a name"});
 
