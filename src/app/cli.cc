@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 
 #include "core/error.h"
 
@@ -105,15 +106,31 @@ const CLI::Validator& ExistingFolder() {
   return validator;
 }
 
-// (CLI::PositiveNumber refused 0 with its range printed as two 309-digit numbers, and let nan
-// through.)
+namespace {
+
+// Whether `input` is a finite number in (0, max]. (CLI::PositiveNumber refused 0 with its range
+// printed as two 309-digit numbers, and let nan through.)
+bool IsPositiveAtMost(const std::string& input, double max) {
+  double value = 0.0;
+  return CLI::detail::lexical_cast(input, value) && std::isfinite(value) && value > 0.0 &&
+         value <= max;
+}
+
+}  // namespace
+
+CLI::Validator PositiveFinite() {
+  return CLI::Validator(
+      [](std::string& input) -> std::string {
+        if (IsPositiveAtMost(input, std::numeric_limits<double>::max())) return {};
+        return "must be a finite number > 0, got '" + input + "'";
+      },
+      "X>0");
+}
+
 CLI::Validator BenchSeconds() {
   return CLI::Validator(
       [](std::string& input) -> std::string {
-        double seconds = 0.0;
-        if (CLI::detail::lexical_cast(input, seconds) && std::isfinite(seconds) && seconds > 0.0 &&
-            seconds <= kMaxBenchSeconds)
-          return {};
+        if (IsPositiveAtMost(input, kMaxBenchSeconds)) return {};
         return fmt::format("'{}' is not a duration: give simulated seconds > 0 and <= {}", input,
                            kMaxBenchSeconds);
       },

@@ -46,6 +46,8 @@ CLI::Option* AddEnumOption(CLI::App* cmd, const std::string& name, std::optional
 const CLI::Validator& ExistingFile();
 const CLI::Validator& ExistingFolder();
 
+/// A finite number > 0 (an option's physical quantity: a density, a mass).
+CLI::Validator PositiveFinite();
 /// A benchmark's --duration: a finite number of simulated seconds > 0, at most a day.
 CLI::Validator BenchSeconds();
 

@@ -138,17 +138,6 @@ void PrintReport(const TagsOptions& o, const LoadedObject& obj,
   std::printf("tags: auto-placement is not in this build (--out comes with it)\n");
 }
 
-CLI::Validator PositiveFinite() {
-  return CLI::Validator(
-      [](std::string& input) -> std::string {
-        double value = 0.0;
-        if (CLI::detail::lexical_cast(input, value) && std::isfinite(value) && value > 0.0)
-          return {};
-        return "must be a finite number > 0, got '" + input + "'";
-      },
-      "X>0");
-}
-
 void BindTagsOptions(CLI::App* cmd, TagsOptions* o) {
   cmd->add_option("object", o->object,
                   "A mesh file (OBJ, STL, PLY, glTF/GLB, COLLADA) or a one-link URDF")
