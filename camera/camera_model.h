@@ -58,11 +58,11 @@ struct Distortion {
 
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
-    v("k1", s.k1);
-    v("k2", s.k2);
-    v("p1", s.p1);
-    v("p2", s.p2);
-    v("k3", s.k3);
+    v("k1", s.k1, Finite());
+    v("k2", s.k2, Finite());
+    v("p1", s.p1, Finite());
+    v("p2", s.p2, Finite());
+    v("k3", s.k3, Finite());
   }
 };
 

@@ -126,21 +126,12 @@ bool IsRigid(const Eigen::Isometry3d& X) {
          (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0.0;
 }
 
+// The rules of the camera's field lists (camera_model.h) on what the renderer uses.
 void ValidateCamera(const CameraConfig& c) {
-  const Intrinsics& k = c.intrinsics;
-  const auto fail = [&](const std::string& why) {
-    throw vfg::Error(fmt::format("camera '{}': {}", c.name, why));
-  };
-  if (k.width < 1 || k.height < 1)
-    fail(fmt::format("image size {}x{} is empty", k.width, k.height));
-  if (!(std::isfinite(k.fx) && k.fx > 0.0 && std::isfinite(k.fy) && k.fy > 0.0))
-    fail("fx and fy must be finite and > 0");
-  if (!std::isfinite(k.cx) || !std::isfinite(k.cy)) fail("cx and cy must be finite");
-  if (!(std::isfinite(c.clip.near_m) && c.clip.near_m > 0.0 && std::isfinite(c.clip.far_m) &&
-        c.clip.far_m > c.clip.near_m))
-    fail(fmt::format("clip planes must satisfy 0 < near < far, got near {} far {}", c.clip.near_m,
-                     c.clip.far_m));
-  if (!c.distortion.Coefficients().allFinite()) fail("distortion coefficients must be finite");
+  const std::string path = fmt::format("camera '{}'", c.name);
+  ValidateFields(c.intrinsics, path + ".intrinsics");
+  ValidateFields(c.distortion, path + ".distortion");
+  ValidateFields(c.clip, path + ".clip");
 }
 
 // Makes `image` a continuous matrix of `size` and `type`, reusing its buffer when it can.

@@ -15,9 +15,9 @@ int RunCommand(const RunOptions& options) {
   const cosim::Scenario scenario = cosim::LoadScenario(options.scenario, options.overrides);
   const std::filesystem::path out =
       options.out ? *options.out : std::filesystem::path("results") / scenario.name;
-  if (!options.quiet && scenario.controller.R_d_projection_residual > 0.0)
+  if (!options.quiet && scenario.controller.R_d.residual > 0.0)
     spdlog::info("R_d projected onto SO(3) by SVD (the given matrix was {:.2e} from a rotation)",
-                 scenario.controller.R_d_projection_residual);
+                 scenario.controller.R_d.residual);
   const run::ScenarioRun result = run::RunScenarioInto(
       scenario, out, {!options.quiet, options.no_video, options.force, options.overrides});
   const cosim::EpisodeSummary& summary = result.summary;

@@ -10,7 +10,9 @@
 #include "control/grasp_controller.h"
 #include "core/config_node.h"
 #include "core/field_list.h"
+#include "core/rotation.h"
 #include "model/hand_arm_model.h"
+#include "model/joint_groups.h"
 
 namespace vfg::control {
 
@@ -22,11 +24,9 @@ struct ControllerConfig : GainValues {
   double arm_damping_scale = 1.0;
   double finger_damping_scale = 1.0;
   Eigen::Vector3d x_d = Eigen::Vector3d(0.100, 0.500, 0.700);
-  /// R_d as given (Table 2 prints it to two decimals) and its projection onto SO(3).
-  Eigen::Matrix3d R_d_given = Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();
-  /// Distance of the given R_d from the nearest rotation (Frobenius norm).
-  double R_d_projection_residual = 0.0;
+  /// R_d as given (Table 2 prints it to two decimals) and its projection onto SO(3), which is
+  /// the goal.
+  GivenRotation R_d;
   /// The registered controller (control/controller_registry.h) that runs; `variant_given` is
   /// false when the scenario left it to its default (paper with a camera, oracle without).
   std::string variant = "paper";
@@ -35,12 +35,14 @@ struct ControllerConfig : GainValues {
   VirtualFrameKind virtual_frame = VirtualFrameKind::kFingertipAttitudes;
   VirtualGoalRule virtual_goal = VirtualGoalRule::kPaper;
 
-  /// The field list (core/field_list.h); `damping` (per joint group) and `R_d` are read beside
-  /// it (they are not one YAML value each).
+  /// The field list (core/field_list.h).
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("rate_hz", s.rate_hz, AboveUpTo(0, 1e5, "Hz"));
     GainValues::Fields(s, v);
+    auto damping_per_group = model::GroupSectionOf(s.damping, AtLeast(0));
+    v.Section("damping", damping_per_group);
+    v("R_d", s.R_d);
     v("arm_damping_scale", s.arm_damping_scale, AtLeast(0));
     v("finger_damping_scale", s.finger_damping_scale, AtLeast(0));
     v("x_d", s.x_d);
@@ -48,7 +50,7 @@ struct ControllerConfig : GainValues {
     v("virtual_frame", s.virtual_frame);
     v("virtual_goal", s.virtual_goal);
   }
-  /// The damping per joint, R_d near a rotation, a registered variant.
+  /// A damping value per joint, a registered variant.
   void Check(FieldChecker& c) const;
   /// Checks a config built in code (throws vfg::Error "controller.KEY ...: reason").
   void Validate() const;

@@ -28,6 +28,10 @@ nlohmann::json ToJson(const T& v) {
     return {v.x(), v.y()};
   } else if constexpr (std::is_same_v<T, Interval> || std::is_same_v<T, IntRange>) {
     return {v.lo, v.hi};
+  } else if constexpr (kIsSegment<T>) {
+    nlohmann::json list = nlohmann::json::array();
+    for (int i = 0; i < v.size; ++i) list.push_back(v.vector[v.offset + i]);
+    return list;
   } else if constexpr (std::is_same_v<T, Eigen::Matrix3d>) {
     nlohmann::json rows = nlohmann::json::array();
     for (int r = 0; r < 3; ++r) rows.push_back({v(r, 0), v(r, 1), v(r, 2)});
@@ -47,6 +51,10 @@ class JsonWriter {
       // A pose is echoed resolved (a look_at as its rotation), beside its siblings.
       json_["position"] = ToJson(Eigen::Vector3d(value.translation()));
       json_["rotation"] = ToJson(Eigen::Matrix3d(value.linear()));
+    } else if constexpr (std::is_same_v<T, GivenRotation>) {
+      json_[key] = ToJson(value.rotation);
+      json_[std::string(key) + "_given"] = ToJson(value.given);
+      json_[std::string(key) + "_projection_residual"] = value.residual;
     } else {
       json_[key] = ToJson(value);
     }

@@ -33,7 +33,9 @@ bool FieldRule::Admits(double v) const {
 
 std::string FieldRule::Reason() const {
   std::string reason;
-  if (std::isinf(hi))
+  if (std::isinf(lo) && std::isinf(hi))
+    reason = "must be finite";
+  else if (std::isinf(hi))
     reason = fmt::format("must be {} {}", lo_open ? ">" : ">=", Bound(lo));
   else if (std::isinf(lo))
     reason = fmt::format("must be {} {}", hi_open ? "<" : "<=", Bound(hi));
@@ -75,6 +77,15 @@ std::vector<double> ReadPair(const ConfigNode& node, const char* key, bool whole
   if (whole && (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1])))
     node.Fail(key, fmt::format("needs {}", what));
   return v;
+}
+
+Eigen::VectorXd ReadList(const ConfigNode& node, const char* key, int size, const FieldRule& rule) {
+  const std::vector<double> v = node.Get<std::vector<double>>(key);
+  if (static_cast<int>(v.size()) != size)
+    node.Fail(key, fmt::format("needs {} values, got {}", size, v.size()));
+  for (const double x : v)
+    if (!rule.Admits(x)) node.Fail(key, "entries " + rule.Reason());
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), size);
 }
 
 Eigen::Isometry3d ReadPose(const ConfigNode& pose) {

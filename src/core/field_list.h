@@ -20,7 +20,10 @@
 // existing file), Interval/IntRange (core/interval.h: [lo, hi], the rule on both ends), enums
 // with a name table (core/enum_names.h), Eigen::Isometry3d (a pose: {position, rotation} or
 // {position, look_at, up}; echoed resolved, as `position` and `rotation` beside its siblings),
-// nested structs with Fields of their own (Section) and lists of them (List).
+// GivenRotation (core/rotation.h: a 3x3 matrix near a rotation, used projected; echoed as KEY
+// (the rotation), KEY_given and KEY_projection_residual), VectorSegment (a list of exactly n
+// numbers that fills n entries of an Eigen::VectorXd: one joint group's angles), nested structs
+// with Fields of their own (Section) and lists of them (List).
 //
 // A struct fills what follows from the keys given (an image centre from the image size when no
 // centre is given, a normal made unit) in `void Complete(const ConfigNode& given)`, called after
@@ -42,6 +45,7 @@
 #include "core/enum_names.h"
 #include "core/error.h"
 #include "core/interval.h"
+#include "core/rotation.h"
 #include "core/time.h"
 
 namespace vfg {
@@ -78,6 +82,8 @@ struct FieldRule {
 };
 
 inline FieldRule NoRule() { return {}; }
+/// Neither infinite nor NaN.
+inline FieldRule Finite() { return {FieldRule{}.lo, FieldRule{}.hi, true, true}; }
 inline FieldRule Above(double lo, const char* unit = "") {
   return {lo, FieldRule{}.hi, true, false, unit};
 }
@@ -91,6 +97,20 @@ inline FieldRule Between(double lo, double hi, const char* unit = "") {
 /// (lo, hi]
 inline FieldRule AboveUpTo(double lo, double hi, const char* unit = "") {
   return {lo, hi, true, false, unit};
+}
+
+/// `size` entries of `vector` from `offset` as one field: a YAML list of exactly `size` numbers
+/// (e.g. one joint group's part of the joint angles). `Vector` is Eigen::VectorXd, or const
+/// Eigen::VectorXd where a list is only checked or echoed.
+template <class Vector>
+struct VectorSegment {
+  Vector& vector;
+  int offset = 0;
+  int size = 0;
+};
+template <class Vector>
+VectorSegment<Vector> SegmentOf(Vector& vector, int offset, int size) {
+  return {vector, offset, size};
 }
 
 /// Receives the outcome of rules that span fields (a struct's Check).
@@ -116,6 +136,10 @@ template <class T>
 constexpr bool kIsOptional<std::optional<T>> = true;
 template <class T>
 constexpr bool kIsRange = std::is_same_v<T, Interval> || std::is_same_v<T, IntRange>;
+template <class T>
+constexpr bool kIsSegment = false;
+template <class Vector>
+constexpr bool kIsSegment<VectorSegment<Vector>> = true;
 
 // Why a range breaks its rule (lo > hi, or an end outside it); empty if it keeps it.
 template <class T>
@@ -128,6 +152,8 @@ std::string RangeProblem(const Range<T>& r, const FieldRule& rule) {
 
 // Two numbers of a YAML list [a, b]; whole numbers if `whole`.
 std::vector<double> ReadPair(const ConfigNode& node, const char* key, bool whole);
+// A list of exactly `size` numbers, each admitted by `rule`.
+Eigen::VectorXd ReadList(const ConfigNode& node, const char* key, int size, const FieldRule& rule);
 // A pose mapping: `position` and either `rotation` (3x3, columns the frame's axes) or `look_at`
 // (+ `up`, default +z: LookAt of core/rotation.h).
 Eigen::Isometry3d ReadPose(const ConfigNode& node);
@@ -183,6 +209,12 @@ class Reader {
       value = {static_cast<decltype(value.lo)>(v[0]), static_cast<decltype(value.lo)>(v[1])};
     } else if constexpr (std::is_same_v<T, Eigen::Isometry3d>) {
       value = ReadPose(node_.Child(key));
+    } else if constexpr (kIsSegment<T>) {
+      value.vector.segment(value.offset, value.size) = ReadList(node_, key, value.size, rule);
+      return;
+    } else if constexpr (std::is_same_v<T, GivenRotation>) {
+      value = GivenRotation::Of(node_.Get<Eigen::Matrix3d>(key));
+      if (const std::string problem = value.Problem(); !problem.empty()) node_.Fail(key, problem);
     } else {
       value = node_.Get<T>(key);
     }
@@ -257,6 +289,13 @@ class Validator {
           Fail(key, "= " + value.string() + ": " + problem);
     } else if constexpr (std::is_same_v<T, Eigen::Isometry3d>) {
       if (const std::string problem = PoseProblem(value); !problem.empty()) Fail(key, problem);
+    } else if constexpr (std::is_same_v<T, GivenRotation>) {
+      if (const std::string problem = value.Problem(); !problem.empty()) Fail(key, problem);
+    } else if constexpr (kIsSegment<T>) {
+      if (value.vector.size() < value.offset + value.size)
+        Fail(key, fmt::format("needs {} values", value.size));
+      if (!EntriesAdmitted(value.vector.segment(value.offset, value.size), rule))
+        Fail(key, "entries " + rule.Reason());
     }
   }
 

@@ -1,9 +1,12 @@
 #include "core/rotation.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 
+#include "core/config_node.h"
 #include "core/error.h"
 
 namespace vfg {
@@ -19,6 +22,24 @@ Eigen::Matrix3d ProjectToSO3(const Eigen::Matrix3d& M) {
   Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
   D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
   return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
+GivenRotation GivenRotation::Of(const Eigen::Matrix3d& given) {
+  GivenRotation r;
+  r.given = given;
+  r.rotation = ProjectToSO3(given);
+  r.residual = (r.rotation - given).norm();
+  return r;
+}
+
+std::string GivenRotation::Problem() const {
+  if (!given.allFinite()) return "must hold finite numbers";
+  if (given.determinant() <= 0.5) return "must be close to a rotation matrix (det > 0.5)";
+  if (residual >= 0.05)
+    return fmt::format(
+        "is {} (Frobenius) away from the nearest rotation; give it to at least two decimals",
+        FormatNumber(residual));
+  return "";
 }
 
 Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& w) {

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
 
 namespace vfg {
 
@@ -11,6 +12,19 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v);
 
 /// Nearest rotation matrix (Frobenius norm) to M, via SVD with det = +1 enforced.
 Eigen::Matrix3d ProjectToSO3(const Eigen::Matrix3d& M);
+
+/// A matrix given as a rotation to a few decimals (Table 2 prints R_d to two) and the rotation
+/// nearest it, which is what is used.
+struct GivenRotation {
+  Eigen::Matrix3d given = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< ProjectToSO3(given)
+  double residual = 0.0;                                   ///< |rotation - given| (Frobenius)
+
+  static GivenRotation Of(const Eigen::Matrix3d& given);
+  /// Why `given` is too far from a rotation to stand for one (det <= 0.5, or a residual of 0.05
+  /// or more), or "".
+  std::string Problem() const;
+};
 
 /// Rotation exp([w]x): rotation by |w| radians about w / |w|.
 Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& w);

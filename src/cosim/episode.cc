@@ -294,7 +294,7 @@ bool Episode::ControlStage(TimeUs t) {
 
   const sim::ObjectState& o = sim_->object();
   const double pe = (o.X_WO.translation() - scenario_.controller.x_d).norm();
-  const double ae = Degrees(RotationDistance(o.X_WO.linear(), scenario_.controller.R_d));
+  const double ae = Degrees(RotationDistance(o.X_WO.linear(), scenario_.controller.R_d.rotation));
   l.outages.Update(UsToSeconds(t), l.available, pe);
   if (l.s.control_steps % l.controls_per_trace == 0) TraceStage();
   ++l.s.control_steps;
@@ -409,7 +409,7 @@ void Episode::TraceStage() {
   r.t_us = sim_->time_us();
   r.X_WO = sim_->object().X_WO;
   r.x_d = scenario_.controller.x_d;
-  r.R_d = scenario_.controller.R_d;
+  r.R_d = scenario_.controller.R_d.rotation;
   r.contacts = sim_->contacts();
   r.torques = out.torques;
   r.energy =
@@ -460,7 +460,8 @@ bool Episode::End() {
   s.real_time_factor = s.wall_time_s > 0 ? s.sim_time_s / s.wall_time_s : 0.0;
   const sim::ObjectState& o = sim_->object();
   s.final_position_error_m = (o.X_WO.translation() - sc.controller.x_d).norm();
-  s.final_attitude_error_deg = Degrees(RotationDistance(o.X_WO.linear(), sc.controller.R_d));
+  s.final_attitude_error_deg =
+      Degrees(RotationDistance(o.X_WO.linear(), sc.controller.R_d.rotation));
   const bool converged = s.status == RunStatus::kOk &&
                          s.final_position_error_m <= sc.termination.position_tolerance_m &&
                          s.final_attitude_error_deg <= sc.termination.attitude_tolerance_deg;

@@ -31,26 +31,6 @@ namespace {
 // Farthest an initial object position may be from the hand-arm's base [m] (its reach is ~2 m).
 constexpr double kMaxWorkspaceRadiusM = 100.0;
 
-// The joint angles, one list per joint group ("q_arm", ...).
-Eigen::VectorXd ReadJointAngles(const vfg::ConfigNode& s) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(model::kPaperJointCount);
-  for (const model::JointGroup& g : model::kPaperJointGroups) {
-    const std::string key = std::string("q_") + g.name;
-    const std::vector<double> v = s.Get<std::vector<double>>(key);
-    s.Require(static_cast<int>(v.size()) == g.size, key,
-              fmt::format("needs {} joint angles, got {}", g.size, v.size()));
-    for (int i = 0; i < g.size; ++i) q[g.offset + i] = v[i];
-  }
-  return q;
-}
-
-InitialState ParseInitial(const vfg::ConfigNode& node) {
-  InitialState init;
-  init.q = ReadJointAngles(node);
-  ReadFields(node, init);
-  return init;
-}
-
 // A scenario is read in parts, each from its own top-level keys and into its own members: the
 // listed fields first (the rest of the keys), then the sections read by hand.
 struct ScenarioPart {
@@ -72,7 +52,7 @@ const std::vector<ScenarioPart>& ScenarioParts() {
       {"initial_state",
        {"initial_state"},
        [](const vfg::ConfigNode& root, Scenario* sc) {
-         sc->initial = ParseInitial(root.Child("initial_state"));
+         ReadFields(root.Child("initial_state"), sc->initial);
        },
        [](const Scenario& from, Scenario* to) { to->initial = from.initial; }},
       {"controller",
@@ -186,8 +166,8 @@ void ModelFiles::Check(FieldChecker& c) const {
 }
 
 void InitialState::Check(FieldChecker& c) const {
-  c.Require(q.size() == model::kPaperJointCount && q.allFinite(), "q_arm",
-            fmt::format("q must hold {} finite joint angles", model::kPaperJointCount));
+  c.Require(q.size() == model::kPaperJointCount, "q_arm",
+            fmt::format("q must hold {} joint angles", model::kPaperJointCount));
   c.Require(object_position.norm() <= kMaxWorkspaceRadiusM, "object_position",
             fmt::format("must be within {} m of the world origin (the hand-arm's base)",
                         kMaxWorkspaceRadiusM));

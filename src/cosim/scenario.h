@@ -15,6 +15,7 @@
 #include "core/field_list.h"
 #include "cosim/camera_setup.h"
 #include "cosim/roi_planner.h"
+#include "model/joint_groups.h"
 #include "sim/physics_config.h"
 
 namespace vfg::cosim {
@@ -39,14 +40,16 @@ struct ModelFiles {
 };
 
 /// The state at t = 0. The file gives q per joint group (`q_arm`, `q_thumb`, `q_finger2`,
-/// `q_finger3`: model/joint_groups.h), read beside the field list.
+/// `q_finger3`: model/joint_groups.h), each required.
 struct InitialState {
-  Eigen::VectorXd q;  ///< joint angles in joint order [rad]; velocities start at zero (Table 3)
+  /// Joint angles in joint order [rad]; velocities start at zero (Table 3).
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model::kPaperJointCount);
   Eigen::Vector3d object_position = Eigen::Vector3d::Zero();      ///< x(0) [m]
   Eigen::Matrix3d object_rotation = Eigen::Matrix3d::Identity();  ///< R(0)
 
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
+    model::JointGroupFields(s.q, "q_", v, Finite().Required());
     v("object_position", s.object_position, NoRule().Required());
     v("object_rotation", s.object_rotation);
   }
@@ -143,8 +146,7 @@ struct Scenario {
   EstimationOptions estimation;
 
   /// The top-level keys read here; initial_state, controller, camera(s), scene and occluders
-  /// are read in parts of their own (ScenarioParts, scenario.cc), each from its own field list
-  /// but for the joint-group keys of initial_state and controller and controller.R_d.
+  /// are read in parts of their own (ScenarioParts, scenario.cc), each from its own field list.
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("name", s.name, NoRule().Required());

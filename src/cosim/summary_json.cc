@@ -5,22 +5,6 @@
 #include "core/field_json.h"
 
 namespace vfg::cosim {
-namespace {
-
-nlohmann::json Vec(const Eigen::VectorXd& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
-
-nlohmann::json Mat(const Eigen::Matrix3d& m) {
-  nlohmann::json a = nlohmann::json::array();
-  for (int r = 0; r < 3; ++r) a.push_back({m(r, 0), m(r, 1), m(r, 2)});
-  return a;
-}
-
-}  // namespace
-
 nlohmann::json SummaryToJson(const EpisodeSummary& s) { return RecordToJson(s); }
 
 nlohmann::json ErrorSummaryJson(const std::string& detail) {
@@ -63,13 +47,7 @@ nlohmann::json ScenarioToJson(const Scenario& s) {
   nlohmann::json j = FieldsToJson(s);
   j["file"] = s.file.string();
   j["initial_state"] = FieldsToJson(s.initial);
-  j["initial_state"]["q"] = Vec(s.initial.q);
-  const control::ControllerConfig& k = s.controller;
-  j["controller"] = FieldsToJson(k);
-  j["controller"]["damping"] = Vec(k.damping);
-  j["controller"]["R_d_given"] = Mat(k.R_d_given);
-  j["controller"]["R_d"] = Mat(k.R_d);
-  j["controller"]["R_d_projection_residual"] = k.R_d_projection_residual;
+  j["controller"] = FieldsToJson(s.controller);
   if (s.has_camera()) j["camera"] = CameraToJson(s.main_camera(), false);
   if (s.cameras.size() > 1) {
     j["cameras"] = nlohmann::json::array();

@@ -103,7 +103,8 @@ EpisodePlan PlanEpisode(const DatasetConfig& config, int episode) {
   if (rz.target) {
     BlockRandom r(rz.target->seed.value_or(config.seed), episode, kTarget);
     const Eigen::Vector3d x_d = base.controller.x_d + r.Offset(rz.target->position_offset_m);
-    const Eigen::Matrix3d R_d = base.controller.R_d * r.SmallRotation(rz.target->rotation_deg);
+    const Eigen::Matrix3d R_d =
+        base.controller.R_d.rotation * r.SmallRotation(rz.target->rotation_deg);
     o.push_back("controller.x_d=" + YamlVector(x_d));
     o.push_back("controller.R_d=" + YamlMatrix(R_d));
   }

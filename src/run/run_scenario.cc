@@ -37,7 +37,7 @@ void AddPlots(const cosim::Scenario& scenario, const std::filesystem::path& dir,
   if (!problem.empty()) std::filesystem::remove(dir / "plot.png", ignored);
   if (!problem.empty()) spdlog::warn("plot not written: {}", problem);
   if (!scenario.has_camera()) return;
-  const Eigen::Matrix3d& R_d = scenario.controller.R_d;
+  const Eigen::Matrix3d& R_d = scenario.controller.R_d.rotation;
   // The object's and the virtual frame's position and attitude over time with the
   // Available/Unavailable band and the control target (laid out like the paper's Fig. 4).
   const std::string timeline =

@@ -67,12 +67,12 @@ TEST_F(Switching, LossLatchesEquations18And20AndKeepsUpContinuous) {
   const Eigen::Vector3d x_c = FingertipCentroid(kin);
   EXPECT_LT((state.x_d_vir - (x_c + table2.x_d - measured.x)).norm(), 1e-15);
   const Eigen::Matrix3d R_vir = VirtualAttitudeFromPositions(kin);
-  EXPECT_LT((state.R_d_vir - R_vir * measured.R.transpose() * table2.R_d).norm(), 1e-14);
+  EXPECT_LT((state.R_d_vir - R_vir * measured.R.transpose() * table2.R_d.rotation).norm(), 1e-14);
   // u_p: x_d,vir - x_c = x_d - x, so it does not jump. u_s is unchanged.
   EXPECT_LT((after.u_p - before.u_p).norm(), 1e-12);
   EXPECT_LT((after.u_s - before.u_s).norm(), 1e-15);
   // u_o: eq. 20 keeps the body-frame error, i.e. e turns by R_vir R^T.
-  const Eigen::Vector3d e_before = AttitudeError(measured.R, table2.R_d);
+  const Eigen::Vector3d e_before = AttitudeError(measured.R, table2.R_d.rotation);
   const Eigen::Vector3d e_after = AttitudeError(R_vir, state.R_d_vir);
   EXPECT_LT((e_after - R_vir * measured.R.transpose() * e_before).norm(), 1e-12);
 }

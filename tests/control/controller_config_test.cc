@@ -17,14 +17,15 @@ TEST(ControllerConfig, Table2DefaultsAndProjectedRd) {
   EXPECT_DOUBLE_EQ(c.damping[0], 0.1003);
   EXPECT_DOUBLE_EQ(c.damping[10], 0.00468);
   EXPECT_DOUBLE_EQ(c.damping[14], 0.00648);
-  EXPECT_NEAR((c.R_d.transpose() * c.R_d - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
-  EXPECT_GT(c.R_d_projection_residual, 1e-3);  // printed to two decimals
-  EXPECT_LT(c.R_d_projection_residual, 1e-2);
+  EXPECT_NEAR((c.R_d.rotation.transpose() * c.R_d.rotation - Eigen::Matrix3d::Identity()).norm(), 0,
+              1e-12);
+  EXPECT_GT(c.R_d.residual, 1e-3);  // printed to two decimals
+  EXPECT_LT(c.R_d.residual, 1e-2);
   // R_d = R_y(-20 deg) R_z(+20 deg) to the printed digits.
   const Eigen::Matrix3d expected = (Eigen::AngleAxisd(Radians(-20), Eigen::Vector3d::UnitY()) *
                                     Eigen::AngleAxisd(Radians(20), Eigen::Vector3d::UnitZ()))
                                        .toRotationMatrix();
-  EXPECT_LT(Degrees(RotationDistance(c.R_d, expected)), 0.3);
+  EXPECT_LT(Degrees(RotationDistance(c.R_d.rotation, expected)), 0.3);
 }
 
 TEST(ControllerConfig, DeviationScalesApplyToTheirGroupOnly) {

@@ -106,12 +106,63 @@ TEST(FieldList, EchoesEveryFieldAsJson) {
   EXPECT_EQ(j.size(), 6u);
 }
 
+// A vector read as two groups of entries (as the joint angles per joint group) and a matrix used
+// as its nearest rotation.
+struct Grouped {
+  Eigen::VectorXd values = Eigen::VectorXd::Zero(5);
+  GivenRotation turn;
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    auto head = SegmentOf(s.values, 0, 2), tail = SegmentOf(s.values, 2, 3);
+    v("head", head, AtLeast(0));
+    v("tail", tail, Finite());
+    v("turn", s.turn);
+  }
+};
+
+std::string GroupedError(const std::string& yaml) {
+  try {
+    Grouped g;
+    ReadFields(ConfigNode::LoadString(yaml, "g.yaml"), g);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FieldList, SegmentsFillTheirPartOfAVectorAndARotationIsProjected) {
+  Grouped g;
+  ReadFields(ConfigNode::LoadString("head: [1, 2]\ntail: [3, 4, 5]\n"
+                                    "turn: [[0, -1.01, 0], [1, 0, 0], [0, 0, 1]]\n",
+                                    "g.yaml"),
+             g);
+  EXPECT_EQ(g.values, (Eigen::VectorXd(5) << 1, 2, 3, 4, 5).finished());
+  EXPECT_TRUE(IsRotation(g.turn.rotation, 1e-12));
+  EXPECT_NEAR(g.turn.residual, 0.01, 1e-12);
+  const nlohmann::json j = FieldsToJson(g);
+  EXPECT_EQ(j["head"], nlohmann::json({1.0, 2.0}));
+  EXPECT_EQ(j["tail"], nlohmann::json({3.0, 4.0, 5.0}));
+  EXPECT_EQ(j["turn_given"][0][1], -1.01);
+  EXPECT_NEAR(j["turn"][0][1].get<double>(), -1.0, 1e-12);
+  EXPECT_NEAR(j["turn_projection_residual"].get<double>(), 0.01, 1e-12);
+
+  EXPECT_EQ(GroupedError("head: [1]\n"), "g.yaml:1: key 'head': needs 2 values, got 1");
+  EXPECT_EQ(GroupedError("head: [1, -1]\n"), "g.yaml:1: key 'head': entries must be >= 0");
+  EXPECT_EQ(GroupedError("tail: [1, .inf, 2]\n"), "g.yaml:1: key 'tail': entries must be finite");
+  EXPECT_NE(GroupedError("turn: [[1, 0, 0], [0, 1, 0], [0, 0, 0.9]]\n").find("two decimals"),
+            std::string::npos);
+  g.values.resize(4);
+  EXPECT_THROW(ValidateFields(g, "g"), Error);  // the tail needs entries 2..4
+}
+
 TEST(FieldRule, ReasonsReadAsPeopleWriteThem) {
   EXPECT_EQ(Above(0, "m").Reason(), "must be > 0 m");
   EXPECT_EQ(AtLeast(0).Reason(), "must be >= 0");
   EXPECT_EQ(Between(1e-6, 0.01, "s").Reason(), "must be in [1e-6, 0.01] s");
   EXPECT_EQ(AboveUpTo(0, 1000).Reason(), "must be in (0, 1000]");
   EXPECT_EQ(Above(0).Note("why").Reason(), "must be > 0 (why)");
+  EXPECT_EQ(Finite().Reason(), "must be finite");
+  EXPECT_FALSE(Finite().Admits(std::numeric_limits<double>::infinity()));
   EXPECT_FALSE(Above(0).Admits(0.0));
   EXPECT_FALSE(AtLeast(0).Admits(std::numeric_limits<double>::quiet_NaN()));
 }

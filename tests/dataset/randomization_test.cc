@@ -48,7 +48,7 @@ TEST_F(Randomisation, EveryEpisodeIsAValidScenarioInsideTheRanges) {
     EXPECT_LE((dx.cwiseAbs() - r.target->position_offset_m).maxCoeff(), 1e-12);
     lowest = lowest.cwiseMin(dx);
     highest = highest.cwiseMax(dx);
-    EXPECT_LE(Degrees(RotationDistance(s.controller.R_d, base.controller.R_d)),
+    EXPECT_LE(Degrees(RotationDistance(s.controller.R_d.rotation, base.controller.R_d.rotation)),
               r.target->rotation_deg + 1e-9);
     // Camera.
     const Eigen::Isometry3d& X0 = base.cameras.front().camera.mount.pose;

@@ -41,7 +41,7 @@ class GraspedPrism : public ::testing::Test {
     controller.finger_damping_scale = 10;
     gains = controller.Gains(hand);
     target.goal_position = controller.x_d;
-    target.goal_attitude = controller.R_d;
+    target.goal_attitude = controller.R_d.rotation;
   }
   // One control period (4 physics steps) of the paper's controller with the true pose.
   void ControlStep() {
