@@ -107,9 +107,6 @@ struct PoseEstimatorConfig {
   void Validate() const;
 };
 
-/// Reads `pose` settings; unknown keys and out-of-range values are ConfigErrors.
-PoseEstimatorConfig ParsePoseEstimatorConfig(const vfg::ConfigNode& node);
-
 /// Why a tag was not used, or why there is no measurement.
 enum class UnavailableReason {
   kDetectorFailure,    ///< the detector itself failed (not the same as "no tag")

@@ -44,12 +44,6 @@ int DetectorConfig::ThresholdTilePx() const {
   return kTileSide * std::max(1, static_cast<int>(decimate));
 }
 
-DetectorConfig ParseDetectorConfig(const vfg::ConfigNode& node) {
-  DetectorConfig c;
-  ReadFields(node, c);
-  return c;
-}
-
 struct TagDetector::Impl {
   apriltag_family_t* family = nullptr;
   apriltag_detector_t* detector = nullptr;

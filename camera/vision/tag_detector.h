@@ -53,9 +53,6 @@ struct DetectorConfig {
   int ThresholdTilePx() const;
 };
 
-/// Reads `detector` settings; unknown keys and out-of-range values are ConfigErrors.
-DetectorConfig ParseDetectorConfig(const vfg::ConfigNode& node);
-
 /// Photometric check of a detected quad against the image (TagEdgeVerifier, tag_verifier.h):
 /// does the image show the tag's black-to-white step all along each detected edge? Occluders
 /// and the image border make the library report quads whose corners are not the tag's.

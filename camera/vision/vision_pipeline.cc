@@ -10,19 +10,9 @@
 
 namespace vfg::cam {
 
-VisionConfig ParseVisionConfig(const vfg::ConfigNode& node) {
-  VisionConfig c;
-  if (const std::optional<vfg::ConfigNode> d = node.MaybeChild("detector"))
-    c.detector = ParseDetectorConfig(*d);
-  if (const std::optional<vfg::ConfigNode> p = node.MaybeChild("pose"))
-    c.pose = ParsePoseEstimatorConfig(*p);
-  node.Finish();
-  return c;
-}
-
-VisionConfig LoadVisionConfig(const std::filesystem::path& file) {
+VisionConfig VisionConfig::LoadFile(const std::filesystem::path& file) {
   return vfg::ConfigFileCache::Memo<VisionConfig>(file, [](const std::filesystem::path& f) {
-    return ParseVisionConfig(vfg::ConfigNode::LoadFile(f));
+    return ReadFieldsOver(vfg::ConfigNode::LoadFile(f), VisionConfig{});
   });
 }
 

@@ -28,13 +28,15 @@ namespace vfg::cam {
 struct VisionConfig {
   DetectorConfig detector;
   PoseEstimatorConfig pose;
+
+  template <class Self, class V>
+  static void Fields(Self& s, V& v) {
+    v.Section("detector", s.detector);
+    v.Section("pose", s.pose);
+  }
+  /// Loads and validates a vision config file (each file read once per process).
+  static VisionConfig LoadFile(const std::filesystem::path& file);
 };
-
-/// Reads a vision config from a YAML mapping with optional `detector` and `pose` mappings.
-VisionConfig ParseVisionConfig(const vfg::ConfigNode& node);
-
-/// Loads and validates a vision config file.
-VisionConfig LoadVisionConfig(const std::filesystem::path& file);
 
 /// Detector, photometric verifier and pose estimator for one camera and one tagged object.
 /// Not thread-safe.

@@ -288,7 +288,7 @@ int BenchLoopCommand(const BenchLoopOptions& options) {
 int BenchVisionCommand(const BenchVisionOptions& options) {
   CheckBenchOut(options.out, kBenchVision);
   const cam::CameraConfig camera = cam::LoadCameraConfig(options.camera);
-  const cam::VisionConfig vision = cam::LoadVisionConfig(options.vision);
+  const cam::VisionConfig vision = cam::VisionConfig::LoadFile(options.vision);
   const cam::TagLayout tags = cam::LoadTagLayout(options.tags);
   const model::RigidObjectModel object = model::LoadObjectUrdf(options.object);
   cam::VisionBenchmarkConfig config;

@@ -113,8 +113,17 @@ std::optional<KeyPart> ParseKeyPart(const std::string& text) {
   return part;
 }
 
+// Whether a scalar could be a file name: a string that YAML would not read as a number or a bool.
+bool NamesAFile(const YAML::Node& node) {
+  if (!node.IsScalar()) return false;
+  double number = 0.0;
+  bool flag = false;
+  return !YAML::convert<double>::decode(node, number) && !YAML::convert<bool>::decode(node, flag);
+}
+
 // Sets the key path `path` ("a.b.c", "cameras[1].role") of `root` to `value`: mappings along
-// the way are created, list items must exist (an override changes an item, it adds none).
+// the way are created, list items must exist (an override changes an item, it adds none), a file
+// name along the way becomes `{file: NAME}` (`estimation.vision.pose.x` over `vision: FILE`).
 // (Nodes are only ever appended to `chain`: assigning one YAML::Node to another would change
 // the tree.)
 template <typename Fail>
@@ -158,6 +167,14 @@ void SetOverride(const YAML::Node& root, const std::string& path, const YAML::No
         return;
       }
       chain.push_back(list[i]);
+    }
+    if (part->indices.empty() && NamesAFile(chain.back())) {
+      // `key: FILE` on the way stands for `key: {file: FILE}` (a section over a file).
+      YAML::Node over_file(YAML::NodeType::Map);
+      over_file["file"] = chain.back().Scalar();
+      chain.pop_back();
+      parent[part->name] = over_file;
+      chain.push_back(parent[part->name]);
     }
     if (!chain.back().IsMap()) throw fail(fmt::format("'{}' is not a mapping", shown));
     start = dot + 1;

@@ -51,6 +51,9 @@ class JsonWriter {
       // A pose is echoed resolved (a look_at as its rotation), beside its siblings.
       json_["position"] = ToJson(Eigen::Vector3d(value.translation()));
       json_["rotation"] = ToJson(Eigen::Matrix3d(value.linear()));
+    } else if constexpr (kIsFileOr<T>) {
+      json_[key] = FieldsToJson(value.value);
+      if (!value.file.empty()) json_[key]["file"] = value.file.string();
     } else if constexpr (std::is_same_v<T, GivenRotation>) {
       json_[key] = ToJson(value.rotation);
       json_[std::string(key) + "_given"] = ToJson(value.given);

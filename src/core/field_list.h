@@ -113,6 +113,13 @@ VectorSegment<Vector> SegmentOf(Vector& vector, int offset, int size) {
   return {vector, offset, size};
 }
 
+/// A section `S` given as a file, or as a mapping (with or without a `file` to read it over).
+template <class S>
+struct FileOr {
+  std::filesystem::path file;  ///< empty: none (S's defaults are the base)
+  S value;
+};
+
 /// Receives the outcome of rules that span fields (a struct's Check).
 class FieldChecker {
  public:
@@ -136,6 +143,10 @@ template <class T>
 constexpr bool kIsOptional<std::optional<T>> = true;
 template <class T>
 constexpr bool kIsRange = std::is_same_v<T, Interval> || std::is_same_v<T, IntRange>;
+template <class T>
+constexpr bool kIsFileOr = false;
+template <class S>
+constexpr bool kIsFileOr<FileOr<S>> = true;
 template <class T>
 constexpr bool kIsSegment = false;
 template <class Vector>
@@ -212,6 +223,8 @@ class Reader {
     } else if constexpr (kIsSegment<T>) {
       value.vector.segment(value.offset, value.size) = ReadList(node_, key, value.size, rule);
       return;
+    } else if constexpr (kIsFileOr<T>) {
+      ReadFileOr(key, value);
     } else if constexpr (std::is_same_v<T, GivenRotation>) {
       value = GivenRotation::Of(node_.Get<Eigen::Matrix3d>(key));
       if (const std::string problem = value.Problem(); !problem.empty()) node_.Fail(key, problem);
@@ -238,6 +251,8 @@ class Reader {
   /// A nested struct read from the mapping `key` (absent: left as it is, unless required).
   template <class S>
   void Section(const char* key, S& section, bool required = false);
+  template <class S>
+  void ReadFileOr(const char* key, FileOr<S>& value);
   /// A list of nested structs read from the sequence `key` (absent: left as it is, unless
   /// required).
   template <class S>
@@ -289,6 +304,8 @@ class Validator {
           Fail(key, "= " + value.string() + ": " + problem);
     } else if constexpr (std::is_same_v<T, Eigen::Isometry3d>) {
       if (const std::string problem = PoseProblem(value); !problem.empty()) Fail(key, problem);
+    } else if constexpr (kIsFileOr<T>) {
+      Section(key, value.value);
     } else if constexpr (std::is_same_v<T, GivenRotation>) {
       if (const std::string problem = value.Problem(); !problem.empty()) Fail(key, problem);
     } else if constexpr (kIsSegment<T>) {
@@ -386,6 +403,19 @@ void fields_detail::Reader::Section(const char* key, S& section, bool required) 
     ReadFields(*child, section.emplace());
   else
     ReadFields(*child, section);
+}
+
+template <class S>
+void fields_detail::Reader::ReadFileOr(const char* key, FileOr<S>& value) {
+  if (!node_.GetRaw(key).IsMap()) {  // a file name (or what is wrong with it)
+    value.file = node_.GetExistingFile(key);
+    value.value = S::LoadFile(value.file);
+    return;
+  }
+  const ConfigNode child = node_.Child(key);
+  value.file = child.Has("file") ? child.GetExistingFile("file") : std::filesystem::path();
+  child.Skip("file");
+  value.value = ReadFieldsOver(child, value.file.empty() ? S{} : S::LoadFile(value.file));
 }
 
 template <class S>

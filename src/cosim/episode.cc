@@ -175,7 +175,7 @@ void Episode::MakeCameras(const EpisodeOutputs& outputs, bool reads_truth) {
       if (!estimator)
         estimator =
             plugins_.estimator ? &*plugins_.estimator : &EstimatorNamed(sc.estimation.estimator);
-      made = estimator->make(EstimatorContext{camera, sc.estimation.vision});
+      made = estimator->make(EstimatorContext{camera, sc.estimation.vision.value});
     }
     const bool overlap = sc.estimation.overlap_camera && !whole_images && estimator &&
                          estimator->may_run_on_another_thread;

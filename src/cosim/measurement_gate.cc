@@ -30,7 +30,7 @@ MeasurementGate::MeasurementGate(const Scenario& scenario, std::vector<CameraRig
   if (rigs_.size() < 2) return;
   std::vector<const CameraSetup*> cameras;
   for (const CameraRig* r : rigs_) cameras.push_back(&r->setup());
-  fusion_ = std::make_unique<PoseFusion>(cameras, scenario.estimation.vision);
+  fusion_ = std::make_unique<PoseFusion>(cameras, scenario.estimation.vision.value);
 }
 
 MeasurementGate::~MeasurementGate() = default;

@@ -90,10 +90,8 @@ const ScenarioPart& PartOf(std::string_view key) {
   return parts.front();
 }
 
-// What follows the parts: the vision file, and the controller's default, which needs the cameras.
+// What follows the parts: the controller's default, which needs the cameras.
 void FinishScenario(const vfg::ConfigNode& root, Scenario* sc) {
-  if (!sc->estimation.vision_file.empty())
-    sc->estimation.vision = cam::LoadVisionConfig(sc->estimation.vision_file);
   // Without a camera only the oracle can know the pose; with one, the paper's scheme is default.
   if (!sc->controller.variant_given) sc->controller.variant = sc->has_camera() ? "paper" : "oracle";
   CheckFieldsAt(root, *sc);
@@ -218,8 +216,8 @@ void Scenario::Validate() const {
     ValidateFields(cameras[i], cameras.size() == 1 ? "camera" : fmt::format("cameras[{}]", i));
     cameras[i].camera.Validate();
   }
-  estimation.vision.detector.Validate();
-  estimation.vision.pose.Validate();
+  estimation.vision.value.detector.Validate();
+  estimation.vision.value.pose.Validate();
   ValidateFields(look, "scene");
   for (std::size_t i = 0; i < occluders.size(); ++i)
     ValidateFields(occluders[i], fmt::format("occluders[{}]", i));

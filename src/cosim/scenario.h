@@ -96,8 +96,9 @@ struct OutputOptions {
 struct EstimationOptions {
   /// The registered estimator (cosim/estimator.h) that turns frames into measurements.
   std::string estimator = "apriltag";
-  std::filesystem::path vision_file;  ///< detector and gates (empty: built-in defaults)
-  cam::VisionConfig vision;
+  /// Detector and gates: a file, or keys over a file's or the built-in defaults (so `--set
+  /// estimation.vision.pose.max_hamming=0` reaches a file's key).
+  FileOr<cam::VisionConfig> vision;
   /// A valid measurement older than this (since its capture) no longer counts as available [s].
   double max_measurement_age_s = 0.1;
   /// After a loss, this many consecutive valid measurements are needed before switching back.
@@ -116,7 +117,7 @@ struct EstimationOptions {
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("estimator", s.estimator);
-    v("vision", s.vision_file);  // then read into `vision`
+    v("vision", s.vision);
     v("max_measurement_age_s", s.max_measurement_age_s, Above(0, "s").Seconds());
     v("recovery_frames", s.recovery_frames, Between(1, 1000));
     v("propagate_with_fingertips", s.propagate_with_fingertips);

@@ -134,7 +134,7 @@ struct RigFrame {
 
 TEST(CameraRigs, TwoCamerasLoseThePoseOnlyWhereNeitherMaskShowsAClearTag) {
   Scenario s = Fig4WithRig("two.yaml", 8.0);  // the plate covers the front camera ~3.5-7 s
-  s.estimation.vision.detector.decimate = 1.0;
+  s.estimation.vision.value.detector.decimate = 1.0;
   Episode episode(s);
   std::vector<std::vector<RigFrame>> frames(2);
   Trace trace(Episode::TraceColumns(s));

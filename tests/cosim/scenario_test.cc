@@ -55,6 +55,22 @@ TEST_F(ScenarioFiles, ShippedScenariosLoad) {
   EXPECT_DOUBLE_EQ(table2.physics.contact.rolling_mu_m, 0.0);
 }
 
+// fig4 names its vision file (`vision: FILE`); an override reaches one key of it and the file's
+// other keys stay (the file's decimate 2 differs from the built-in 1).
+TEST_F(ScenarioFiles, AnOverrideReachesAKeyOfTheVisionFile) {
+  const auto fig4 = testing::SourceRoot() / "experiments" / "fig4.yaml";
+  const Scenario given = LoadScenario(fig4);
+  EXPECT_EQ(given.estimation.vision.value.detector.decimate, 2.0);
+  const Scenario set =
+      LoadScenario(fig4, std::vector<std::string>{"estimation.vision.pose.max_hamming=2"});
+  EXPECT_EQ(set.estimation.vision.value.pose.max_hamming, 2);
+  EXPECT_EQ(set.estimation.vision.value.detector.decimate, 2.0);
+  EXPECT_EQ(set.estimation.vision.file, given.estimation.vision.file);
+  EXPECT_EQ(given.estimation.vision.value.pose.max_hamming, 0);
+  // A number on the way is not a file: the override is refused as before.
+  EXPECT_THROW(LoadScenario(fig4, std::vector<std::string>{"duration_s.x=1"}), ConfigError);
+}
+
 TEST_F(ScenarioFiles, UnknownKeyIsNamedWithItsLine) {
   const ConfigError e = LoadExpectingError("  K_o: 0.238\n", "  K_o: 0.238\n  K_0: 0.3\n");
   EXPECT_EQ(e.key(), "controller.K_0");

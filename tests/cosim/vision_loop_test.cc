@@ -21,7 +21,7 @@ TEST(VisionLoop, UnavailableIntervalMatchesTheFramesWhoseMaskShowsTheTagsCovered
   s.duration_s = 8.0;  // the plate crosses the line of sight between ~3.5 s and ~7 s
   // Quads on the full image: at decimate 2 the foreshortened bottom-face tag (~50 x 30 px) is
   // missed in every other frame even when fully visible, which would blur the comparison.
-  s.estimation.vision.detector.decimate = 1.0;
+  s.estimation.vision.value.detector.decimate = 1.0;
   Episode episode(s);
   std::vector<FrameTruth> frames;
   EpisodeOutputs out;

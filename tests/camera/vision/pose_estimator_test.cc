@@ -462,7 +462,8 @@ TEST(PoseEstimator, RunsReplayExactly) {
 
 TEST(PoseEstimatorConfig, ParsesAndRejectsBadValues) {
   const auto parse = [](const std::string& yaml) {
-    return ParsePoseEstimatorConfig(vfg::ConfigNode::LoadString(yaml, "vision.yaml"));
+    return vfg::ReadFieldsOver(vfg::ConfigNode::LoadString(yaml, "vision.yaml"),
+                               PoseEstimatorConfig{});
   };
   const PoseEstimatorConfig c = parse(R"(
 max_hamming: 1

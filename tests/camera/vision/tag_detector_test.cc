@@ -186,7 +186,8 @@ TEST(TagDetectorDeathTest, WorkerThreadFailureIsAnErrorNotNoTags) {
 
 TEST(DetectorConfig, ParsesAndRejectsBadValues) {
   const auto parse = [](const std::string& yaml) {
-    return ParseDetectorConfig(vfg::ConfigNode::LoadString(yaml, "detector.yaml"));
+    return vfg::ReadFieldsOver(vfg::ConfigNode::LoadString(yaml, "detector.yaml"),
+                               DetectorConfig{});
   };
   const DetectorConfig c = parse(
       "family: tag36h11\nthreads: 2\ndecimate: 1.5\nsigma: 0.8\nrefine_edges: false\n"

@@ -90,7 +90,7 @@ TEST(VisionConfig, LoadsAFileAndRejectsBadOnes) {
     std::ofstream(dir / "vision.yaml") << text;
     return dir / "vision.yaml";
   };
-  const VisionConfig c = LoadVisionConfig(write(R"(
+  const VisionConfig c = VisionConfig::LoadFile(write(R"(
 detector:
   threads: 2
   decimate: 1
@@ -103,13 +103,14 @@ pose:
   EXPECT_EQ(c.pose.min_decision_margin, 35.0);
   EXPECT_EQ(c.pose.consistency.window_s, 0.3);
   EXPECT_EQ(c.pose.max_hamming, PoseEstimatorConfig{}.max_hamming);  // defaults kept
-  EXPECT_NO_THROW(LoadVisionConfig(write("{}")));
-  EXPECT_THROW(LoadVisionConfig(write("detectors: {threads: 2}\n")), vfg::ConfigError);
-  EXPECT_THROW(LoadVisionConfig(write("pose: {min_tag_side_px: 1}\n")), vfg::ConfigError);
-  EXPECT_THROW(LoadVisionConfig(write("detector: 3\n")), vfg::ConfigError);
-  EXPECT_THROW(LoadVisionConfig(dir / "missing.yaml"), vfg::ConfigError);
+  EXPECT_NO_THROW(VisionConfig::LoadFile(write("{}")));
+  EXPECT_THROW(VisionConfig::LoadFile(write("detectors: {threads: 2}\n")), vfg::ConfigError);
+  EXPECT_THROW(VisionConfig::LoadFile(write("pose: {min_tag_side_px: 1}\n")), vfg::ConfigError);
+  EXPECT_THROW(VisionConfig::LoadFile(write("detector: 3\n")), vfg::ConfigError);
+  EXPECT_THROW(VisionConfig::LoadFile(dir / "missing.yaml"), vfg::ConfigError);
   try {
-    LoadVisionConfig(write("detector:\n  threads: 1\npose:\n  consistency:\n    window_s: -1\n"));
+    VisionConfig::LoadFile(
+        write("detector:\n  threads: 1\npose:\n  consistency:\n    window_s: -1\n"));
     FAIL();
   } catch (const vfg::ConfigError& e) {
     EXPECT_EQ(e.key(), "pose.consistency.window_s");
