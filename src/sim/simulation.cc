@@ -19,6 +19,7 @@
 
 #include "core/error.h"
 #include "model/kinematics.h"
+#include "sim/decomposition_cache.h"
 #include "sim/fingertip_constraint.h"
 
 namespace vfg::sim {
@@ -36,7 +37,10 @@ Eigen::Quaterniond ToEigen(const btQuaternion& q) {
 constexpr int kQueryOnlyGroup = 1 << 6;
 constexpr int kCollidesWithNothing = 0;
 
-// Deepest point between a fingertip collider (A) and the object collider (B).
+// Deepest point between a fingertip collider (A) and the object collider (B). For a compound
+// of convex pieces Bullet reports each piece; the deepest one is kept, which (while the tip's
+// centre is outside every piece) is the signed distance to the pieces' union: a tip touching
+// two pieces gets one contact, never two (the paper's one contact per fingertip).
 struct ClosestPointCallback : btCollisionWorld::ContactResultCallback {
   const btCollisionObject* object = nullptr;
   bool found = false;
@@ -77,6 +81,7 @@ struct Simulation::Impl {
   std::unique_ptr<btMultiBodyLinkCollider> object_collider;
   std::vector<std::unique_ptr<FingertipConstraint>> constraints;
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  ObjectCollision collision;
   mutable btAlignedObjectArray<btQuaternion> scratch_rot;
   mutable btAlignedObjectArray<btVector3> scratch_pos;
 
@@ -92,6 +97,7 @@ struct Simulation::Impl {
       : hand_model(h), object_model(o), config(c), kin(h) {}
 
   void Build();
+  btCollisionShape* BuildObjectShape();
   void ReadState();
   void UpdateColliderTransforms();
   ContactState QueryContact(int f) const;
@@ -139,7 +145,7 @@ void Simulation::Impl::Build() {
   hand->setUseGyroTerm(true);
   world->addMultiBody(hand.get(), kQueryOnlyGroup, kCollidesWithNothing);
 
-  // The object: a free base of its own with a convex-hull collider.
+  // The object: a free base of its own with a convex-hull (or convex-compound) collider.
   const Eigen::Vector3d& I = object_model.inertia_diag;
   object = std::make_unique<btMultiBody>(0, object_model.mass, ToBt(I), /*fixedBase=*/false,
                                          /*canSleep=*/false);
@@ -149,16 +155,11 @@ void Simulation::Impl::Build() {
   object->setMaxCoordinateVelocity(1e6);
   object->setUseGyroTerm(true);
   world->addMultiBody(object.get(), kQueryOnlyGroup, kCollidesWithNothing);
-  auto hull = std::make_unique<btConvexHullShape>();
-  for (const Eigen::Vector3d& v : object_model.mesh.vertices) hull->addPoint(ToBt(v), false);
-  hull->recalcLocalAabb();
-  hull->setMargin(0);
   object_collider = std::make_unique<btMultiBodyLinkCollider>(object.get(), -1);
-  object_collider->setCollisionShape(hull.get());
+  object_collider->setCollisionShape(BuildObjectShape());
   object_collider->setActivationState(DISABLE_DEACTIVATION);
   object->setBaseCollider(object_collider.get());
   world->addCollisionObject(object_collider.get(), kQueryOnlyGroup, kCollidesWithNothing);
-  shapes.push_back(std::move(hull));
 
   // Fingertip spheres on their links (offset from the link's CoM frame) and their constraints.
   for (const model::Fingertip& tip : hand_model.fingertips) {
@@ -184,6 +185,32 @@ void Simulation::Impl::Build() {
   qd = Eigen::VectorXd::Zero(n);
   u = Eigen::VectorXd::Zero(n);
   contacts.resize(hand_model.fingertips.size());
+}
+
+// A convex mesh: the hull of its vertices. A non-convex one: a compound of the hulls of its
+// convex pieces (from the decomposition cache), each a child at the object's own frame.
+btCollisionShape* Simulation::Impl::BuildObjectShape() {
+  auto make_hull = [this](const std::vector<Eigen::Vector3d>& points) {
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const Eigen::Vector3d& v : points) hull->addPoint(ToBt(v), false);
+    hull->recalcLocalAabb();
+    hull->setMargin(0);
+    shapes.push_back(std::move(hull));
+    return shapes.back().get();
+  };
+  if (IsConvexMesh(object_model.mesh)) {
+    collision.convex = true;
+    collision.pieces = {ConvexPiece{object_model.mesh.vertices}};
+    return make_hull(object_model.mesh.vertices);
+  }
+  collision = CachedObjectCollision(object_model.mesh, DecompositionParams{},
+                                    DefaultDecompositionCacheDir());
+  auto compound =
+      std::make_unique<btCompoundShape>(false, static_cast<int>(collision.pieces.size()));
+  for (const ConvexPiece& piece : collision.pieces)
+    compound->addChildShape(btTransform::getIdentity(), make_hull(piece.points));
+  shapes.push_back(std::move(compound));
+  return shapes.back().get();
 }
 
 void Simulation::Impl::UpdateColliderTransforms() {
@@ -336,6 +363,7 @@ const Eigen::VectorXd& Simulation::qd() const { return impl_->qd; }
 const ObjectState& Simulation::object() const { return impl_->object_state; }
 const std::vector<ContactState>& Simulation::contacts() const { return impl_->contacts; }
 long long Simulation::slip_steps() const { return impl_->slip_steps; }
+const ObjectCollision& Simulation::object_collision() const { return impl_->collision; }
 
 std::vector<ContactState> Simulation::QueryContacts() const {
   std::vector<ContactState> out;

@@ -2,8 +2,9 @@
 // The Bullet co-simulation of the hand-arm and the object. Bullet stays behind this header.
 //
 // Each Step():
-//   1. Bullet's narrowphase (GJK, sphere vs. the object's convex hull) gives each fingertip's
-//      signed distance, normal and contact centre at the current state;
+//   1. Bullet's narrowphase (GJK, sphere vs. the object's convex hull, or vs. each convex piece
+//      of a non-convex object) gives each fingertip's signed distance, normal and contact
+//      centre at the current state: the nearest piece's, one contact per fingertip;
 //   2. the soft-tip normal force f = k dr^2 + xi dr' is applied to tip and object (explicit);
 //   3. rolling/no-spin constraints with Coulomb-type bounds from f are posted for Bullet's
 //      multibody solver; joint torques u are applied;
@@ -18,6 +19,7 @@
 #include "core/time.h"
 #include "model/hand_arm_model.h"
 #include "model/object_model.h"
+#include "sim/convex_decomposition.h"
 #include "sim/physics_config.h"
 
 namespace vfg::sim {
@@ -69,6 +71,9 @@ class Simulation {
   const std::vector<ContactState>& contacts() const;
   /// Steps in which some contact's tangential bound was reached.
   long long slip_steps() const;
+  /// The object's collision pieces: its hull if convex, else its convex decomposition (for a
+  /// non-convex mesh only, its hull volumes are filled in).
+  const ObjectCollision& object_collision() const;
 
   /// Bullet's own pose of body b's frame (for cross-checking our kinematics).
   Eigen::Isometry3d BulletBodyPose(int body) const;
