@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/bench_decompose_command.h"
 #include "app/bench_result.h"
 #include "app/cli.h"
 #include "app/dataset_command.h"
@@ -433,6 +434,7 @@ void AddBenchCommands(CLI::App& app, CommandRun* chosen) {
   AddCommand(*bench, "vision",
              "Pose accuracy, occlusion/noise/blur robustness and speed on renders",
              BindBenchVisionOptions, BenchVisionCommand, chosen);
+  AddBenchDecomposeCommand(*bench, chosen);
 }
 
 }  // namespace vfg::app

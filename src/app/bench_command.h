@@ -70,7 +70,7 @@ struct BenchVisionOptions {
 int BenchVisionCommand(const BenchVisionOptions& options);
 
 /// Registers `vfgrasp bench` and its subcommands (sim, render, loop, sweep, sweep-check, dataset,
-/// vision; each bound to its options struct) on `app`.
+/// vision, decompose; each bound to its options struct) on `app`.
 void AddBenchCommands(CLI::App& app, CommandRun* chosen);
 
 }  // namespace vfg::app

@@ -13,6 +13,7 @@
 #include "model/mesh_checks.h"
 #include "model/object_model.h"
 #include "model/object_urdf.h"
+#include "sim/decomposition_cache.h"
 
 namespace vfg::app {
 
@@ -84,6 +85,21 @@ void PrintFaces(const model::TriangleMesh& mesh) {
                 fmt::format("{:.6g}", faces[f].offset).c_str(), faces[f].area, faces[f].triangles);
 }
 
+// How the physics collides the object: its hull, or its convex pieces and how well they fit.
+void PrintCollision(const model::TriangleMesh& mesh) {
+  const fs::path cache = sim::DefaultDecompositionCacheDir();
+  sim::CollisionSource source;
+  const sim::ObjectCollision c =
+      sim::CachedObjectCollision(mesh, sim::DecompositionParams{}, cache, &source);
+  std::printf("collision: %s", sim::DescribeCollision(c).c_str());
+  if (source == sim::CollisionSource::kConvex)
+    std::printf(" (the mesh is its own hull)\n");
+  else
+    std::printf(" (HACD's convex decomposition, %s %s)\n",
+                source == sim::CollisionSource::kCache ? "read from" : "computed and cached in",
+                cache.string().c_str());
+}
+
 // Whether the mesh frame can be the body frame, and the <inertial> that says so.
 void PrintFrame(const model::MeshMassProperties& p, double radius) {
   const Eigen::Matrix3d& I = p.inertia_com;
@@ -133,6 +149,7 @@ void PrintReport(const TagsOptions& o, const LoadedObject& obj,
   PrintFrame(p, radius);
   if (obj.urdf_inertial) PrintUrdfComparison(*obj.urdf_inertial, p, radius);
   PrintFaces(obj.mesh);
+  PrintCollision(obj.mesh);
   // Tag auto-placement (issue 26, `tags: auto`) goes here: the largest inscribed rectangle of
   // each planar face, and `--out layout.yaml` written from it. Not in this build.
   std::printf("tags: auto-placement is not in this build (--out comes with it)\n");
@@ -174,7 +191,7 @@ int TagsCommand(const TagsOptions& options) {
 void AddTagsCommand(CLI::App& app, CommandRun* chosen) {
   AddCommand(app, "tags",
              "What vfgrasp makes of an object (mesh file or URDF): volume, mass, centre of mass, "
-             "inertia, principal axes, planar faces",
+             "inertia, principal axes, planar faces, collision pieces",
              BindTagsOptions, TagsCommand, chosen);
 }
 
