@@ -10,8 +10,9 @@ add_library(vfgrasp_camera_render
   renderer.cc
   scene.cc
   shaders.cc
+  texture.cc
 )
 target_link_libraries(vfgrasp_camera_render
   PUBLIC vfgrasp_camera opencv_core opencv_imgproc
-  PRIVATE PkgConfig::OSMESA)
+  PRIVATE PkgConfig::OSMESA opencv_imgcodecs)
 vfgrasp_target_flags(vfgrasp_camera_render)

@@ -17,6 +17,12 @@ void Mesh::Validate() const {
   if (normals.size() != positions.size())
     throw vfg::Error(
         fmt::format("mesh has {} positions but {} normals", positions.size(), normals.size()));
+  if (!uvs.empty() && uvs.size() != positions.size())
+    throw vfg::Error(fmt::format("mesh has {} positions but {} texture coordinates",
+                                 positions.size(), uvs.size()));
+  for (std::size_t i = 0; i < uvs.size(); ++i)
+    if (!uvs[i].allFinite())
+      throw vfg::Error(fmt::format("mesh texture coordinate {} is not finite", i));
   if (indices.size() % 3 != 0)
     throw vfg::Error(fmt::format("mesh index count {} is not a multiple of 3", indices.size()));
   for (std::size_t i = 0; i < positions.size(); ++i) {
@@ -31,12 +37,17 @@ void Mesh::Validate() const {
 }
 
 Mesh FlatShadedMesh(const std::vector<Eigen::Vector3d>& positions,
-                    const std::vector<std::array<int, 3>>& triangles) {
+                    const std::vector<std::array<int, 3>>& triangles,
+                    const std::vector<std::array<Eigen::Vector2d, 3>>& corner_uvs) {
+  if (!corner_uvs.empty() && corner_uvs.size() != triangles.size())
+    throw vfg::Error(fmt::format("{} triangles but texture coordinates for {}", triangles.size(),
+                                 corner_uvs.size()));
   Mesh mesh;
   mesh.positions.reserve(3 * triangles.size());
   mesh.normals.reserve(3 * triangles.size());
   mesh.indices.reserve(3 * triangles.size());
-  for (const auto& t : triangles) {
+  for (std::size_t k = 0; k < triangles.size(); ++k) {
+    const std::array<int, 3>& t = triangles[k];
     for (int i : t) {
       if (i < 0 || static_cast<std::size_t>(i) >= positions.size())
         throw vfg::Error(
@@ -54,6 +65,8 @@ Mesh FlatShadedMesh(const std::vector<Eigen::Vector3d>& positions,
       mesh.positions.push_back(at(i).cast<float>());
       mesh.normals.push_back(n_S);
     }
+    if (!corner_uvs.empty())
+      for (const Eigen::Vector2d& uv : corner_uvs[k]) mesh.uvs.push_back(uv.cast<float>());
   }
   return mesh;
 }

@@ -19,6 +19,8 @@ struct Mesh {
   std::vector<Eigen::Vector3f> normals;
   /// Three indices per triangle, counter-clockwise seen from outside (outward normal).
   std::vector<std::uint32_t> indices;
+  /// Texture coordinates, one per position ((0, 0) the texture's lower-left corner), or none.
+  std::vector<Eigen::Vector2f> uvs;
 
   int TriangleCount() const { return static_cast<int>(indices.size() / 3); }
   /// Throws vfg::Error if sizes disagree, an index is out of range or a value is not finite.
@@ -27,9 +29,11 @@ struct Mesh {
 
 /// Flat-shaded mesh from shared positions and triangles (CCW from outside), as OBJ files and
 /// URDF meshes hold them: vertices are duplicated per triangle so that each face gets its own
-/// normal. Degenerate triangles are dropped.
+/// normal. Degenerate triangles are dropped. `corner_uvs` (empty, or parallel to `triangles`)
+/// gives each corner's texture coordinates.
 Mesh FlatShadedMesh(const std::vector<Eigen::Vector3d>& positions,
-                    const std::vector<std::array<int, 3>>& triangles);
+                    const std::vector<std::array<int, 3>>& triangles,
+                    const std::vector<std::array<Eigen::Vector2d, 3>>& corner_uvs = {});
 
 /// Reads a mesh file with vfg::ImportMesh (OBJ, STL, PLY, glTF/GLB, COLLADA; the name is from when
 /// only OBJ was read) and returns it flat-shaded, in the file's units. Throws vfg::Error

@@ -210,6 +210,28 @@ double VanishingLineDistancePx(const Intrinsics& k, const Eigen::Isometry3d& X_C
   return std::abs(n.dot(X_CT.translation())) / (z_max * slope);
 }
 
+// True if a front-facing triangle of `mesh` (scaled by `scale`, at X_CS) images closer than
+// kMinVanishingLineDistancePx to the vanishing line of its plane: the same test as the tags',
+// per triangle (a triangle's corners bound its depth), so that a textured mesh seen with a face
+// edge-on is drawn with trilinear filtering. Back faces are culled before they are shaded.
+bool HasEdgeOnTriangle(const Intrinsics& k, const Mesh& mesh, const Eigen::Isometry3d& X_CS,
+                       const Eigen::Vector3d& scale) {
+  const Eigen::Matrix3d A = X_CS.linear() * scale.asDiagonal();
+  const Eigen::Vector3d& t = X_CS.translation();
+  for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+    std::array<Eigen::Vector3d, 3> p;
+    for (std::size_t c = 0; c < 3; ++c)
+      p[c] = A * mesh.positions[mesh.indices[i + c]].cast<double>() + t;
+    const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double offset = n.dot(p[0]);  // < 0: facing the camera
+    const double z_max = std::max({p[0].z(), p[1].z(), p[2].z()});
+    const double slope = std::hypot(n.x() / k.fx, n.y() / k.fy);
+    if (offset >= 0.0 || z_max <= 0.0 || slope == 0.0) continue;
+    if (-offset / (z_max * slope) < kMinVanishingLineDistancePx) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void RendererOptions::Validate() const {
@@ -247,6 +269,8 @@ struct Renderer::Impl {
   void Draw(const Scene& scene, const Eigen::Isometry3d& X_WC, bool full);
   void DrawShapes(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full);
   void DrawSpheres(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full);
+  // Shapes with a diffuse map (DrawShapes leaves them out).
+  void DrawTextured(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full);
   // True if `shape` is a sphere drawn by ray casting on a camera-facing quad.
   bool RayCastable(const SceneShape& shape, const Eigen::Vector3d& centre_C) const;
   void DrawTags(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full);
@@ -271,6 +295,8 @@ struct Renderer::Impl {
     return InView(centre_C, [radius](const Eigen::Vector3d&) { return radius; });
   }
   GLuint TagTexture(int tag_id);
+  // `texture` in GPU memory (uploaded on first use, mipmapped, repeating).
+  GLuint DiffuseTexture(const std::shared_ptr<const Texture>& texture);
   void ForgetUnusedMeshes();
   void CheckInputs(const Scene& scene, const Eigen::Isometry3d& X_WC) const;
 
@@ -295,7 +321,8 @@ struct Renderer::Impl {
 
   gl::Object framebuffer, color_buffer, depth_value_buffer, instance_buffer, z_buffer;
   // programs[Surface][full_outputs][Lighting::Index()], each built on first use.
-  std::array<std::array<std::array<gl::ShadedProgram, gl::kLightingVariants>, 2>, 3> programs;
+  std::array<std::array<std::array<gl::ShadedProgram, gl::kLightingVariants>, 2>, gl::kSurfaces>
+      programs;
   Eigen::Matrix4f clip_from_camera;
   // The variant drawing `surface` for `scene`'s lights (built and set up on first use).
   const gl::ShadedProgram& Program(gl::Surface surface, bool full, const Scene& scene);
@@ -313,6 +340,14 @@ struct Renderer::Impl {
   // The tag textures' filtering without anisotropy, for tags seen edge-on (see
   // kMinVanishingLineDistancePx).
   gl::Object edge_on_tag_sampler;
+  // Diffuse maps by identity (a map only this cache holds is forgotten, as meshes are), and
+  // their filtering without anisotropy for meshes with a triangle seen edge-on.
+  struct CachedTexture {
+    std::shared_ptr<const Texture> texture;  // keeps the key's address from being reused
+    gl::Object object;
+  };
+  std::unordered_map<const Texture*, CachedTexture> diffuse_textures;
+  gl::Object edge_on_diffuse_sampler;
   // The key light's shadow map (created on first use) and the map of the frame being drawn.
   gl::DepthProgram depth_program;
   gl::Object shadow_framebuffer, shadow_texture;
@@ -329,6 +364,7 @@ struct Renderer::Impl {
   // Scratch, reused between frames.
   std::vector<std::pair<double, std::size_t>> draw_order;
   std::vector<std::size_t> ray_cast_spheres;
+  std::vector<std::pair<double, std::size_t>> textured_order;
   RenderedFrame pinhole;  // pinhole images when the output is distorted
   cv::Mat readback_rgba, subframe_rgb, accumulator;
 };
@@ -402,6 +438,12 @@ Renderer::Impl::Impl(const CameraConfig& camera_config, const RendererOptions& r
   glSamplerParameteri(sampler, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glSamplerParameteri(sampler, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glSamplerParameteri(sampler, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  edge_on_diffuse_sampler = gl::Object::NewSampler();
+  const GLuint diffuse_sampler = edge_on_diffuse_sampler.get();
+  glSamplerParameteri(diffuse_sampler, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glSamplerParameteri(diffuse_sampler, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glSamplerParameteri(diffuse_sampler, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glSamplerParameteri(diffuse_sampler, GL_TEXTURE_WRAP_T, GL_REPEAT);
 
   SetRegion(std::nullopt);
   tag_textures.resize(static_cast<std::size_t>(TagFamily36h11Size()));
@@ -482,10 +524,16 @@ void Renderer::Impl::SetRegion(const std::optional<cv::Rect>& requested) {
 }
 
 void Renderer::Impl::ForgetUnusedMeshes() {
-  // A mesh only this cache still holds can no longer appear in a scene.
+  // A mesh (or a diffuse map) only this cache still holds can no longer appear in a scene.
   for (auto it = meshes.begin(); it != meshes.end();) {
     if (it->second.mesh.use_count() == 1)
       it = meshes.erase(it);
+    else
+      ++it;
+  }
+  for (auto it = diffuse_textures.begin(); it != diffuse_textures.end();) {
+    if (it->second.texture.use_count() == 1)
+      it = diffuse_textures.erase(it);
     else
       ++it;
   }
@@ -561,7 +609,8 @@ const GpuGeometry* Renderer::Impl::GeometryOf(const SceneShape& shape,
 Renderer::Impl::CachedMesh& Renderer::Impl::MeshEntry(const SceneShape& shape) {
   auto it = meshes.find(shape.mesh.get());
   if (it == meshes.end()) {
-    CachedMesh entry{shape.mesh, Upload(*shape.mesh, nullptr), 0.0};
+    const Mesh& mesh = *shape.mesh;
+    CachedMesh entry{shape.mesh, Upload(mesh, mesh.uvs.empty() ? nullptr : &mesh.uvs), 0.0};
     for (const Eigen::Vector3f& p : shape.mesh->positions)
       entry.bounding_radius = std::max(entry.bounding_radius, static_cast<double>(p.norm()));
     it = meshes.emplace(shape.mesh.get(), std::move(entry)).first;
@@ -699,6 +748,30 @@ GLuint Renderer::Impl::TagTexture(int tag_id) {
   return texture.get();
 }
 
+GLuint Renderer::Impl::DiffuseTexture(const std::shared_ptr<const Texture>& texture) {
+  auto it = diffuse_textures.find(texture.get());
+  if (it != diffuse_textures.end()) return it->second.object.get();
+  // Row 0 of a GL texture is t = 0, the image's bottom; filtered as the tags are (mipmapped,
+  // anisotropic), repeating as OBJ's texture coordinates do.
+  cv::Mat bottom_up;
+  cv::flip(texture->bgr, bottom_up, 0);
+  gl::Object object = gl::Object::NewTexture();
+  glBindTexture(GL_TEXTURE_2D, object.get());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, bottom_up.cols, bottom_up.rows, 0, GL_BGR,
+               GL_UNSIGNED_BYTE, bottom_up.data);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  if (anisotropy_supported && options.tag_max_anisotropy > 1.0f)
+    glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, options.tag_max_anisotropy);
+  gl::CheckGlError("creating a diffuse texture");
+  const GLuint id = object.get();
+  diffuse_textures.emplace(texture.get(), CachedTexture{texture, std::move(object)});
+  return id;
+}
+
 namespace {
 
 // Unit direction toward `light` in the camera frame.
@@ -776,6 +849,7 @@ void Renderer::Impl::Draw(const Scene& scene, const Eigen::Isometry3d& X_WC, boo
   const Eigen::Isometry3d X_CW = X_WC.inverse();
   last_triangles = 0;
   DrawShapes(scene, X_CW, full);
+  DrawTextured(scene, X_CW, full);
   DrawSpheres(scene, X_CW, full);
   DrawTags(scene, X_CW, full);
 }
@@ -787,12 +861,16 @@ void Renderer::Impl::DrawShapes(const Scene& scene, const Eigen::Isometry3d& X_C
   SetLight(p, scene, X_CW);
   // Front to back by the shapes' origins, so that hidden fragments fail the early depth test.
   // Spheres that can be ray-cast wait for their own pass.
+  // Spheres that can be ray-cast and shapes with a diffuse map wait for their own passes.
   draw_order.clear();
   ray_cast_spheres.clear();
+  textured_order.clear();
   for (std::size_t i = 0; i < scene.shapes.size(); ++i) {
     const Eigen::Vector3d centre_C = X_CW * scene.shapes[i].X_WS.translation();
     if (RayCastable(scene.shapes[i], centre_C))
       ray_cast_spheres.push_back(i);
+    else if (scene.shapes[i].diffuse_map)
+      textured_order.emplace_back(centre_C.z(), i);
     else
       draw_order.emplace_back(centre_C.z(), i);
   }
@@ -814,6 +892,37 @@ void Renderer::Impl::DrawShapes(const Scene& scene, const Eigen::Isometry3d& X_C
     glDrawElements(GL_TRIANGLES, geometry->index_count, GL_UNSIGNED_INT, nullptr);
     last_triangles += triangles;
   }
+}
+
+void Renderer::Impl::DrawTextured(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full) {
+  if (textured_order.empty()) return;
+  const gl::ShadedProgram& p = Program(gl::Surface::kDiffuseMap, full, scene);
+  glUseProgram(p.program.get());
+  SetLight(p, scene, X_CW);
+  glActiveTexture(GL_TEXTURE0);
+  std::sort(textured_order.begin(), textured_order.end());
+  bool edge_on_sampler_bound = false;
+  for (const auto& [z, i] : textured_order) {
+    const SceneShape& shape = scene.shapes[i];
+    const Eigen::Isometry3d X_CS = X_CW * shape.X_WS;
+    int triangles = 0;
+    const GpuGeometry* geometry = GeometryOf(shape, X_CS, &triangles);
+    if (geometry == nullptr) continue;
+    glBindVertexArray(geometry->vertex_array.get());
+    glBindTexture(GL_TEXTURE_2D, DiffuseTexture(shape.diffuse_map));
+    // A mesh with a triangle seen edge-on without the anisotropic filter (kMinVanishingLine...).
+    const bool edge_on = HasEdgeOnTriangle(render_k, *shape.mesh, X_CS, shape.Scale());
+    if (edge_on != edge_on_sampler_bound) {
+      glBindSampler(0, edge_on ? edge_on_diffuse_sampler.get() : 0);
+      edge_on_sampler_bound = edge_on;
+    }
+    SetPose(p, X_CS, shape.Scale());
+    SetMaterial(p, shape.material, scene.ambient_scale);
+    if (full) glUniform1ui(p.instance_id, shape.instance_id);
+    glDrawElements(GL_TRIANGLES, geometry->index_count, GL_UNSIGNED_INT, nullptr);
+    last_triangles += triangles;
+  }
+  if (edge_on_sampler_bound) glBindSampler(0, 0);
 }
 
 void Renderer::Impl::DrawSpheres(const Scene& scene, const Eigen::Isometry3d& X_CW, bool full) {

@@ -106,6 +106,8 @@ void Scene::Validate() const {
     if (s.kind == ShapeKind::kMesh && (s.mesh == nullptr || s.mesh->indices.empty()))
       fail("a mesh shape needs a non-empty mesh");
     if (!IsRigid(s.X_WS)) fail("X_WS must be a finite rigid transform");
+    if (s.diffuse_map && (s.kind != ShapeKind::kMesh || s.mesh->uvs.empty()))
+      fail("a diffuse map needs a mesh with texture coordinates");
     try {
       s.material.Validate();
     } catch (const vfg::Error& e) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "camera/render/mesh.h"
+#include "camera/render/texture.h"
 
 namespace vfg::cam {
 
@@ -27,7 +28,6 @@ struct Material {
   float diffuse = 0.65f;    ///< Lambert weight of the directional light
   float specular = 0.1f;    ///< weight of the white highlight
   float shininess = 32.0f;  ///< Blinn-Phong exponent
-
   /// Throws vfg::Error for values outside [0, 1] (shininess: [1, 1000]) or non-finite ones.
   void Validate() const;
 };
@@ -53,6 +53,10 @@ struct SceneShape {
   /// Pose of the shape frame in the world.
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
   Material material;
+  /// kMesh with texture coordinates: a diffuse map, the albedo being material.rgb times the texel
+  /// (sampled as the tags are: mipmapped, anisotropic unless a triangle is seen nearly edge-on).
+  /// Null: none.
+  std::shared_ptr<const Texture> diffuse_map;
   /// Id written to the instance mask. 0 means background (a table or backdrop may use it); the
   /// caller chooses the others.
   std::uint16_t instance_id = 1;

@@ -82,7 +82,9 @@ void main() {
 #endif
   vec3 to_eye = normalize(-p_C);
   vec3 albedo = u_albedo;
-#ifdef TEXTURED
+#ifdef DIFFUSE_MAP
+  albedo *= texture(u_tag, v_uv).rgb;
+#elif defined(TEXTURED)
   albedo *= mix(u_ink, 1.0, texture(u_tag, v_uv).r);
 #endif
   float lambert = max(dot(n, u_to_light_C), 0.0);
@@ -176,9 +178,12 @@ DepthProgram BuildDepthProgram() {
 }
 
 ShadedProgram BuildShadedProgram(Surface surface, bool full_outputs, Lighting lighting) {
+  // TEXTURED: texture coordinates and the tag texture; with DIFFUSE_MAP, the diffuse map instead.
   const char* surface_define = surface == Surface::kTagTextured ? "#define TEXTURED\n"
                                : surface == Surface::kSphere    ? "#define SPHERE\n"
-                                                                : "";
+                               : surface == Surface::kDiffuseMap
+                                   ? "#define TEXTURED\n#define DIFFUSE_MAP\n"
+                                   : "";
   const std::string header = fmt::format(
       "#version 330 core\n{}{}{}{}", surface_define, full_outputs ? "#define FULL_OUTPUTS\n" : "",
       lighting.fill ? "#define FILL_LIGHT\n" : "", lighting.shadows ? "#define SHADOWS\n" : "");

@@ -2,8 +2,8 @@
 // Private to camera/render: the GLSL programs. The variants are compiled from one source with
 // preprocessor switches rather than uniform branches (a uniform branch around the texture fetch
 // made llvmpipe 3x slower, and one around the fill light 10-40 % slower): plain surfaces,
-// tag-textured surfaces and ray-cast spheres, each writing colour only or colour + depth +
-// instance id, each with or without the fill light and the key light's shadows.
+// tag-textured surfaces, surfaces with a diffuse map and ray-cast spheres, each writing colour only
+// or colour + depth + instance id, each with or without the fill light and the key light's shadows.
 
 #include "camera/render/gl_resources.h"
 
@@ -15,7 +15,9 @@ enum class Surface {
   kTagTextured,  ///< the tag quad, albedo modulated by the tag texture
   kSphere,       ///< a camera-facing quad around a sphere, ray-cast per pixel (exact silhouette,
                  ///< normal and depth; writes gl_FragDepth)
+  kDiffuseMap,   ///< triangles with texture coordinates, albedo times the diffuse map's texel
 };
+inline constexpr int kSurfaces = 4;
 
 /// A linked program and the locations of its uniforms (-1 where a variant lacks one).
 struct ShadedProgram {
@@ -33,8 +35,8 @@ struct ShadedProgram {
   GLint shadow_map = -1;                // sampler2DShadow (texture unit 1)
   GLint shadow_normal_offset = -1;      // float: lookup offset along the normal [m]
   GLint instance_id = -1;               // uint (full outputs only)
-  GLint tag_texture = -1;               // sampler2D (textured only)
-  GLint ink = -1;                       // float (textured only)
+  GLint tag_texture = -1;               // sampler2D: the tag texture or the diffuse map (unit 0)
+  GLint ink = -1;                       // float (tag only)
   GLint sphere_centre = -1;             // vec3: sphere centre, camera frame (sphere only)
   GLint sphere_radius = -1;             // float (sphere only)
   GLint ndc_depth = -1;                 // vec2 (A, B): NDC depth = A + B / z (sphere only)
@@ -58,7 +60,7 @@ struct DepthProgram {
 };
 DepthProgram BuildDepthProgram();
 
-/// Texture unit of the shadow map (the tag texture uses unit 0).
+/// Texture unit of the shadow map (the tag texture and the diffuse map use unit 0).
 inline constexpr int kShadowMapUnit = 1;
 
 }  // namespace vfg::cam::gl

@@ -10,10 +10,12 @@
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <map>
+#include <optional>
 #include <string>
 #include <tuple>
 
 #include "core/error.h"
+#include "core/mtl_file.h"
 #include "core/obj_file.h"
 
 namespace vfg {
@@ -42,21 +44,50 @@ void CheckReadable(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(status)) Fail(file, "mesh file is not a regular file");
 }
 
-// Every material's diffuse and base-colour textures must exist (embedded ones, "*N", do).
-void CheckTextures(const std::filesystem::path& file, const aiScene& scene) {
-  for (unsigned m = 0; m < scene.mNumMaterials; ++m) {
-    const aiMaterial& material = *scene.mMaterials[m];
-    for (const aiTextureType type : {aiTextureType_DIFFUSE, aiTextureType_BASE_COLOR}) {
-      for (unsigned i = 0; i < material.GetTextureCount(type); ++i) {
-        aiString path;
-        if (material.GetTexture(type, i, &path) != aiReturn_SUCCESS) continue;
-        const std::string name = path.C_Str();
-        if (name.empty() || name[0] == '*' || scene.GetEmbeddedTexture(path.C_Str())) continue;
-        if (!std::filesystem::is_regular_file(file.parent_path() / name))
-          Fail(file, fmt::format("material '{}' names texture '{}', which does not exist",
-                                 material.GetName().C_Str(), name));
-      }
-    }
+// Assimp's material `m` as a mesh material; nullopt for Assimp's stand-in of files without one.
+// Its diffuse (glTF: base-colour) texture must exist; embedded ones ("*N") are not read.
+std::optional<MeshMaterial> MaterialOf(const std::filesystem::path& file, const aiMaterial& m) {
+  MeshMaterial out;
+  out.name = m.GetName().C_Str();
+  aiColor4D base;
+  aiColor3D diffuse;
+  if (m.Get(AI_MATKEY_BASE_COLOR, base) == aiReturn_SUCCESS)
+    out.diffuse_rgb = Eigen::Vector3d(base.r, base.g, base.b);
+  else if (m.Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == aiReturn_SUCCESS)
+    out.diffuse_rgb = Eigen::Vector3d(diffuse.r, diffuse.g, diffuse.b);
+  for (const aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}) {
+    aiString path;
+    if (m.GetTextureCount(type) == 0 || m.GetTexture(type, 0, &path) != aiReturn_SUCCESS) continue;
+    const std::string name = path.C_Str();
+    if (name.empty() || name[0] == '*') continue;
+    const std::filesystem::path texture = file.parent_path() / name;
+    if (!std::filesystem::is_regular_file(texture))
+      Fail(file,
+           fmt::format("material '{}' names texture '{}', which does not exist (looked for {})",
+                       out.name, name, texture.string()));
+    out.diffuse_texture = std::filesystem::absolute(texture);
+    break;
+  }
+  if (out.name == AI_DEFAULT_MATERIAL_NAME && out.diffuse_texture.empty()) return std::nullopt;
+  if (out.diffuse_rgb) *out.diffuse_rgb = out.diffuse_rgb->cwiseMax(0.0).cwiseMin(1.0);
+  return out;
+}
+
+// Refuses a triangle whose material has a texture but which has no texture coordinates; the
+// message names the triangle's line where `lines` (per triangle) is given, else its number.
+void CheckTexturedTrianglesHaveUvs(const std::filesystem::path& file, const MeshAppearance& look,
+                                   const std::vector<bool>& has_uvs,
+                                   const std::vector<int>* lines = nullptr) {
+  for (std::size_t t = 0; t < look.triangle_materials.size(); ++t) {
+    const int m = look.triangle_materials[t];
+    if (m < 0 || look.materials[static_cast<std::size_t>(m)].diffuse_texture.empty() || has_uvs[t])
+      continue;
+    const std::string where = lines ? fmt::format("{}:{}", file.string(), (*lines)[t])
+                                    : fmt::format("{}: triangle {}", file.string(), t + 1);
+    throw Error(
+        fmt::format("{}: a face of material '{}' has no texture coordinates (vt), which "
+                    "its texture needs",
+                    where, look.materials[static_cast<std::size_t>(m)].name));
   }
 }
 
@@ -83,9 +114,39 @@ Eigen::Matrix4d ToEigen(const aiMatrix4x4& m) {
   return e;
 }
 
+// What CollectNode gathers besides the geometry: Assimp's material index -> ours (-2 not yet
+// converted, -1 none), and whether each triangle has texture coordinates.
+struct AssimpLook {
+  std::vector<int> material_index;
+  std::vector<bool> has_uvs;
+};
+
+// Appends the material and texture coordinates of Assimp's triangle `face` of `mesh`.
+void AddTriangleLook(const std::filesystem::path& file, const aiScene& scene, const aiMesh& mesh,
+                     const aiFace& face, AssimpLook& look, MeshAppearance& out) {
+  int& m = look.material_index[mesh.mMaterialIndex];
+  if (m == -2) {
+    const std::optional<MeshMaterial> material =
+        MaterialOf(file, *scene.mMaterials[mesh.mMaterialIndex]);
+    m = material ? static_cast<int>(out.materials.size()) : -1;
+    if (material) out.materials.push_back(*material);
+  }
+  out.triangle_materials.push_back(m);
+  std::array<Eigen::Vector2d, 3> uv;
+  uv.fill(Eigen::Vector2d::Zero());
+  if (mesh.HasTextureCoords(0))
+    for (int c = 0; c < 3; ++c) {
+      const aiVector3D& t = mesh.mTextureCoords[0][face.mIndices[c]];
+      uv[static_cast<std::size_t>(c)] = Eigen::Vector2d(t.x, t.y);
+    }
+  out.uvs.push_back(uv);
+  look.has_uvs.push_back(mesh.HasTextureCoords(0));
+}
+
 // Appends the triangles of every mesh under `node`, placed by the node transforms down to it.
-void CollectNode(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d& X_parent,
-                 VertexMerger& merger, MeshGeometry& out) {
+void CollectNode(const std::filesystem::path& file, const aiScene& scene, const aiNode& node,
+                 const Eigen::Matrix4d& X_parent, VertexMerger& merger, AssimpLook& look,
+                 MeshGeometry& out) {
   const Eigen::Matrix4d X = X_parent * ToEigen(node.mTransformation);
   for (unsigned k = 0; k < node.mNumMeshes; ++k) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
@@ -103,10 +164,17 @@ void CollectNode(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d
       if (face.mNumIndices != 3) continue;  // points and lines
       out.triangles.push_back(
           {vertex(face.mIndices[0]), vertex(face.mIndices[1]), vertex(face.mIndices[2])});
+      AddTriangleLook(file, scene, mesh, face, look, out.appearance);
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c)
-    CollectNode(scene, *node.mChildren[c], X, merger, out);
+    CollectNode(file, scene, *node.mChildren[c], X, merger, look, out);
+}
+
+// Drops the per-triangle lists that say nothing: no material anywhere, no coordinates anywhere.
+void DropEmptyLook(const std::vector<bool>& has_uvs, MeshAppearance& look) {
+  if (std::none_of(has_uvs.begin(), has_uvs.end(), [](bool b) { return b; })) look.uvs.clear();
+  if (look.materials.empty()) look.triangle_materials.clear();
 }
 
 const aiScene* ReadWithAssimp(const std::filesystem::path& file, Assimp::Importer& importer) {
@@ -130,23 +198,60 @@ const aiScene* ReadWithAssimp(const std::filesystem::path& file, Assimp::Importe
 MeshGeometry ImportWithAssimp(const std::filesystem::path& file) {
   Assimp::Importer importer;
   const aiScene& scene = *ReadWithAssimp(file, importer);
-  CheckTextures(file, scene);
   MeshGeometry out;
   VertexMerger merger(out);
-  CollectNode(scene, *scene.mRootNode, Eigen::Matrix4d::Identity(), merger, out);
+  AssimpLook look{std::vector<int>(scene.mNumMaterials, -2), {}};
+  CollectNode(file, scene, *scene.mRootNode, Eigen::Matrix4d::Identity(), merger, look, out);
+  CheckTexturedTrianglesHaveUvs(file, out.appearance, look.has_uvs);
+  DropEmptyLook(look.has_uvs, out.appearance);
   return out;
+}
+
+// The materials of an OBJ file's MTL libraries, by name (the first definition of a name wins).
+std::map<std::string, MeshMaterial> ObjMaterials(const std::filesystem::path& file,
+                                                 const ObjGeometry& obj) {
+  std::map<std::string, MeshMaterial> by_name;
+  for (const std::string& library : obj.material_libraries) {
+    const std::filesystem::path mtl = file.parent_path() / library;
+    if (!std::filesystem::is_regular_file(mtl))
+      Fail(file, fmt::format("material library '{}' does not exist", library));
+    for (MeshMaterial& m : ReadMtlFile(mtl)) by_name.try_emplace(m.name, std::move(m));
+  }
+  return by_name;
+}
+
+// The OBJ's materials and texture coordinates in MeshAppearance's form. `usemtl` names that no
+// library defines are refused; without any `mtllib`, `usemtl` records are ignored.
+MeshAppearance ObjAppearance(const std::filesystem::path& file, const ObjGeometry& obj) {
+  MeshAppearance look;
+  const std::map<std::string, MeshMaterial> by_name = ObjMaterials(file, obj);
+  if (!obj.material_libraries.empty() && !obj.material_names.empty()) {
+    for (const std::string& name : obj.material_names) {
+      const auto it = by_name.find(name);
+      if (it == by_name.end())
+        Fail(file, fmt::format("usemtl '{}' is in none of its material libraries", name));
+      look.materials.push_back(it->second);
+    }
+    look.triangle_materials = obj.triangle_materials;
+  }
+  std::vector<bool> has_uvs;
+  for (const std::array<int, 3>& corners : obj.triangle_texcoords) {
+    std::array<Eigen::Vector2d, 3> uv;
+    uv.fill(Eigen::Vector2d::Zero());
+    for (std::size_t c = 0; c < 3; ++c)
+      if (corners[c] >= 0) uv[c] = obj.texcoords[static_cast<std::size_t>(corners[c])];
+    look.uvs.push_back(uv);
+    has_uvs.push_back(std::all_of(corners.begin(), corners.end(), [](int i) { return i >= 0; }));
+  }
+  CheckTexturedTrianglesHaveUvs(file, look, has_uvs, &obj.triangle_lines);
+  if (obj.texcoords.empty()) look.uvs.clear();
+  return look;
 }
 
 MeshGeometry ImportObj(const std::filesystem::path& file) {
   ObjGeometry obj = ReadObjFile(file, kMaxMeshTriangles);
-  for (const std::string& library : obj.material_libraries)
-    if (!std::filesystem::is_regular_file(file.parent_path() / library))
-      Fail(file, fmt::format("material library '{}' does not exist", library));
-  if (!obj.material_libraries.empty()) {
-    Assimp::Importer importer;  // the materials only: Assimp reads the MTL files
-    CheckTextures(file, *ReadWithAssimp(file, importer));
-  }
-  return MeshGeometry{std::move(obj.vertices), std::move(obj.triangles)};
+  MeshAppearance look = ObjAppearance(file, obj);
+  return MeshGeometry{std::move(obj.vertices), std::move(obj.triangles), std::move(look)};
 }
 
 }  // namespace
@@ -156,7 +261,8 @@ MeshGeometry ImportMesh(const std::filesystem::path& file, const MeshImportOptio
   if (!s.allFinite() || (s.array() <= 0.0).any())
     Fail(file, fmt::format("mesh scale ({}, {}, {}) must be finite and > 0", s.x(), s.y(), s.z()));
   CheckReadable(file);
-  MeshGeometry mesh = IsObj(file) ? ImportObj(file) : ImportWithAssimp(file);
+  MeshGeometry mesh =
+      IsObj(file) && !options.obj_through_assimp ? ImportObj(file) : ImportWithAssimp(file);
   if (mesh.triangles.empty()) Fail(file, "mesh has no triangles");
   if (s != Eigen::Vector3d::Ones())
     for (Eigen::Vector3d& v : mesh.vertices) v = v.cwiseProduct(s);

@@ -7,6 +7,8 @@
 #include <array>
 #include <cstddef>
 #include <filesystem>
+#include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -15,24 +17,53 @@ namespace vfg {
 /// The most triangles a mesh file may hold; more is refused (a 1e6-triangle mesh takes ~100 MB).
 inline constexpr std::size_t kMaxMeshTriangles = 1'000'000;
 
+/// A surface material of a mesh file (an MTL `newmtl`, an Assimp material).
+struct MeshMaterial {
+  std::string name;
+  /// The diffuse colour (R, G, B in [0, 1]; MTL `Kd`); it multiplies the texture where there is
+  /// one. Absent: white under a texture, else the colour the caller gives (a URDF <material>).
+  std::optional<Eigen::Vector3d> diffuse_rgb;
+  /// The diffuse texture image (MTL `map_Kd`, resolved against the MTL file's folder; Assimp's
+  /// against the mesh file's), absolute; empty: none. It exists (checked on reading).
+  std::filesystem::path diffuse_texture;
+};
+
+/// What a mesh file says about the look of its triangles; each per-triangle list is parallel to
+/// MeshGeometry::triangles, or empty.
+struct MeshAppearance {
+  /// Texture coordinates of each triangle's corners, (0, 0) the image's lower-left corner and
+  /// (1, 1) its upper-right (OBJ's `vt`, Assimp's channel 0); empty: the file has none.
+  std::vector<std::array<Eigen::Vector2d, 3>> uvs;
+  std::vector<MeshMaterial> materials;  ///< the materials the triangles use
+  /// Index into `materials` of each triangle, -1 for none; empty: no triangle has a material.
+  std::vector<int> triangle_materials;
+};
+
 /// An indexed triangle mesh as read: vertices in metres (after the scale), triangles 0-based in
-/// the file's winding and order.
+/// the file's winding and order, and their materials and texture coordinates.
 struct MeshGeometry {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<int, 3>> triangles;
+  MeshAppearance appearance;
 };
 
 struct MeshImportOptions {
   /// Multiplies each coordinate (x, y, z) after reading; every entry must be > 0. URDF's <mesh
   /// scale> or LengthUnitScale(unit) of a file in other units.
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  /// Reads OBJ files with Assimp too (a second reader for tests; see mesh_import.cc for why OBJ
+  /// is read by vfgrasp's own reader).
+  bool obj_through_assimp = false;
 };
 
 /// Reads a mesh file. OBJ keeps the file's vertex order and double precision; other formats are
 /// Assimp's (single precision), their per-corner vertices merged where bitwise equal, in order of
-/// first appearance, every mesh of the file placed by its node transform. Throws vfg::Error
-/// "FILE: reason" for a missing file, a format Assimp cannot read, no triangles, more than
-/// kMaxMeshTriangles, a scale <= 0, a missing material library or texture file.
+/// first appearance, every mesh of the file placed by its node transform. Materials: OBJ's MTL
+/// libraries (core/mtl_file.h), Assimp's diffuse colour and texture (glTF's base colour; Assimp's
+/// "DefaultMaterial" of files without one and embedded textures are not materials). Throws
+/// vfg::Error "FILE: reason" (an MTL file's "FILE:LINE: reason") for a missing file, a format
+/// Assimp cannot read, no triangles, more than kMaxMeshTriangles, a scale <= 0, a missing material
+/// library, material or texture file, a textured triangle without texture coordinates.
 MeshGeometry ImportMesh(const std::filesystem::path& file, const MeshImportOptions& options = {});
 
 /// Metres per unit of a length unit name: "m", "cm", "mm", "in". Throws vfg::Error otherwise.

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "cosim/mesh_look.h"
 
 namespace vfg::cosim {
 namespace {
@@ -80,7 +81,9 @@ SceneBuilder::SceneBuilder(const model::HandArmModel& hand, const model::RigidOb
     }
     if (count == 1) body_instance_[b] = static_cast<std::uint16_t>(instance::kFingerBase + owner);
   }
-  std::map<std::string, std::shared_ptr<const cam::Mesh>> meshes;
+  // Mesh visuals: each file read once, drawn with its materials (cosim/mesh_look.h).
+  std::map<std::string, std::vector<MeshPart>> meshes;
+  TextureCache textures;
   for (int b = 0; b < hand.num_dofs(); ++b) {
     for (const model::VisualGeometry& v : hand.bodies[b].visuals) {
       const cam::Material material = MaterialFrom(v.rgba);
@@ -97,18 +100,21 @@ SceneBuilder::SceneBuilder(const model::HandArmModel& hand, const model::RigidOb
           s = cam::SceneShape::Cylinder(v.size.x(), v.size.y(), v.X_BG, material, id);
           break;
         case model::VisualGeometry::Kind::kMesh: {
-          auto& mesh = meshes[v.mesh_file.string()];
-          if (!mesh) mesh = RenderMesh(model::LoadObj(v.mesh_file));
-          s = cam::SceneShape::MeshShape(mesh, v.X_BG, material, id);
-          s.mesh_scale = v.mesh_scale;
-          break;
+          auto [it, fresh] = meshes.try_emplace(v.mesh_file.string());
+          if (fresh) it->second = MeshParts(model::LoadObj(v.mesh_file), &textures);
+          for (cam::SceneShape part : PartShapes(it->second, material, id)) {
+            part.X_WS = v.X_BG;
+            part.mesh_scale = v.mesh_scale;
+            body_shapes_.push_back({b, part});
+          }
+          continue;
         }
       }
       body_shapes_.push_back({b, s});
     }
   }
-  object_shape_ = cam::SceneShape::MeshShape(RenderMesh(object.mesh), Eigen::Isometry3d::Identity(),
-                                             MaterialFrom(object.rgba), instance::kObject);
+  object_shapes_ =
+      PartShapes(MeshParts(object.mesh, &textures), MaterialFrom(object.rgba), instance::kObject);
   if (look.backdrop) backdrop_shapes_ = BackdropShapes(*look.backdrop);
 }
 
@@ -152,9 +158,11 @@ void SceneBuilder::Build(const model::KinematicsData& kin, const Eigen::Isometry
     s.X_WS = kin.X_WB[bs.body] * bs.shape.X_WS;
     scene->shapes.push_back(std::move(s));
   }
-  cam::SceneShape object = object_shape_;
-  object.X_WS = X_WO;
-  scene->shapes.push_back(std::move(object));
+  for (const cam::SceneShape& part : object_shapes_) {
+    cam::SceneShape object = part;
+    object.X_WS = X_WO;
+    scene->shapes.push_back(std::move(object));
+  }
   for (const cam::TagPlacement& t : tags_.tags) {
     cam::SceneTag tag;
     tag.tag_id = t.id;

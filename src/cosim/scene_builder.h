@@ -1,6 +1,7 @@
 #pragma once
 // Builds the camera's plain scene description from the simulation state: the hand-arm's URDF
-// visuals at their link poses, the prism with its AprilTags, scripted occluders, an optional
+// visuals at their link poses, the prism (with its mesh file's materials and textures, if any)
+// and its AprilTags, scripted occluders, an optional
 // table. Instance ids say what each pixel of the mask shows.
 
 #include <Eigen/Core>
@@ -134,7 +135,7 @@ class SceneBuilder {
   SceneLook look_;
   std::vector<std::uint16_t> body_instance_;
   std::vector<BodyShape> body_shapes_;
-  cam::SceneShape object_shape_;
+  std::vector<cam::SceneShape> object_shapes_;    ///< one per material of the object's mesh
   std::vector<cam::SceneShape> backdrop_shapes_;  ///< world-fixed, one per palette colour
 };
 

@@ -12,7 +12,8 @@ Eigen::Vector3d TriangleMesh::TriangleNormal(int t) const {
 
 TriangleMesh LoadObj(const std::filesystem::path& file) {
   MeshGeometry mesh = ImportMesh(file);
-  return TriangleMesh{std::move(mesh.vertices), std::move(mesh.triangles)};
+  return TriangleMesh{std::move(mesh.vertices), std::move(mesh.triangles),
+                      std::move(mesh.appearance)};
 }
 
 }  // namespace vfg::model

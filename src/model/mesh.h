@@ -1,11 +1,14 @@
 #pragma once
-// Triangle meshes read from mesh files through core/mesh_import.h (positions and faces).
+// Triangle meshes read from mesh files through core/mesh_import.h (positions, faces and what the
+// file says of their look: materials and texture coordinates).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
 #include <vector>
+
+#include "core/mesh_import.h"
 
 namespace vfg::model {
 
@@ -14,6 +17,9 @@ namespace vfg::model {
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<int, 3>> triangles;
+  /// Materials and texture coordinates, per triangle (core/mesh_import.h); whoever reorders or
+  /// flips `triangles` keeps them in step.
+  MeshAppearance appearance;
 
   /// Outward unit normal of triangle t.
   Eigen::Vector3d TriangleNormal(int t) const;

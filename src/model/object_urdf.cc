@@ -54,7 +54,8 @@ ObjectUrdf ReadObjectUrdf(const std::filesystem::path& urdf_file) {
 
 TriangleMesh LoadScaledMesh(const std::filesystem::path& file, const Eigen::Vector3d& scale) {
   MeshGeometry mesh = ImportMesh(file, MeshImportOptions{scale});
-  return TriangleMesh{std::move(mesh.vertices), std::move(mesh.triangles)};
+  return TriangleMesh{std::move(mesh.vertices), std::move(mesh.triangles),
+                      std::move(mesh.appearance)};
 }
 
 MassSource ObjectMassSource(const ObjectUrdf& u) {

@@ -1103,7 +1103,8 @@ void ObjectCases(const std::map<std::string, std::string>& base, std::vector<Cas
                     {{"tex.mtl", "newmtl wood\nmap_Kd wood.png\n"},
                      {"tex.obj", "mtllib tex.mtl\nusemtl wood\n" + cube_v + inward_f}},
                     tags("tex.obj"),
-                    {kDir + "/tex.obj", "texture 'wood.png', which does not exist"}});
+                    {kDir + "/tex.mtl:2: map_Kd texture 'wood.png' does not exist (looked for " +
+                     kDir + "/wood.png)"}});
   cases->push_back({"tags.mass_and_density",
                     {{"cube.obj", cube_v + cube_f}},
                     {"tags", kDir + "/cube.obj", "--mass", "1", "--density", "2"},
@@ -1121,6 +1122,21 @@ void ObjectCases(const std::map<std::string, std::string>& base, std::vector<Cas
                               .text}},
        CommandFor("scenario.yaml"),
        {kDir + "/open.obj", "the mesh is open"}});
+  // A scenario whose object's material library names a texture that is not there.
+  const std::string textured_urdf =
+      "<robot name='o'><link name='o'><collision><geometry><mesh filename='tex.obj'/>"
+      "</geometry></collision></link></robot>";
+  cases->push_back(
+      {"scenario.file.object_texture_missing",
+       {{"tex.mtl", "newmtl wood\nKd 1 1 1\nmap_Kd textures/wood.png\n"},
+        {"tex.obj", "mtllib tex.mtl\nusemtl wood\nvt 0 0\n" + cube_v + cube_f + "f 4 8 6\n"},
+        {"o.urdf", textured_urdf},
+        {"scenario.yaml", Edit(base.at("scenario.yaml"),
+                               {"", "scenario.yaml", R, "  object:", "  object: o.urdf", "", ""})
+                              .text}},
+       CommandFor("scenario.yaml"),
+       {kDir + "/tex.mtl:3: map_Kd texture 'textures/wood.png' does not exist (looked for " + kDir +
+        "/textures/wood.png)"}});
 }
 
 std::vector<Case> AllCases() {

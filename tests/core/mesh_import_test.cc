@@ -157,11 +157,110 @@ TEST(MeshImport, BadFilesAreClearErrors) {
   ExpectError(Write(dir / "noise.xyzzy", "v 0 0 0\n"), "cannot read this mesh");
   const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   ExpectError(Write(dir / "nolib.obj", "mtllib gone.mtl\n" + tri), "material library 'gone.mtl'");
+  // A missing texture names the MTL file and line, the name as written and the path looked at.
   Write(dir / "tex.mtl", "newmtl wood\nKd 1 1 1\nmap_Kd wood.png\n");
-  ExpectError(Write(dir / "tex.obj", "mtllib tex.mtl\nusemtl wood\n" + tri),
-              "material 'wood' names texture 'wood.png', which does not exist");
+  Write(dir / "tex.obj",
+        "mtllib tex.mtl\nusemtl wood\nvt 0 0\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\n");
+  try {
+    ImportMesh(dir / "tex.obj");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              fmt::format("{}:3: map_Kd texture 'wood.png' does not exist (looked for {})",
+                          (dir / "tex.mtl").string(), (dir / "wood.png").string()));
+  }
   Write(dir / "wood.png", "");  // present (its content is the renderer's business)
   EXPECT_EQ(ImportMesh(dir / "tex.obj").triangles.size(), 1u);
+  // A textured face without texture coordinates, a material no library defines.
+  ExpectError(Write(dir / "nouv.obj", "mtllib tex.mtl\nusemtl wood\n" + tri),
+              ":6: a face of material 'wood' has no texture coordinates (vt)");
+  ExpectError(Write(dir / "nomat.obj", "mtllib tex.mtl\nusemtl oak\n" + tri),
+              "usemtl 'oak' is in none of its material libraries");
+  ExpectError(Write(dir / "badvt.obj",
+                    "vt 0 0\n" + std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\n") + "f 1/1 2/2 3/1\n"),
+              ":5: face index 2 refers to a texture coordinate not yet defined (1 so far)");
+}
+
+TEST(MeshImport, ObjReadsTextureCoordinatesAndItsMtlMaterials) {
+  // Two materials from a library in a sub-folder, whose texture is resolved against that folder.
+  const auto dir = Dir();
+  std::filesystem::create_directories(dir / "sub" / "img");
+  Write(dir / "sub" / "img" / "t.png", "");
+  Write(dir / "sub" / "m.mtl",
+        "# two materials\nnewmtl red\nKd 0.9 0.1 0.25\nnewmtl tex\nmap_Kd img/t.png\n");
+  const auto file = Write(dir / "quad.obj",
+                          "mtllib sub/m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\n"
+                          "vt 0 0\nvt 1 0\nvt 1 1\nvt 0.25 0.75\nusemtl tex\n"
+                          "f 1/1 2/2 3/3 4/-1\nusemtl red\nf 1//1 3 5\n");
+  const MeshGeometry m = ImportMesh(file);
+  ASSERT_EQ(m.triangles.size(), 3u);
+  const MeshAppearance& look = m.appearance;
+  ASSERT_EQ(look.materials.size(), 2u);
+  EXPECT_EQ(look.materials[0].name, "tex");
+  EXPECT_FALSE(look.materials[0].diffuse_rgb.has_value());
+  EXPECT_EQ(look.materials[0].diffuse_texture,
+            std::filesystem::absolute(dir / "sub" / "img" / "t.png"));
+  EXPECT_EQ(look.materials[1].name, "red");
+  EXPECT_EQ(look.materials[1].diffuse_rgb, Eigen::Vector3d(0.9, 0.1, 0.25));
+  EXPECT_TRUE(look.materials[1].diffuse_texture.empty());
+  EXPECT_EQ(look.triangle_materials, (std::vector<int>{0, 0, 1}));
+  ASSERT_EQ(look.uvs.size(), 3u);
+  // The quad fanned from its first corner: (1, 2, 3) and (1, 3, 4), vt -1 being the last one.
+  EXPECT_EQ(look.uvs[0][1], Eigen::Vector2d(1, 0));
+  EXPECT_EQ(look.uvs[0][2], Eigen::Vector2d(1, 1));
+  EXPECT_EQ(look.uvs[1][0], Eigen::Vector2d(0, 0));
+  EXPECT_EQ(look.uvs[1][2], Eigen::Vector2d(0.25, 0.75));
+  EXPECT_EQ(look.uvs[2][0], Eigen::Vector2d(0, 0));  // untextured corners read as (0, 0)
+  std::filesystem::remove_all(dir);
+}
+
+TEST(MeshImport, TheShippedBoxReadsAsAssimpReadsIt) {
+  // A second reader: Assimp's OBJ importer on the same file gives every triangle (matched by
+  // its corners' positions) the same texture coordinates and the same material.
+  const auto file = std::filesystem::path(VFGRASP_SOURCE_ROOT) / "assets/objects/box/box.obj";
+  const MeshGeometry ours = ImportMesh(file);
+  MeshImportOptions through_assimp;
+  through_assimp.obj_through_assimp = true;
+  const MeshGeometry theirs = ImportMesh(file, through_assimp);
+  ASSERT_EQ(ours.triangles.size(), theirs.triangles.size());
+  ASSERT_EQ(ours.appearance.uvs.size(), ours.triangles.size());
+  ASSERT_EQ(theirs.appearance.uvs.size(), theirs.triangles.size());
+  const auto corners = [](const MeshGeometry& m, std::size_t t) {
+    std::array<Eigen::Vector3d, 3> c;
+    for (std::size_t k = 0; k < 3; ++k) c[k] = m.vertices[m.triangles[t][k]];
+    return c;
+  };
+  for (std::size_t t = 0; t < ours.triangles.size(); ++t) {
+    const auto a = corners(ours, t);
+    std::size_t match = theirs.triangles.size();
+    for (std::size_t s = 0; s < theirs.triangles.size(); ++s) {
+      const auto b = corners(theirs, s);
+      if ((a[0] - b[0]).norm() < 1e-7 && (a[1] - b[1]).norm() < 1e-7 && (a[2] - b[2]).norm() < 1e-7)
+        match = s;
+    }
+    ASSERT_LT(match, theirs.triangles.size()) << "triangle " << t << " has no match";
+    for (std::size_t k = 0; k < 3; ++k)
+      EXPECT_LT((ours.appearance.uvs[t][k] - theirs.appearance.uvs[match][k]).norm(), 1e-7);
+    const MeshMaterial& ma = ours.appearance.materials[ours.appearance.triangle_materials[t]];
+    const MeshMaterial& mb =
+        theirs.appearance.materials[theirs.appearance.triangle_materials[match]];
+    EXPECT_EQ(ma.name, mb.name);
+    EXPECT_EQ(ma.diffuse_texture, mb.diffuse_texture);
+    ASSERT_TRUE(ma.diffuse_rgb && mb.diffuse_rgb);
+    EXPECT_LT((*ma.diffuse_rgb - *mb.diffuse_rgb).norm(), 1e-7);
+  }
+  EXPECT_EQ(ours.appearance.materials.front().diffuse_texture.filename(), "box.png");
+}
+
+TEST(MeshImport, FilesWithoutMaterialsHaveNone) {
+  // The prism's OBJ and an STL (Assimp's stand-in "DefaultMaterial" is no material).
+  EXPECT_TRUE(ImportMesh(kPrism).appearance.materials.empty());
+  EXPECT_TRUE(ImportMesh(kPrism).appearance.triangle_materials.empty());
+  EXPECT_TRUE(ImportMesh(kPrism).appearance.uvs.empty());
+  const MeshGeometry stl = ImportMesh(std::filesystem::path(VFGRASP_SOURCE_ROOT) /
+                                      "assets/objects/l_bracket/l_bracket.stl");
+  EXPECT_TRUE(stl.appearance.materials.empty());
+  EXPECT_TRUE(stl.appearance.triangle_materials.empty());
 }
 
 TEST(MeshImport, MoreTrianglesThanTheLimitAreRefused) {
