@@ -36,12 +36,14 @@ class MeshLook : public ::testing::Test {
     std::filesystem::create_directories(dir);
   }
   void TearDown() override { std::filesystem::remove_all(dir); }
-  // The shapes of `obj`, rendered from 0.5 m in front, lit by the key light only.
+  // The shapes of `obj`, rendered from 0.5 m in front, lit by the key light only (from the
+  // camera's side, obliquely: ambient plus part of the diffuse term).
   cv::Mat Render(const std::filesystem::path& obj, const cam::Material& base) {
     TextureCache textures;
     std::vector<cam::SceneShape> shapes =
         PartShapes(MeshParts(model::LoadObj(obj), &textures), base, 1);
     cam::Scene scene;
+    scene.light.direction = Eigen::Vector3d(0.3, -0.2, 1.0);  // from the camera's side, oblique
     for (cam::SceneShape& s : shapes) {
       s.X_WS.translation() = Eigen::Vector3d(0.0, 0.0, 0.5);
       scene.shapes.push_back(s);
