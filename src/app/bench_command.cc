@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "cosim/camera_view.h"
 #include "cosim/episode.h"
+#include "cosim/object_tags.h"
 #include "cosim/scene_builder.h"
 #include "model/kinematics.h"
 #include "model/object_model.h"
@@ -289,8 +290,8 @@ int BenchVisionCommand(const BenchVisionOptions& options) {
   CheckBenchOut(options.out, kBenchVision);
   const cam::CameraConfig camera = cam::LoadCameraConfig(options.camera);
   const cam::VisionConfig vision = cam::LoadVisionConfig(options.vision);
-  const cam::TagLayout tags = cam::LoadTagLayout(options.tags);
   const model::RigidObjectModel object = model::LoadObjectUrdf(options.object);
+  const cam::TagLayout tags = cosim::TagsInBodyFrame(object, cam::LoadTagLayout(options.tags));
   cam::VisionBenchmarkConfig config;
   config.poses_per_distance = options.poses_per_distance;
   config.Validate();

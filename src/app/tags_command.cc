@@ -26,7 +26,7 @@ struct LoadedObject {
   std::string mesh_file;
   model::MassSource source;
   std::string source_text;  ///< where the mass came from, for the report
-  std::optional<model::MassProperties> urdf_inertial;
+  std::optional<model::FullMassProperties> urdf_inertial;  ///< in the mesh frame
 };
 
 bool IsUrdf(const fs::path& file) { return file.extension() == ".urdf"; }
@@ -84,38 +84,37 @@ void PrintFaces(const model::TriangleMesh& mesh) {
                 fmt::format("{:.6g}", faces[f].offset).c_str(), faces[f].area, faces[f].triangles);
 }
 
-// Whether the mesh frame can be the body frame, and the <inertial> that says so.
+// The body frame vfgrasp uses (principal at the COM, model::PrincipalFrame) against the mesh
+// frame, and the <inertial> that describes the mesh there.
 void PrintFrame(const model::MeshMassProperties& p, double radius) {
   const Eigen::Matrix3d& I = p.inertia_com;
-  if (model::PrincipalAtOrigin(p, radius)) {
-    std::printf("body frame: principal at the centre of mass (usable as the object frame)\n");
-    std::printf(
-        "URDF inertial:\n  %s\n",
-        fmt::format("<inertial><origin xyz=\"0 0 0\" rpy=\"0 0 0\"/><mass value=\"{:.9g}\"/>"
-                    "<inertia ixx=\"{:.9g}\" ixy=\"0\" ixz=\"0\" iyy=\"{:.9g}\" iyz=\"0\" "
-                    "izz=\"{:.9g}\"/></inertial>",
-                    p.mass, I(0, 0), I(1, 1), I(2, 2))
-            .c_str());
-    return;
-  }
-  std::printf(
-      "body frame: NOT principal at the centre of mass (COM %s m from the origin, largest "
-      "product of inertia %.3g kg m^2); vfgrasp's object frame must be: move the mesh by -COM and "
-      "turn it by the transpose of the principal axes\n",
-      fmt::format("{:.3g}", p.com.norm()).c_str(),
-      std::max({std::abs(I(0, 1)), std::abs(I(0, 2)), std::abs(I(1, 2))}));
+  const Eigen::Isometry3d X_FO = model::PrincipalFrame({p.mass, p.com, I}, radius);
+  if (X_FO.matrix() == Eigen::Matrix4d::Identity())
+    std::printf("body frame: the mesh frame (principal at the centre of mass)\n");
+  else
+    PrintMatrix(fmt::format("body frame: at the centre of mass, axes (columns, mesh frame) turned "
+                            "by {:.6g} deg from the mesh's:",
+                            Eigen::AngleAxisd(X_FO.linear()).angle() * 180.0 / M_PI)
+                    .c_str(),
+                X_FO.linear());
+  std::printf("URDF inertial (mesh frame):\n  %s\n",
+              fmt::format("<inertial><origin xyz=\"{:.9g} {:.9g} {:.9g}\" rpy=\"0 0 0\"/><mass "
+                          "value=\"{:.9g}\"/><inertia ixx=\"{:.9g}\" ixy=\"{:.9g}\" ixz=\"{:.9g}\" "
+                          "iyy=\"{:.9g}\" iyz=\"{:.9g}\" izz=\"{:.9g}\"/></inertial>",
+                          p.com.x(), p.com.y(), p.com.z(), p.mass, I(0, 0), I(0, 1), I(0, 2),
+                          I(1, 1), I(1, 2), I(2, 2))
+                  .c_str());
 }
 
-void PrintUrdfComparison(const model::MassProperties& u, const model::MeshMassProperties& p,
+void PrintUrdfComparison(const model::FullMassProperties& u, const model::MeshMassProperties& p,
                          double radius) {
-  const Eigen::Matrix3d I_u = u.inertia_diag.asDiagonal();
   const Eigen::Matrix3d I_mesh = u.mass / p.mass * p.inertia_com;  // the mesh at the URDF's mass
-  std::printf("URDF <inertial>: mass %.6g kg, COM %s m, inertia diagonal %s kg m^2\n", u.mass,
-              Vec(u.com).c_str(), Vec(u.inertia_diag).c_str());
+  std::printf("URDF <inertial>: mass %.6g kg, COM %s m\n", u.mass, Vec(u.com).c_str());
+  PrintMatrix("  inertia about its COM [kg m^2] (mesh axes):", u.inertia_com);
   std::printf(
       "  against the mesh at that mass: COM %.3f %% of the bounding radius apart, inertia "
       "%.3f %% apart\n",
-      100 * (p.com - u.com).norm() / radius, 100 * (I_mesh - I_u).norm() / I_mesh.norm());
+      100 * (p.com - u.com).norm() / radius, 100 * (I_mesh - u.inertia_com).norm() / I_mesh.norm());
 }
 
 void PrintReport(const TagsOptions& o, const LoadedObject& obj,

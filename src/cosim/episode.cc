@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/rotation.h"
 #include "cosim/camera_video.h"
+#include "cosim/object_tags.h"
 #include "cosim/scene_builder.h"
 #include "cosim/trace_row.h"
 #include "model/kinematics.h"
@@ -89,6 +90,9 @@ Episode::Episode(const Scenario& scenario, EpisodePlugins plugins)
                                    scenario.model.fingertip_links)),
       object_(model::LoadObjectUrdf(scenario.model.object_urdf)),
       sim_(std::make_unique<sim::Simulation>(hand_, object_, scenario.physics)) {
+  // The tag files are in the mesh file's frame; the episode works in the body frame.
+  for (CameraSetup& camera : scenario_.cameras)
+    camera.tags = TagsInBodyFrame(object_, std::move(camera.tags));
   for (const CameraSetup& camera : scenario.cameras) {
     const std::string& link = camera.camera.mount.link;
     camera_mount_bodies_.push_back(link.empty() ? -1 : hand_.BodyIndex(link));

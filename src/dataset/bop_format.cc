@@ -10,12 +10,26 @@
 
 namespace vfg::dataset {
 
+namespace {
+
+// The object's mesh in the mesh file's frame F (p_F = X_OF^-1 p_O; the body mesh itself when
+// F = O, as for the prism).
+model::TriangleMesh MeshInFileFrame(const model::RigidObjectModel& object) {
+  model::TriangleMesh mesh = object.mesh;
+  if (object.X_OF.matrix() == Eigen::Matrix4d::Identity()) return mesh;
+  const Eigen::Isometry3d X_FO = object.X_OF.inverse();
+  for (Eigen::Vector3d& v : mesh.vertices) v = X_FO * v;
+  return mesh;
+}
+
+}  // namespace
+
 BopModel MakeBopModel(const model::RigidObjectModel& object) {
-  const model::TriangleMesh& mesh = object.mesh;
+  const model::TriangleMesh mesh = MeshInFileFrame(object);
   if (mesh.vertices.empty() || mesh.triangles.empty())
     throw vfg::Error(fmt::format("{}: the object has no mesh", object.urdf_file.string()));
   BopModel m;
-  // The model frame: the body frame's axes at the centre of the bounding box.
+  // The model frame: the mesh file's axes at the centre of its bounding box there.
   Eigen::Vector3d lo = mesh.vertices.front(), hi = lo;
   for (const Eigen::Vector3d& v : mesh.vertices) {
     lo = lo.cwiseMin(v);
@@ -23,6 +37,7 @@ BopModel MakeBopModel(const model::RigidObjectModel& object) {
   }
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
   m.X_OM.translation() = centre;
+  if (object.X_OF.matrix() != Eigen::Matrix4d::Identity()) m.X_OM = object.X_OF * m.X_OM;
   m.min_mm = 1e3 * (lo - centre);
   m.size_mm = 1e3 * (hi - lo);
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i)

@@ -3,9 +3,10 @@
 // millimetres in a model frame at the centre of its 3-D bounding box, camera.json and
 // models_info.json, and JSON written the way the toolkit writes it.
 //
-// Frames: O is vfgrasp's object body frame (centroid, model/object_model.h); M is BOP's model
-// frame: O's axes, origin at the centre of the mesh's bounding box (X_OM is a pure
-// translation). C is the camera (OpenCV), W the world.
+// Frames: O is vfgrasp's object body frame (principal at the centre of mass,
+// model/object_model.h), F the mesh file's own frame (X_OF; F = O for the prism); M is BOP's
+// model frame: F's axes, origin at the centre of the mesh's bounding box in F (for the prism
+// X_OM is a pure translation). C is the camera (OpenCV), W the world.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -26,7 +27,8 @@ inline constexpr int kPrismObjectId = 1;
 
 /// The object as BOP sees it.
 struct BopModel {
-  /// Pose of the model frame M in the body frame O (a translation to the bounding-box centre).
+  /// Pose of the model frame M in the body frame O (X_OF, then a translation to the
+  /// bounding-box centre in F).
   Eigen::Isometry3d X_OM = Eigen::Isometry3d::Identity();
   /// Flat-shaded triangles in M [mm]: three vertices per triangle, each with the face normal.
   std::vector<Eigen::Vector3d> vertices_mm;
@@ -37,7 +39,7 @@ struct BopModel {
   double diameter_mm = 0.0;                           ///< largest distance between two vertices
 };
 
-/// The BOP model of `object` (its mesh, in mm, in the bounding-box-centred frame M).
+/// The BOP model of `object` (its mesh, in mm, in M: the mesh file's axes, bounding-box centred).
 BopModel MakeBopModel(const model::RigidObjectModel& object);
 
 /// models/obj_000001.ply: ASCII PLY with float x y z (mm), nx ny nz, uchar red green blue, and

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/rotation.h"
+#include "cosim/object_tags.h"
 #include "cosim/scene_builder.h"
 
 namespace vfg::dataset {
@@ -56,7 +57,7 @@ FrameLabeler::FrameLabeler(const cam::CameraConfig& camera, const model::RigidOb
                            const cam::TagLayout& tags, const BopModel& bop_model,
                            const DatasetConfig& config)
     : camera_(camera),
-      tags_(tags),
+      tags_(cosim::TagsInBodyFrame(object, tags)),
       bop_(bop_model),
       thresholds_(config.outcome),
       depth_scale_(config.depth_scale),
@@ -70,7 +71,7 @@ FrameLabeler::FrameLabeler(const cam::CameraConfig& camera, const model::RigidOb
   m.rgb = object.rgba.head<3>().cast<float>();
   alone_.shapes.push_back(cam::SceneShape::MeshShape(
       cosim::RenderMesh(object.mesh), Eigen::Isometry3d::Identity(), m, cosim::instance::kObject));
-  for (const cam::TagPlacement& t : tags.tags) {
+  for (const cam::TagPlacement& t : tags_.tags) {
     cam::SceneTag tag;
     tag.tag_id = t.id;
     tag.size_m = t.size_m;

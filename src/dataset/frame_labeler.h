@@ -133,6 +133,7 @@ struct FrameLabels {
 
 class FrameLabeler {
  public:
+  /// `tags` as the layout file gives them (the mesh file's frame; cosim::TagsInBodyFrame).
   FrameLabeler(const cam::CameraConfig& camera, const model::RigidObjectModel& object,
                const cam::TagLayout& tags, const BopModel& bop_model, const DatasetConfig& config);
   /// For camera `setup` of a rig: its name goes into the labels, and a record-only camera's

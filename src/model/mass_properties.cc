@@ -1,6 +1,8 @@
 #include "model/mass_properties.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace vfg::model {
@@ -45,7 +47,41 @@ void SetPrincipal(MeshMassProperties* p) {
   if (p->principal_axes.determinant() < 0) p->principal_axes.col(2) *= -1.0;
 }
 
+// The columns of `axes` (orthonormal) reordered and signed so that column i is the one most
+// aligned with axis i (the permutation with the largest sum of |cosines|, the first one found on
+// a tie) and points along it; the least aligned column is turned round if that left-handed them.
+Eigen::Matrix3d AxesNearestIdentity(const Eigen::Matrix3d& axes) {
+  std::array<int, 3> perm{0, 1, 2}, best = perm;
+  double best_score = -1.0;
+  do {
+    double score = 0.0;
+    for (int i = 0; i < 3; ++i) score += std::abs(axes(i, perm[i]));
+    if (score > best_score + 1e-12) best_score = score, best = perm;
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  Eigen::Matrix3d R;
+  for (int i = 0; i < 3; ++i)
+    R.col(i) = axes(i, best[i]) < 0.0 ? Eigen::Vector3d(-axes.col(best[i])) : axes.col(best[i]);
+  if (R.determinant() < 0.0) {
+    int k = 0;
+    R.diagonal().minCoeff(&k);
+    R.col(k) *= -1.0;
+  }
+  return R;
+}
+
 }  // namespace
+
+Eigen::Isometry3d PrincipalFrame(const FullMassProperties& p, double bounding_radius) {
+  Eigen::Isometry3d X_FO = Eigen::Isometry3d::Identity();
+  if (p.com.norm() > kPrincipalTolerance * bounding_radius) X_FO.translation() = p.com;
+  const Eigen::Matrix3d& I = p.inertia_com;
+  const double products = std::max({std::abs(I(0, 1)), std::abs(I(0, 2)), std::abs(I(1, 2))});
+  if (products > kPrincipalTolerance * I.diagonal().maxCoeff()) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+    X_FO.linear() = AxesNearestIdentity(eig.eigenvectors());
+  }
+  return X_FO;
+}
 
 Eigen::Matrix3d MeshMassProperties::InertiaAbout(const Eigen::Vector3d& point) const {
   const Eigen::Vector3d d = com - point;

@@ -4,6 +4,7 @@
 // theorem), so volume, centre of mass and the full inertia tensor are exact up to rounding.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "model/mesh.h"
 
@@ -44,6 +45,27 @@ struct MeshMassProperties {
   /// Inertia about `point` (axes of M), by the parallel-axis theorem.
   Eigen::Matrix3d InertiaAbout(const Eigen::Vector3d& point) const;
 };
+
+/// Mass, centre of mass and the full inertia tensor about it, in the axes of a link (or mesh)
+/// frame: what a URDF <inertial> says once its origin's rpy is applied.
+struct FullMassProperties {
+  double mass = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();  ///< about the COM [kg m^2]
+};
+
+/// How far a COM and products of inertia may be from zero for a frame to count as principal at
+/// the COM (relative to the bounding radius and to the largest moment).
+inline constexpr double kPrincipalTolerance = 1e-6;
+
+/// The principal frame O at the centre of mass, as its pose X_FO in the frame F the properties
+/// are given in. Deterministic: the translation is the COM, or exactly zero when the COM lies
+/// within kPrincipalTolerance bounding radii of F's origin; the rotation is exactly the identity
+/// when the products of inertia are within kPrincipalTolerance of the largest moment (so F's own
+/// axes are kept, also for equal moments), else the principal axes, each assigned to the axis
+/// of F it is most aligned with, pointing along it, right-handed. A frame already principal at
+/// the COM gives the identity exactly.
+Eigen::Isometry3d PrincipalFrame(const FullMassProperties& p, double bounding_radius);
 
 /// Integrates `mesh` as a solid (it must be closed; CheckSolidMesh says whether it is) with the
 /// mass `source` gives. The signed volume is kept; mass and inertia scale with it, so an

@@ -12,14 +12,6 @@
 
 namespace vfg::model {
 
-namespace {
-
-// How far a computed COM and products of inertia may be from zero for the mesh frame to count
-// as principal at the COM (relative to the bounding radius and to the largest moment).
-constexpr double kPrincipalTolerance = 1e-6;
-
-}  // namespace
-
 ObjectUrdf ReadObjectUrdf(const std::filesystem::path& urdf_file) {
   const std::string file = urdf_file.string();
   const auto fail = [&](const std::string& why) {
@@ -33,7 +25,7 @@ ObjectUrdf ReadObjectUrdf(const std::filesystem::path& urdf_file) {
   u.urdf_file = std::filesystem::absolute(urdf_file);
   if (link->inertial) {
     if (link->inertial->mass <= 0.0) fail("the object link needs a positive mass");
-    u.inertial = ReadDiagonalInertial(*link, file);
+    u.inertial = ReadInertial(*link, file);
   }
   if (link->collision_array.size() != 1 ||
       link->collision_array[0]->geometry->type != urdf::Geometry::MESH)
@@ -62,10 +54,8 @@ MassSource ObjectMassSource(const ObjectUrdf& u) {
 }
 
 bool PrincipalAtOrigin(const MeshMassProperties& p, double radius) {
-  const Eigen::Matrix3d& I = p.inertia_com;
-  const double products = std::max({std::abs(I(0, 1)), std::abs(I(0, 2)), std::abs(I(1, 2))});
-  return p.com.norm() <= kPrincipalTolerance * radius &&
-         products <= kPrincipalTolerance * I.diagonal().maxCoeff();
+  return PrincipalFrame({p.mass, p.com, p.inertia_com}, radius).matrix() ==
+         Eigen::Matrix4d::Identity();
 }
 
 std::vector<PlanarFace> MergePlanarFaces(const TriangleMesh& mesh) {

@@ -20,12 +20,13 @@ struct ObjectUrdf {
   std::filesystem::path urdf_file;  ///< absolute
   std::filesystem::path mesh_file;  ///< the collision mesh (also the visual)
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
-  std::optional<MassProperties> inertial;  ///< absent: computed from the mesh
+  /// In the mesh file's frame (the link frame); absent: computed from the mesh.
+  std::optional<FullMassProperties> inertial;
   Eigen::Vector4d rgba = Eigen::Vector4d(0.8, 0.7, 0.5, 1.0);
 };
 
-/// Reads the URDF's link: one mesh collision at the link origin, an optional diagonal inertial
-/// with a positive mass. Throws vfg::Error naming the file.
+/// Reads the URDF's link: one mesh collision at the link origin, an optional inertial (any
+/// origin and rpy, a full tensor) with a positive mass. Throws vfg::Error naming the file.
 ObjectUrdf ReadObjectUrdf(const std::filesystem::path& urdf_file);
 
 /// A mesh file with a per-axis scale (> 0), e.g. a URDF <mesh scale>.
@@ -34,8 +35,9 @@ TriangleMesh LoadScaledMesh(const std::filesystem::path& file, const Eigen::Vect
 /// The mesh's mass: the <inertial>'s mass, else kDefaultDensity.
 MassSource ObjectMassSource(const ObjectUrdf& urdf);
 
-/// Whether the mesh frame is principal at the COM: the COM within 1e-6 bounding radii of the
-/// origin and the products of inertia within 1e-6 of the largest moment.
+/// Whether the mesh frame is principal at the COM (PrincipalFrame is the identity): the COM
+/// within 1e-6 bounding radii of the origin and the products of inertia within 1e-6 of the
+/// largest moment.
 bool PrincipalAtOrigin(const MeshMassProperties& p, double bounding_radius);
 
 /// A planar face: the triangles with the same outward normal and plane, merged.

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <mutex>
 #include <string>
@@ -81,6 +82,33 @@ MassProperties ReadDiagonalInertial(const urdf::Link& link, const std::string& f
     throw vfg::Error(
         fmt::format("{}: link '{}': inertia diagonal must be positive", file, link.name));
   return MassProperties{in.mass, X.translation(), Eigen::Vector3d(in.ixx, in.iyy, in.izz)};
+}
+
+FullMassProperties ReadInertial(const urdf::Link& link, const std::string& file) {
+  const urdf::Inertial& in = *link.inertial;
+  const auto fail = [&](const std::string& why) {
+    throw vfg::Error(fmt::format("{}: link '{}': {}", file, link.name, why));
+  };
+  if (!(in.mass > 0.0) || !std::isfinite(in.mass)) fail("the inertial needs a positive mass");
+  Eigen::Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  if (!I.allFinite()) fail("the inertia has a value that is not a finite number");
+  const Eigen::Isometry3d X = ToIsometry(in.origin);
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+  if (m.minCoeff() <= 0.0)
+    fail(
+        fmt::format("the inertia's principal moments ({:.6g}, {:.6g}, {:.6g}) kg m^2 must be "
+                    "positive",
+                    m.x(), m.y(), m.z()));
+  if (m.z() > (m.x() + m.y()) * (1.0 + 1e-9))
+    fail(
+        fmt::format("the inertia is no body's: its largest principal moment {:.6g} kg m^2 "
+                    "exceeds the sum of the other two ({:.6g})",
+                    m.z(), m.x() + m.y()));
+  // Identity rpy keeps the entries as written (no rounding for the usual case).
+  const bool turned = X.linear() != Eigen::Matrix3d::Identity();
+  return FullMassProperties{in.mass, X.translation(),
+                            turned ? Eigen::Matrix3d(X.linear() * I * X.linear().transpose()) : I};
 }
 
 VisualGeometry ReadVisual(const urdf::Visual& visual, const std::filesystem::path& dir,

@@ -23,6 +23,12 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose);
 /// Reads a link's inertial; throws unless its axes are the link's and it is diagonal.
 MassProperties ReadDiagonalInertial(const urdf::Link& link, const std::string& file);
 
+/// Reads a link's inertial as URDF means it: the COM at the origin's xyz, the tensor (entries as
+/// they stand in the matrix) in the axes the origin's rpy turns to, returned in the link's axes.
+/// Throws unless the mass is positive and the tensor is that of a body (principal moments
+/// positive, each at most the sum of the other two).
+FullMassProperties ReadInertial(const urdf::Link& link, const std::string& file);
+
 /// Converts one URDF visual; X_BL places the link in its body. Mesh paths resolve against `dir`.
 VisualGeometry ReadVisual(const urdf::Visual& visual, const std::filesystem::path& dir,
                           const Eigen::Isometry3d& X_BL, const std::string& file,

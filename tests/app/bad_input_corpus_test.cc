@@ -1108,6 +1108,16 @@ void ObjectCases(const std::map<std::string, std::string>& base, std::vector<Cas
                     {{"cube.obj", cube_v + cube_f}},
                     {"tags", kDir + "/cube.obj", "--mass", "1", "--density", "2"},
                     {"--mass", "--density"}});
+  // An <inertial> no body can have (its largest principal moment above the sum of the others).
+  cases->push_back(
+      {"tags.urdf_inertia_no_body",
+       {{"cube.obj", cube_v + cube_f + "f 4 8 6\n"},
+        {"o.urdf",
+         "<robot name='o'><link name='o'><inertial><mass value='1'/><inertia ixx='1' ixy='0' "
+         "ixz='0' iyy='1' iyz='0' izz='3'/></inertial><collision><geometry><mesh "
+         "filename='cube.obj'/></geometry></collision></link></robot>"}},
+       tags("o.urdf"),
+       {kDir + "/o.urdf", "link 'o': the inertia is no body's"}});
   // A scenario whose object (no <inertial>) is an open mesh.
   const std::string urdf =
       "<robot name='o'><link name='o'><collision><geometry><mesh filename='open.obj'/>"

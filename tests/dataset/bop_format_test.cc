@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "dataset_test_support.h"
+#include "support/moved_object.h"
 
 namespace vfg::dataset {
 namespace {
@@ -30,6 +31,36 @@ TEST(BopModel, PrismInMillimetresAboutItsBoundingBoxCentre) {
   // The farthest vertices: along the prism and across its longest chord (a leg).
   EXPECT_NEAR(m.diameter_mm, std::hypot(kLengthMm, kLegMm), 0.01);
   EXPECT_EQ(m.vertices_mm.size(), 24u);  // 8 triangles, flat shaded
+}
+
+// An object whose mesh frame F is off its COM and turned: the BOP model keeps F's axes (centred on
+// the bounding box in F), and a BOP pose of it places the model's vertices where the body pose
+// places the body mesh: X_WO X_OM p_M = X_WO p_O for every vertex (and p_M = p_F - centre).
+TEST(BopModel, AnOffCentreObjectsModelIsInItsMeshFramesAxes) {
+  const auto dir = testing::FreshDir("bop_off_com");
+  const Eigen::Isometry3d X_FB = testing::OffCentrePose();
+  const model::RigidObjectModel copy =
+      model::LoadObjectUrdf(testing::WriteMovedBox(dir, X_FB, testing::CopyInertial::kFullTensor));
+  const BopModel m = MakeBopModel(copy);
+  // M's axes are F's: X_FM = X_OF^-1 X_OM is a pure translation (to the box centre in F).
+  const Eigen::Isometry3d X_FM = copy.X_OF.inverse() * m.X_OM;
+  EXPECT_LT((X_FM.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  const model::TriangleMesh box = testing::BoxMesh();  // p_B; the file's p_F = X_FB p_B
+  Eigen::Vector3d lo = X_FB * box.vertices[0], hi = lo;
+  for (const Eigen::Vector3d& v : box.vertices)
+    lo = lo.cwiseMin(X_FB * v), hi = hi.cwiseMax(X_FB * v);
+  EXPECT_LT((X_FM.translation() - 0.5 * (lo + hi)).norm(), 1e-12);
+  EXPECT_LT((m.size_mm - 1e3 * (hi - lo)).norm(), 1e-9);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 0.2).normalized()).matrix();
+  X_WO.translation() = Eigen::Vector3d(0.1, 0.6, 0.9);
+  ASSERT_EQ(m.vertices_mm.size(), 3 * copy.mesh.triangles.size());
+  for (std::size_t t = 0; t < copy.mesh.triangles.size(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector3d p_O = copy.mesh.vertices[copy.mesh.triangles[t][c]];
+      const Eigen::Vector3d p_M = 1e-3 * m.vertices_mm[3 * t + c];
+      EXPECT_LT((X_WO * m.X_OM * p_M - X_WO * p_O).norm(), 1e-12);
+    }
 }
 
 TEST(BopModel, PlyAndModelsInfoRoundTrip) {

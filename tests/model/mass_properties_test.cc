@@ -164,5 +164,38 @@ TEST(MassProperties, TranslatedAndRotatedMeshesFollowTheParallelAxisTheorem) {
                  1e-9);
 }
 
+// PrincipalFrame: exactly the identity for a principal frame, a pure shift when only the COM is
+// off (also for equal moments, whose axes an eigensolver would pick at random), and otherwise
+// right-handed axes that diagonalise the tensor, each nearest to the axis it came from.
+TEST(PrincipalFrame, IdentityShiftOrTheAxesNearestToTheGivenOnes) {
+  const Eigen::Matrix3d diag = Eigen::Vector3d(1.0, 2.0, 2.5).asDiagonal();
+  EXPECT_EQ(PrincipalFrame({1.0, Eigen::Vector3d::Zero(), diag}, 1.0).matrix(),
+            Eigen::Matrix4d::Identity());
+  EXPECT_EQ(PrincipalFrame({1.0, Eigen::Vector3d(0, 0, 1e-8), diag}, 1.0).matrix(),
+            Eigen::Matrix4d::Identity());  // within 1e-6 bounding radii
+  const Eigen::Matrix3d cylinder = Eigen::Vector3d(2.0, 2.0, 1.0).asDiagonal();
+  const Eigen::Isometry3d shift = PrincipalFrame({1.0, Eigen::Vector3d(0, 0, 0.04), cylinder}, 1.0);
+  EXPECT_EQ(shift.linear(), Eigen::Matrix3d::Identity());
+  EXPECT_EQ(shift.translation(), Eigen::Vector3d(0, 0, 0.04));
+  // A tensor turned by R: the frame found is R (the turn is small enough to keep the order).
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Isometry3d X =
+      PrincipalFrame({1.0, Eigen::Vector3d(1, 2, 3), R * diag * R.transpose()}, 1.0);
+  EXPECT_LT((X.linear() - R).norm(), 1e-12);
+  EXPECT_EQ(X.translation(), Eigen::Vector3d(1, 2, 3));
+  // The same axes given in another order and with flipped signs: reordered to the given axes.
+  Eigen::Matrix3d P;
+  P << 0, -1, 0, 0, 0, 1, -1, 0, 0;  // a rotation
+  const Eigen::Matrix3d turned = P * R;
+  const Eigen::Isometry3d Y =
+      PrincipalFrame({1.0, Eigen::Vector3d::Zero(), turned * diag * turned.transpose()}, 1.0);
+  EXPECT_NEAR(Y.linear().determinant(), 1.0, 1e-12);
+  const Eigen::Matrix3d in_body =
+      Y.linear().transpose() * turned * diag * turned.transpose() * Y.linear();
+  EXPECT_LT((in_body - Eigen::Matrix3d(in_body.diagonal().asDiagonal())).norm(), 1e-12);
+  for (int i = 0; i < 3; ++i) EXPECT_GT(Y.linear()(i, i), 0.5);  // column i nearest axis i
+}
+
 }  // namespace
 }  // namespace vfg::model

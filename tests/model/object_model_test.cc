@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
 
 #include "core/error.h"
 #include "model/mass_properties.h"
+#include "support/moved_object.h"
 #include "support/paper_fixture.h"
 
 namespace vfg::model {
@@ -86,15 +88,79 @@ TEST(ObjectModel, WithoutAnInertialTheMeshGivesMassAndInertiaAtTheDefaultDensity
   EXPECT_EQ(obj.faces.size(), 6u);
 }
 
-TEST(ObjectModel, AFrameOffTheCentreOfMassIsRefusedUntilSupported) {
+// An off-centre, turned copy of the box loads as the box: the same mass and principal moments,
+// and the same solid: the copy's file vertices taken into its body frame (X_OF) are the box's
+// own to rounding, whichever way the URDF gives the inertial (or none, from the mesh).
+TEST(ObjectModel, AnOffCentreTurnedMeshLoadsInItsPrincipalFrameAtTheCentreOfMass) {
   const auto dir = testing::FreshDir("object_off_com");
-  testing::WriteFile(dir / "cube.obj", CubeObj(0.02, Eigen::Vector3d(0.01, 0, 0)));
+  const RigidObjectModel box = LoadObjectUrdf(testing::Asset("objects/box/box.urdf"));
+  EXPECT_EQ(box.X_OF.matrix(), Eigen::Matrix4d::Identity());
+  const Eigen::Isometry3d X_FB = testing::OffCentrePose();
+  for (const testing::CopyInertial inertial :
+       {testing::CopyInertial::kNone, testing::CopyInertial::kFullTensor,
+        testing::CopyInertial::kTurnedDiagonal}) {
+    const RigidObjectModel copy = LoadObjectUrdf(testing::WriteMovedBox(dir, X_FB, inertial));
+    const double scale = inertial == testing::CopyInertial::kNone ? kDefaultDensity / 700.0 : 1.0;
+    EXPECT_NEAR(copy.mass, scale * box.mass, 1e-12 * box.mass);
+    EXPECT_LT((copy.inertia_diag - scale * box.inertia_diag).norm(),
+              1e-9 * box.inertia_diag.norm());
+    // The principal frame recovered is the box's own: X_OF = X_FB^-1.
+    EXPECT_LT(((copy.X_OF * X_FB).matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-9);
+    ASSERT_EQ(copy.mesh.vertices.size(), box.mesh.vertices.size());
+    for (const Eigen::Vector3d& v : copy.mesh.vertices) {
+      double nearest = 1.0;
+      for (const Eigen::Vector3d& w : box.mesh.vertices)
+        nearest = std::min(nearest, (v - w).norm());
+      EXPECT_LT(nearest, 1e-12);
+    }
+    EXPECT_EQ(copy.faces.size(), box.faces.size());
+  }
+}
+
+// The shipped cylinder (origin at its bottom lid) and L-bracket (origin at its outer corner,
+// inertia with an x-z product) load in their principal frames at the centre of mass.
+TEST(ObjectModel, TheShippedCylinderAndLBracketLoadAtTheirCentresOfMass) {
+  const RigidObjectModel cyl = LoadObjectUrdf(testing::Asset("objects/cylinder/cylinder.urdf"));
+  EXPECT_EQ(cyl.X_OF.linear(), Eigen::Matrix3d::Identity());  // equal moments: F's axes kept
+  EXPECT_EQ(cyl.X_OF.translation(), Eigen::Vector3d(0, 0, -0.04));
+  EXPECT_EQ(cyl.inertia_diag,
+            Eigen::Vector3d(0.000108106246553, 0.000108106246553, 4.89299069445e-05));
+  const RigidObjectModel l = LoadObjectUrdf(testing::Asset("objects/l_bracket/l_bracket.urdf"));
+  EXPECT_DOUBLE_EQ(l.mass, 0.066096);
+  // The URDF's tensor (assets/objects/README.md) turned into the body axes is diagonal.
+  Eigen::Matrix3d I;
+  I << 1.91711943529e-05, 0, 1.04061176471e-05, 0, 3.68455087059e-05, 0, 1.04061176471e-05, 0,
+      2.75887143529e-05;
+  const Eigen::Matrix3d R = l.X_OF.linear();
+  const Eigen::Matrix3d in_body = R * I * R.transpose();
+  EXPECT_LT((in_body - Eigen::Matrix3d(l.inertia_diag.asDiagonal())).norm(), 1e-15);
+  EXPECT_NEAR(R(1, 1), 1.0, 1e-12);  // y is principal (the bracket is symmetric in y): kept
+  EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+  EXPECT_LT((l.X_OF * Eigen::Vector3d(0.0192941176471, 0.015, 0.0142941176471)).norm(), 1e-15);
+  // Its centre of mass, from the mesh in the body frame, is the origin.
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  double volume = 0.0;
+  for (const auto& t : l.mesh.triangles) {
+    const Eigen::Vector3d a = l.mesh.vertices[t[0]], b = l.mesh.vertices[t[1]],
+                          c = l.mesh.vertices[t[2]];
+    const double v = a.dot(b.cross(c)) / 6.0;
+    volume += v;
+    first += v * (a + b + c) / 4.0;
+  }
+  EXPECT_LT((first / volume).norm(), 1e-9);
+}
+
+TEST(ObjectModel, AnInertiaNoBodyCanHaveIsAClearError) {
+  const auto dir = testing::FreshDir("object_bad_inertia");
+  testing::WriteFile(dir / "cube.obj", CubeObj(0.02));
+  const std::string inertial =
+      "<inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
+      "iyz=\"0\" izz=\"3\"/></inertial>";
   try {
-    LoadObjectUrdf(testing::WriteFile(dir / "o.urdf", UrdfOf("cube.obj")));
+    LoadObjectUrdf(testing::WriteFile(dir / "o.urdf", UrdfOf("cube.obj", inertial)));
     FAIL();
   } catch (const vfg::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("cube.obj: the mesh frame is not principal"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("link 'o': the inertia is no body's"), std::string::npos)
         << e.what();
   }
 }

@@ -4,10 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "control/controller_config.h"
 #include "control/grasp_controller.h"
 #include "core/error.h"
 #include "model/kinematics.h"
+#include "support/moved_object.h"
 #include "support/paper_fixture.h"
 
 namespace vfg::sim {
@@ -29,6 +32,60 @@ TEST(Simulation, FreeObjectFallsWithGravityAndSpinsFreely) {
   EXPECT_NEAR(sim.object().X_WO.translation().z(), 5.0 - 9.81 * dt * dt * N * (N + 1) / 2, 1e-9);
   EXPECT_NEAR(sim.object().v_WO.z(), -9.81 * N * dt, 1e-9);
   EXPECT_LT((sim.object().w_WO - Eigen::Vector3d(0, 3.0, 0)).norm(), 1e-9);
+}
+
+// The box and an off-centre, turned copy of it (its mesh frame F away from the COM and not
+// principal), from the same place and motion: tumbling free under gravity, and pressed 5 mm into
+// the thumb's tip (free joints, no torques). The world positions of the copy's file vertices
+// follow the box's own, so neither the dynamics nor the contact sees where the file put its
+// origin and axes.
+TEST(Simulation, AnOffCentreMeshMovesAsTheCentredOne) {
+  const auto dir = testing::FreshDir("sim_off_com");
+  const model::HandArmModel hand = testing::PaperHand();
+  const model::RigidObjectModel box = model::LoadObjectUrdf(testing::Asset("objects/box/box.urdf"));
+  const Eigen::Isometry3d X_FB = testing::OffCentrePose();
+  const model::RigidObjectModel copy =
+      model::LoadObjectUrdf(testing::WriteMovedBox(dir, X_FB, testing::CopyInertial::kFullTensor));
+  model::KinematicsData kin(hand);
+  model::ComputeKinematics(hand, testing::Table3Q(), &kin);
+  const Eigen::Vector3d thumb = kin.X_WT[0].translation();
+  const model::TriangleMesh file =
+      testing::BoxMesh();  // its vertices p_B; the copy's p_F = X_FB p_B
+  for (const bool pressed : {false, true}) {
+    PhysicsConfig config;
+    if (!pressed) config.gravity = Eigen::Vector3d(0, 0, -9.81);
+    Simulation sim_box(hand, box, config), sim_copy(hand, copy, config);
+    ObjectState o;
+    // Far from the hand, or with the bottom face (z = -15 mm) 65 mm above the tip's centre.
+    o.X_WO.translation() = pressed ? Eigen::Vector3d(thumb + Eigen::Vector3d(0.005, -0.003, 0.08))
+                                   : Eigen::Vector3d(5, 5, 5);
+    if (!pressed) o.X_WO.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).matrix();
+    o.v_WO = Eigen::Vector3d(0.1, -0.2, 0.3);
+    o.w_WO = Eigen::Vector3d(4.0, 1.0, -6.0) * (pressed ? 0.1 : 1.0);  // about no principal axis
+    // The copy's mesh frame where the box's solid is (X_WF = X_WB X_FB^-1), its body frame there.
+    ObjectState c = o;
+    c.X_WO = o.X_WO * X_FB.inverse() * copy.X_OF.inverse();
+    sim_box.Reset(testing::Table3Q(), Eigen::VectorXd::Zero(18), o);
+    sim_copy.Reset(testing::Table3Q(), Eigen::VectorXd::Zero(18), c);
+    double worst = 0.0, thumb_force = 0.0;
+    for (int step = 1; step <= 2000; ++step) {  // 0.5 s
+      sim_box.Step();
+      sim_copy.Step();
+      if (step == 1) thumb_force = sim_box.contacts()[0].normal_force;
+      if (step % 100) continue;
+      for (const Eigen::Vector3d& p_B : file.vertices) {
+        const Eigen::Vector3d box_W = sim_box.object().X_WO * p_B;
+        const Eigen::Vector3d copy_W = sim_copy.object().X_WO * copy.X_OF * (X_FB * p_B);
+        worst = std::max(worst, (box_W - copy_W).norm());
+      }
+    }
+    EXPECT_LT(worst, 1e-9) << (pressed ? "pressed" : "free");
+    if (pressed) {
+      EXPECT_NEAR(thumb_force, 1e5 * 0.005 * 0.005, 1.0);  // k dr^2 at about 5 mm
+    } else {
+      EXPECT_GT((sim_box.object().w_WO - o.w_WO).norm(), 0.1);  // it tumbled: w turned
+    }
+  }
 }
 
 class GraspedPrism : public ::testing::Test {
