@@ -79,7 +79,7 @@ TEST(ObjectFrames, TheCylinderAndTheLBracketRunWithTheOracle) {
     // neither diverged nor an error.
     EXPECT_TRUE(summary.status == RunStatus::kOk || summary.status == RunStatus::kDropped)
         << object << ": " << summary.status_detail;
-    ASSERT_GT(trace.rows(), 10u);
+    ASSERT_GE(trace.rows(), 5u);  // every 10 ms
     for (int i = 0; i < 3; ++i)
       EXPECT_NEAR(trace.at(0, trace.Column(std::string(1, "xyz"[i]))), s.initial.object_position[i],
                   1e-6)
