@@ -3,6 +3,11 @@
 add_library(vfgrasp_camera
   camera_model.cc
   tag_layout.cc
+  tag_layout_yaml.cc
+  planar_regions.cc
+  inscribed_rectangle.cc
+  tag_placement.cc
+  tag_surface_check.cc
   tag_family.cc
   tag_visibility.cc
   image_noise.cc

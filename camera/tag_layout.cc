@@ -84,10 +84,46 @@ bool IsConvexCounterClockwise(const std::vector<FaceVertex>& polygon) {
   return true;
 }
 
+// Faces given without an origin are named by their normal: their region in the mesh gives the
+// rest (origin and u_axis come together or not at all).
+void MarkMeshFaces(const vfg::ConfigNode& root, TagLayout& layout) {
+  const std::vector<vfg::ConfigNode> nodes = root.Children("faces");
+  for (std::size_t i = 0; i < nodes.size() && i < layout.faces.size(); ++i) {
+    nodes[i].Require(nodes[i].Has("origin") == nodes[i].Has("u_axis"),
+                     nodes[i].Has("origin") ? "origin" : "u_axis",
+                     "give 'origin' and 'u_axis' together, or neither (the face is then named "
+                     "by its normal and placed from the mesh)");
+    layout.faces[i].from_mesh = !nodes[i].Has("origin");
+  }
+}
+
+// Reports a checker's findings with keys under `prefix` ("faces[2].").
+class PrefixedChecker final : public FieldChecker {
+ public:
+  PrefixedChecker(FieldChecker& inner, std::string prefix)
+      : inner_(inner), prefix_(std::move(prefix)) {}
+  void Require(bool condition, std::string_view key, const std::string& reason) override {
+    inner_.Require(condition, prefix_ + std::string(key), reason);
+  }
+
+ private:
+  FieldChecker& inner_;
+  std::string prefix_;
+};
+
 }  // namespace
 
 void ObjectFace::Check(FieldChecker& c) const {
   c.Require(std::abs(normal.norm() - 1.0) < 1e-6, "normal", "must be a unit vector");
+}
+
+void ObjectFace::CheckGeometry(FieldChecker& c) const {
+  if (from_mesh) {
+    c.Require(!u_range && !v_range && polygon.empty(), "normal",
+              "a face named by its normal alone takes its origin, u_axis and outline from the "
+              "mesh: give 'origin' and 'u_axis' with 'u_range'/'v_range' or 'polygon', or none");
+    return;
+  }
   c.Require(std::abs(u_axis.norm() - 1.0) < 1e-6, "u_axis", "must be a unit vector");
   c.Require(std::abs(normal.dot(u_axis)) < 1e-6, "u_axis", "must be orthogonal to the normal");
   if (!polygon.empty()) {
@@ -106,6 +142,7 @@ void ObjectFace::Check(FieldChecker& c) const {
 
 void TagLayout::Derive() {
   for (ObjectFace& face : faces) {
+    if (face.from_mesh && !face.u_range) continue;  // not resolved yet
     // Files give 8 digits: re-orthonormalise so that derived tag frames are exact rotations.
     face.normal.normalize();
     face.u_axis = (face.u_axis - face.u_axis.dot(face.normal) * face.normal).normalized();
@@ -124,9 +161,12 @@ void TagLayout::Derive() {
 void TagLayout::Check(FieldChecker& c) const {
   c.Require(family == "tag36h11", "family", "only 'tag36h11' is supported");
   std::set<std::string> names;
-  for (std::size_t i = 0; i < faces.size(); ++i)
+  for (std::size_t i = 0; i < faces.size(); ++i) {
     c.Require(names.insert(faces[i].name).second, fmt::format("faces[{}].name", i),
               fmt::format("face '{}' is defined twice", faces[i].name));
+    PrefixedChecker at_face(c, fmt::format("faces[{}].", i));
+    faces[i].CheckGeometry(at_face);
+  }
   std::set<int> ids;
   for (std::size_t i = 0; i < tags.size(); ++i) {
     const TagPlacement& tag = tags[i];
@@ -135,7 +175,7 @@ void TagLayout::Check(FieldChecker& c) const {
     const ObjectFace* face = FindFace(tag.face);
     c.Require(face != nullptr, fmt::format("tags[{}].face", i),
               fmt::format("no face named '{}'", tag.face));
-    if (face == nullptr) continue;
+    if (face == nullptr || face->unresolved()) continue;
     c.Require(
         FitsOnFace(tag, *face), fmt::format("tags[{}].position", i),
         fmt::format("tag {} (with its white border) does not fit on face '{}'", tag.id, tag.face));
@@ -154,6 +194,7 @@ TagLayout LoadTagLayout(const std::filesystem::path& file) {
     const vfg::ConfigNode root = vfg::ConfigNode::LoadFile(f);
     TagLayout layout;
     ReadListedFields(root, layout);
+    MarkMeshFaces(root, layout);
     layout.Derive();
     CheckFieldsAt(root, layout);
     root.Finish();

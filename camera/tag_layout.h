@@ -44,22 +44,32 @@ struct ObjectFace {
   /// The face's outline as a convex polygon in (u, v), counter-clockwise: `polygon`, or the
   /// rectangle of the ranges (derived by TagLayout::Derive).
   std::vector<Eigen::Vector2d> outline;
+  /// Named by its outward normal alone (no origin, u_axis, ranges or polygon in the file): the
+  /// mesh's flat region with that normal gives the rest (camera/tag_placement.h,
+  /// ResolveMeshFaces), origin at the centre of its largest inscribed rectangle.
+  bool from_mesh = false;
 
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("name", s.name, NoRule().Required());
-    v("origin", s.origin, NoRule().Required());
+    v("origin", s.origin);
     v("normal", s.normal, NoRule().Required());
-    v("u_axis", s.u_axis, NoRule().Required());
+    v("u_axis", s.u_axis);
     v("u_range", s.u_range);
     v("v_range", s.v_range);
     v.List("polygon", s.polygon);
   }
+  /// A unit normal.
   void Check(FieldChecker& c) const;
+  /// Unit, orthogonal axes and an outline (ranges or a convex CCW polygon), or, for a face named
+  /// by its normal alone, none of these (TagLayout::Check asks it, once from_mesh is known).
+  void CheckGeometry(FieldChecker& c) const;
 
   /// True if (u, v) lies on the face (inside the outline, within `tolerance` m).
   bool Contains(const Eigen::Vector2d& uv, double tolerance = 1e-9) const;
   Eigen::Vector3d v_axis() const { return normal.cross(u_axis); }
+  /// A face named by its normal whose region is not known yet.
+  bool unresolved() const { return from_mesh && outline.empty(); }
 };
 
 /// One tag on a face.
@@ -68,7 +78,7 @@ struct TagPlacement {
   std::string face;
   /// Edge length of the black square (the four detected corners) [m].
   double size_m = 0.05;
-  /// Tag centre in face coordinates (u, v) [m].
+  /// Tag centre in face coordinates (u, v) [m] (default: the face's origin).
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   /// In-plane rotation of x_T from u toward v [deg].
   double rotation_deg = 0.0;
@@ -80,7 +90,7 @@ struct TagPlacement {
     v("id", s.id, Between(0, 586).Required().Note("tag36h11 ids"));
     v("face", s.face, NoRule().Required());
     v("size", s.size_m, FieldRule{0, 1, true, true, "m"}.Required());
-    v("position", s.position, NoRule().Required());
+    v("position", s.position);
     v("rotation_deg", s.rotation_deg);
   }
 };
@@ -122,7 +132,8 @@ std::array<Eigen::Vector3d, 4> TagCornersInTag(double size_m);
 /// The same corners in the object frame.
 std::array<Eigen::Vector3d, 4> TagCornersInObject(const TagPlacement& tag);
 
-/// Loads and validates a tag layout (unique ids, known faces, tags inside their faces).
+/// Loads and validates a tag layout (unique ids, known faces, tags inside their faces; tags on
+/// faces named by their normal alone are checked once ResolveMeshFaces has placed those).
 TagLayout LoadTagLayout(const std::filesystem::path& file);
 
 }  // namespace vfg::cam
