@@ -30,7 +30,8 @@ Turned Turn(const PlanarRegion& region, double angle) {
   const auto turn = [&](const Eigen::Vector2d& p) {
     return Eigen::Vector2d(p.dot(t.axis), p.dot(t.perp));
   };
-  for (const Triangle2d& tri : region.shape) t.shape.push_back({turn(tri[0]), turn(tri[1]), turn(tri[2])});
+  for (const Triangle2d& tri : region.shape)
+    t.shape.push_back({turn(tri[0]), turn(tri[1]), turn(tri[2])});
   for (const Segment2d& s : region.boundary) t.boundary.push_back({turn(s[0]), turn(s[1])});
   return t;
 }
@@ -66,7 +67,8 @@ struct Grid {
 };
 
 bool InTriangle(const Eigen::Vector2d& p, const Triangle2d& t) {
-  const auto side = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& q) {
+  const auto side = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                       const Eigen::Vector2d& q) {
     return (b.x() - a.x()) * (q.y() - a.y()) - (b.y() - a.y()) * (q.x() - a.x());
   };
   const double d0 = side(t[0], t[1], p), d1 = side(t[1], t[2], p), d2 = side(t[2], t[0], p);
@@ -74,8 +76,10 @@ bool InTriangle(const Eigen::Vector2d& p, const Triangle2d& t) {
 }
 
 void MarkTriangle(Grid& g, const Triangle2d& t) {
-  const double lo_x = std::min({t[0].x(), t[1].x(), t[2].x()}), hi_x = std::max({t[0].x(), t[1].x(), t[2].x()});
-  const double lo_y = std::min({t[0].y(), t[1].y(), t[2].y()}), hi_y = std::max({t[0].y(), t[1].y(), t[2].y()});
+  const double lo_x = std::min({t[0].x(), t[1].x(), t[2].x()}),
+               hi_x = std::max({t[0].x(), t[1].x(), t[2].x()});
+  const double lo_y = std::min({t[0].y(), t[1].y(), t[2].y()}),
+               hi_y = std::max({t[0].y(), t[1].y(), t[2].y()});
   const int i0 = std::max(0, static_cast<int>((lo_x - g.x0) / g.h) - 1);
   const int i1 = std::min(g.nx - 1, static_cast<int>((hi_x - g.x0) / g.h) + 1);
   const int j0 = std::max(0, static_cast<int>((lo_y - g.y0) / g.h) - 1);
@@ -148,7 +152,7 @@ std::optional<Box> BestCells(const Grid& g, const RectangleScore& score) {
 // How far the side of `b` facing `dir` (0: +x, 1: +y, 2: -x, 3: -y) can move out before it meets
 // a boundary edge crossing the open strip the side spans.
 double SideLimit(const Box& b, const std::vector<Segment2d>& boundary, int dir, double eps) {
-  const int k = dir % 2;              // coordinate the side moves along
+  const int k = dir % 2;  // coordinate the side moves along
   const double sign = dir < 2 ? 1 : -1;
   const double lo = (k == 0 ? b.y0 : b.x0) + eps, hi = (k == 0 ? b.y1 : b.x1) - eps;
   const double side = sign * (dir == 0 ? b.x1 : dir == 1 ? b.y1 : dir == 2 ? b.x0 : b.y0);

@@ -27,7 +27,7 @@ double SegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
 double TriangleDistance2d(const Eigen::Vector2d& p, const Triangle2d& t) {
   const double d0 = Cross2(t[1] - t[0], p - t[0]), d1 = Cross2(t[2] - t[1], p - t[1]),
                d2 = Cross2(t[0] - t[2], p - t[2]);
-  const bool has_neg = d0 < 0 || d1 < 0 || d2 < 0, has_pos = d0 > 0 || d1 > 0 || d2 > 0;
+  const bool has_neg = d0 < 0 || d1 < 0 || d2<0, has_pos = d0> 0 || d1 > 0 || d2 > 0;
   if (!(has_neg && has_pos)) return 0.0;
   return std::min({SegmentDistance(p, t[0], t[1]), SegmentDistance(p, t[1], t[2]),
                    SegmentDistance(p, t[2], t[0])});
@@ -151,8 +151,8 @@ PlanarRegion Describe(const SurfaceMesh& mesh, const Triangles& t, std::vector<i
   }
   for (const auto& [edge, count] : uses)
     if (count == 1)
-      r.boundary.push_back({r.ToPlane(mesh.vertices[edge.first]),
-                            r.ToPlane(mesh.vertices[edge.second])});
+      r.boundary.push_back(
+          {r.ToPlane(mesh.vertices[edge.first]), r.ToPlane(mesh.vertices[edge.second])});
   r.triangles = std::move(members);
   return r;
 }
@@ -179,7 +179,8 @@ double PlanarRegion::BoundaryDepthInSquare(const Eigen::Vector2d& centre,
   double depth = 0.0;
   for (const Segment2d& s : boundary) {
     const Eigen::Vector2d a((s[0] - centre).dot(axis), (s[0] - centre).dot(perp));
-    const Eigen::Vector2d d = Eigen::Vector2d((s[1] - centre).dot(axis), (s[1] - centre).dot(perp)) - a;
+    const Eigen::Vector2d d =
+        Eigen::Vector2d((s[1] - centre).dot(axis), (s[1] - centre).dot(perp)) - a;
     // Clip a + t d, t in [0, 1], to the square (Liang-Barsky).
     double t0 = 0.0, t1 = 1.0;
     bool inside = true;
@@ -199,9 +200,9 @@ double PlanarRegion::BoundaryDepthInSquare(const Eigen::Vector2d& centre,
     // The depth min(half - |x|, half - |y|) is concave along the segment: its largest value is
     // at an end or where x = 0, y = 0 or |x| = |y|.
     std::vector<double> ts = {t0, t1};
-    for (const auto& [num, den] : {std::pair{-a.x(), d.x()}, std::pair{-a.y(), d.y()},
-                                   std::pair{a.y() - a.x(), d.x() - d.y()},
-                                   std::pair{-a.x() - a.y(), d.x() + d.y()}})
+    for (const auto& [num, den] :
+         {std::pair{-a.x(), d.x()}, std::pair{-a.y(), d.y()},
+          std::pair{a.y() - a.x(), d.x() - d.y()}, std::pair{-a.x() - a.y(), d.x() + d.y()}})
       if (den != 0.0 && num / den > t0 && num / den < t1) ts.push_back(num / den);
     for (double t : ts) {
       const Eigen::Vector2d p = a + t * d;

@@ -11,7 +11,9 @@ namespace vfg::cam {
 
 namespace {
 
-std::string Vec(const Eigen::Vector3d& v) { return fmt::format("[{}, {}, {}]", v.x(), v.y(), v.z()); }
+std::string Vec(const Eigen::Vector3d& v) {
+  return fmt::format("[{}, {}, {}]", v.x(), v.y(), v.z());
+}
 std::string Pair(const Eigen::Vector2d& v) { return fmt::format("[{}, {}]", v.x(), v.y()); }
 
 void WriteFace(std::ostream& out, const ObjectFace& f) {
@@ -23,7 +25,8 @@ void WriteFace(std::ostream& out, const ObjectFace& f) {
   if (f.v_range) out << "    v_range: " << Pair(*f.v_range) << "\n";
   if (!f.polygon.empty()) {
     out << "    polygon:\n";
-    for (const FaceVertex& p : f.polygon) out << fmt::format("      - {{u: {}, v: {}}}\n", p.u, p.v);
+    for (const FaceVertex& p : f.polygon)
+      out << fmt::format("      - {{u: {}, v: {}}}\n", p.u, p.v);
   }
 }
 

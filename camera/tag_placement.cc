@@ -40,7 +40,8 @@ Eigen::Vector3d UAxis(const PlanarRegion& region, const InscribedRectangle& r) {
   return u[k] < 0 ? Eigen::Vector3d(-u) : u;
 }
 
-ObjectFace FaceOn(const PlanarRegion& region, const InscribedRectangle& r, const std::string& name) {
+ObjectFace FaceOn(const PlanarRegion& region, const InscribedRectangle& r,
+                  const std::string& name) {
   ObjectFace f;
   f.name = name;
   f.origin = region.ToObject(r.centre);
@@ -87,8 +88,8 @@ TagLayout PlaceTags(const std::vector<PlanarRegion>& regions, const AutoTagOptio
     const double pitch = kWithQuietZone * fit.size_m + o.margin_m;
     for (int i = 0; i < fit.count; ++i, ++id) {
       if (id > kLastTag36h11Id)
-        throw vfg::Error(fmt::format("tags: auto: more tags than {}'s ids from {} to {}",
-                                     o.family, o.first_id, kLastTag36h11Id));
+        throw vfg::Error(fmt::format("tags: auto: more tags than {}'s ids from {} to {}", o.family,
+                                     o.first_id, kLastTag36h11Id));
       TagPlacement t;
       t.id = id;
       t.face = face.name;

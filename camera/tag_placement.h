@@ -71,8 +71,8 @@ const PlanarRegion* RegionByNormal(const std::vector<PlanarRegion>& regions,
 
 /// Gives each face of `layout` that names only its normal (ObjectFace::from_mesh) its region's
 /// plane and best inscribed rectangle (origin at its centre, u_axis and ranges as PlaceTags
-/// gives them; from_mesh is then false), then derives the layout again. Throws vfg::Error naming the face when no region
-/// has that normal.
+/// gives them; from_mesh is then false), then derives the layout again. Throws vfg::Error naming
+/// the face when no region has that normal.
 void ResolveMeshFaces(TagLayout& layout, const std::vector<PlanarRegion>& regions);
 
 }  // namespace vfg::cam

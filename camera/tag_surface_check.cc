@@ -30,7 +30,8 @@ Overhang OverhangOn(const PlanarRegion& region, const TagPlacement& tag, const E
   const Eigen::Vector3d x_T = tag.X_OT.linear().col(0);
   const Eigen::Vector2d axis = Eigen::Vector2d(x_T.dot(region.e1), x_T.dot(region.e2)).normalized();
   const double outside = region.DistanceOutside(centre);
-  const double depth = region.BoundaryDepthInSquare(centre, axis, 0.5 * kWithQuietZone * tag.size_m);
+  const double depth =
+      region.BoundaryDepthInSquare(centre, axis, 0.5 * kWithQuietZone * tag.size_m);
   return {std::max(outside, depth), outside > kTagOnSurfaceToleranceM};
 }
 
@@ -56,21 +57,25 @@ std::string TagProblem(const TagLayout& layout, const TagPlacement& tag, const S
   }
   if (best == nullptr) {
     if (tilt_deg < 180.0)
-      return fmt::format("not flat on the mesh: its normal {} is {:.2f} deg from the face it "
-                         "sits on (at most {} deg)",
-                         Normal(n), tilt_deg, kTagNormalToleranceDeg);
-    return fmt::format("off the mesh surface: its face plane is {:.2f} mm from the mesh (at "
-                       "most {} mm), normal {}",
-                       1e3 * DistanceToSurface(mesh, c), 1e3 * kTagOnSurfaceToleranceM, Normal(n));
+      return fmt::format(
+          "not flat on the mesh: its normal {} is {:.2f} deg from the face it "
+          "sits on (at most {} deg)",
+          Normal(n), tilt_deg, kTagNormalToleranceDeg);
+    return fmt::format(
+        "off the mesh surface: its face plane is {:.2f} mm from the mesh (at "
+        "most {} mm), normal {}",
+        1e3 * DistanceToSurface(mesh, c), 1e3 * kTagOnSurfaceToleranceM, Normal(n));
   }
   if (best_overhang.by_m <= kTagOnSurfaceToleranceM) return "";
   if (best_overhang.centre_outside)
-    return fmt::format("off its face: its centre is {:.2f} mm outside the mesh's flat region "
-                       "with normal {}",
-                       1e3 * best->DistanceOutside(best->ToPlane(c)), Normal(best->normal));
-  return fmt::format("over the edge of its face: its white border reaches {:.2f} mm past the "
-                     "mesh's flat region with normal {} (at most {} mm)",
-                     1e3 * best_overhang.by_m, Normal(best->normal), 1e3 * kTagOnSurfaceToleranceM);
+    return fmt::format(
+        "off its face: its centre is {:.2f} mm outside the mesh's flat region "
+        "with normal {}",
+        1e3 * best->DistanceOutside(best->ToPlane(c)), Normal(best->normal));
+  return fmt::format(
+      "over the edge of its face: its white border reaches {:.2f} mm past the "
+      "mesh's flat region with normal {} (at most {} mm)",
+      1e3 * best_overhang.by_m, Normal(best->normal), 1e3 * kTagOnSurfaceToleranceM);
 }
 
 }  // namespace
@@ -89,7 +94,8 @@ void CheckTagsOnSurface(const TagLayout& layout, const SurfaceMesh& mesh,
   const std::vector<std::string> problems = TagSurfaceProblems(layout, mesh, regions);
   if (problems.empty()) return;
   const std::string more =
-      problems.size() > 1 ? fmt::format(" (and {} more tags off the mesh)", problems.size() - 1) : "";
+      problems.size() > 1 ? fmt::format(" (and {} more tags off the mesh)", problems.size() - 1)
+                          : "";
   throw vfg::Error(fmt::format("{}: {}{}", file, problems.front(), more));
 }
 

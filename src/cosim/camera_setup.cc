@@ -20,6 +20,34 @@ bool IsCameraName(const std::string& name) {
   });
 }
 
+std::string TagsName(const CameraSetup& c) { return c.auto_tags ? "auto" : c.tags_file.string(); }
+
+bool SameTags(const CameraSetup& a, const CameraSetup& b) {
+  if (a.auto_tags || b.auto_tags) return a.auto_tags == b.auto_tags;
+  std::error_code ec;
+  return fs::equivalent(a.tags_file, b.tags_file, ec);
+}
+
+// `tags`: a layout file, `auto`, or `{auto: {options}}` (placed once the object is known).
+void ReadTags(const vfg::ConfigNode& node, CameraSetup& s) {
+  node.Require(node.Has("tags"), "tags", "is required: a tag layout file, auto or {auto: {...}}");
+  s.tags_place = node.Place("tags");
+  const YAML::Node raw = node.GetRaw("tags");
+  if (raw.IsScalar() && raw.Scalar() == "auto") {
+    node.Skip("tags");
+    s.auto_tags = cam::AutoTagOptions{};
+  } else if (raw.IsMap()) {
+    const vfg::ConfigNode tags = node.Child("tags");
+    tags.Require(tags.Has("auto"), "auto", "a tags mapping is {auto: {options}}");
+    s.auto_tags = cam::AutoTagOptions{};
+    ReadFields(tags.Child("auto"), *s.auto_tags);
+    tags.Finish();
+  } else {
+    s.tags_file = node.GetExistingFile("tags");
+    ReadTags(node, s);
+  }
+}
+
 // The list under `key` of `node` (a scenario, or a rig file).
 std::vector<CameraSetup> ParseCameraList(const vfg::ConfigNode& node) {
   std::vector<CameraSetup> cameras;
@@ -33,12 +61,11 @@ std::vector<CameraSetup> ParseCameraList(const vfg::ConfigNode& node) {
     for (std::size_t j = 0; j < i; ++j)
       node.Require(cameras[j].name != cameras[i].name, "cameras",
                    fmt::format("two cameras are named '{}'", cameras[i].name));
-    std::error_code ec;
-    node.Require(fs::equivalent(cameras[i].tags_file, cameras[0].tags_file, ec), "cameras",
-                 fmt::format("camera '{}' names tags {}, camera '{}' {}: every camera of a rig "
-                             "sees the same tagged object",
-                             cameras[i].name, cameras[i].tags_file.string(), cameras[0].name,
-                             cameras[0].tags_file.string()));
+    node.Require(
+        SameTags(cameras[i], cameras[0]), "cameras",
+        fmt::format("camera '{}' names tags {}, camera '{}' {}: every camera of a rig "
+                    "sees the same tagged object",
+                    cameras[i].name, TagsName(cameras[i]), cameras[0].name, TagsName(cameras[0])));
   }
   node.Require(std::any_of(cameras.begin(), cameras.end(),
                            [](const CameraSetup& c) { return c.role == CameraRole::kEstimate; }),
@@ -88,7 +115,7 @@ CameraSetup ParseCameraSetup(const vfg::ConfigNode& node) {
   const std::optional<vfg::ConfigNode> mount = node.MaybeChild("mount");
   if (mount) s.camera.mount = cam::ParseCameraMount(*mount, s.camera.mount);
   s.mount_link_place = mount && mount->Has("link") ? mount->Place("link") : node.Place("model");
-  s.tags = cam::LoadTagLayout(s.tags_file);
+  ReadTags(node, s);
   if (node.Has("look_at_path")) s.look_at_path = ParseKeyframePath(node, "look_at_path", "look_at");
   CheckFieldsAt(node, s);
   node.Finish();

@@ -3,7 +3,8 @@
 // scripted occluders and an optional camera look-at path (for panning out of view).
 //
 // YAML (under the scenario's `camera:` or `cameras:`, `scene:` and `occluders:` keys):
-//   camera: {model: FILE, tags: FILE, look_at_path: [{t, look_at: [x,y,z]}, ...],
+//   camera: {model: FILE, tags: FILE | auto | {auto: {options}}, look_at_path: [{t, look_at:
+//   [x,y,z]}, ...],
 //            timing: {...}, realism: {...}, mount: {link, pose: {...}}}
 //            (timing, realism and mount replace the camera file's values)
 //   cameras: [{name, role: estimate | record, frusta, <the keys of camera:>}, ...]
@@ -23,6 +24,7 @@
 
 #include "camera/camera_model.h"
 #include "camera/tag_layout.h"
+#include "camera/tag_placement.h"
 #include "core/config_node.h"
 #include "core/enum_names.h"
 #include "core/field_list.h"
@@ -67,8 +69,16 @@ struct CameraSetup {
   /// overview camera).
   bool frusta = false;
   std::filesystem::path model_file;
+  /// The tag layout file (`tags: FILE`), or empty with `tags: auto` (then auto_tags).
   std::filesystem::path tags_file;
+  /// `tags: auto` or `tags: {auto: {...}}`: tags placed on the object's mesh
+  /// (camera/tag_placement.h).
+  std::optional<cam::AutoTagOptions> auto_tags;
+  /// Where `tags` was given, for errors found once the object is known (cosim/object_tags.h).
+  vfg::ConfigPlace tags_place;
   cam::CameraConfig camera;
+  /// The layout: read from tags_file, or placed (and checked against the object's mesh) by
+  /// ResolveCameraTags when the scenario is loaded.
   cam::TagLayout tags;
   /// When not empty, the camera keeps its position and turns to look at this moving point.
   KeyframePath look_at_path;
@@ -76,15 +86,14 @@ struct CameraSetup {
   /// for the error when the hand-arm has no such link.
   vfg::ConfigPlace mount_link_place;
 
-  /// The field list; the camera file's `timing`, `realism` and `mount` overrides and the
-  /// `look_at_path` are read beside it.
+  /// The field list; `tags` (a file or auto), the camera file's `timing`, `realism` and `mount`
+  /// overrides and the `look_at_path` are read beside it.
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("name", s.name);
     v("role", s.role);
     v("frusta", s.frusta);
     v("model", s.model_file, NoRule().Required());
-    v("tags", s.tags_file, NoRule().Required());
   }
   /// Blur needs an exposure; a look-at path needs a camera fixed in the world; a name that can
   /// name trace columns.

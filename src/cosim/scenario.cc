@@ -14,6 +14,7 @@
 #include "core/path_name.h"
 #include "core/time.h"
 #include "cosim/estimator.h"
+#include "cosim/object_tags.h"
 #include "model/joint_groups.h"
 
 namespace vfg::cosim {
@@ -115,6 +116,8 @@ void FinishScenario(const vfg::ConfigNode& root, Scenario* sc) {
     sc->estimation.vision = cam::LoadVisionConfig(sc->estimation.vision_file);
   // Without a camera only the oracle can know the pose; with one, the paper's scheme is default.
   if (!sc->controller.variant_given) sc->controller.variant = sc->has_camera() ? "paper" : "oracle";
+  // The cameras' tags on the object's mesh: placed (tags: auto) or checked to lie on it.
+  ResolveCameraTags(sc->model.object_urdf, sc->cameras);
   CheckFieldsAt(root, *sc);
 }
 

@@ -57,7 +57,10 @@ nlohmann::json CameraToJson(const CameraSetup& setup) {
   const cam::CameraConfig& c = setup.camera;
   nlohmann::json j = FieldsToJson(c);
   j["model"] = setup.model_file.string();
-  j["tags"] = setup.tags_file.string();
+  if (setup.auto_tags)
+    j["tags"] = {{"auto", FieldsToJson(*setup.auto_tags)}};
+  else
+    j["tags"] = setup.tags_file.string();
   j["clip"] = {c.near_m, c.far_m};
   j["mount"] = {{"link", c.mount.link},
                 {"position", Vec(c.mount.pose.translation())},

@@ -73,9 +73,9 @@ TEST(TagPlacement, BoxGetsOneCentredTagPerFaceOfTheLargestSizeThatFits) {
     n.cwiseAbs().maxCoeff(&axis);
     EXPECT_NEAR(std::abs(n[axis]), 1.0, 1e-12) << tag.id;
     // Outward: the normal points away from the centre, the tag floats on its face, centred.
-    const Eigen::Vector3d expected_centre =
-        (half[axis] + layout.surface_offset_m) * std::copysign(1.0, n[axis]) *
-        Eigen::Vector3d::Unit(axis);
+    const Eigen::Vector3d expected_centre = (half[axis] + layout.surface_offset_m) *
+                                            std::copysign(1.0, n[axis]) *
+                                            Eigen::Vector3d::Unit(axis);
     EXPECT_NEAR((tag.X_OT.translation() - expected_centre).norm(), 0.0, 1e-9) << tag.id;
     // Closed form: the shorter side of the face, less the margins, holds 1.25 tag edges.
     double sides[2], k = 0;
@@ -158,8 +158,8 @@ TEST(TagPlacement, LShapedFaceGetsARectangleInsideItsNonConvexOutline) {
   const Eigen::Vector2d across(-r->axis.y(), r->axis.x());
   for (int i : {-1, 1})
     for (int j : {-1, 1}) {
-      const Eigen::Vector2d corner = r->centre + 0.5 * i * r->length * r->axis +
-                                     0.5 * j * r->width * across;
+      const Eigen::Vector2d corner =
+          r->centre + 0.5 * i * r->length * r->axis + 0.5 * j * r->width * across;
       EXPECT_TRUE(InL(top->ToObject(corner).head<2>())) << corner.transpose();
     }
   // A tag on the top face with its quiet zone lies inside the L.
@@ -170,7 +170,8 @@ TEST(TagPlacement, LShapedFaceGetsARectangleInsideItsNonConvexOutline) {
   for (const TagPlacement& t : layout.tags) {
     if (t.X_OT.linear()(2, 2) > -0.999) continue;  // z_T = -z: the top face
     on_top = true;
-    for (const Eigen::Vector3d& p : BorderPoints(layout, t)) EXPECT_TRUE(InL(p.head<2>())) << p.transpose();
+    for (const Eigen::Vector3d& p : BorderPoints(layout, t))
+      EXPECT_TRUE(InL(p.head<2>())) << p.transpose();
     EXPECT_NEAR(t.size_m, (0.03 - 0.002) / 1.25, 1e-9);
   }
   EXPECT_TRUE(on_top);
@@ -253,7 +254,8 @@ TEST(TagSurfaceCheck, RefusesALayoutShiftedOffTheMesh) {
   // The tag on the +x face floats 100 mm off it; the one on the +z face lies in its plane,
   // 100 mm - 0.03 m outside it.
   bool saw_off = false;
-  for (const std::string& p : problems) saw_off = saw_off || p.find("100.00 mm from the mesh") != std::string::npos;
+  for (const std::string& p : problems)
+    saw_off = saw_off || p.find("100.00 mm from the mesh") != std::string::npos;
   EXPECT_TRUE(saw_off) << problems[0];
   try {
     CheckTagsOnSurface(layout, box, regions, "layout.yaml");
