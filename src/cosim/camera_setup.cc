@@ -44,7 +44,7 @@ void ReadTags(const vfg::ConfigNode& node, CameraSetup& s) {
     tags.Finish();
   } else {
     s.tags_file = node.GetExistingFile("tags");
-    ReadTags(node, s);
+    s.tags = cam::LoadTagLayout(s.tags_file);
   }
 }
 
