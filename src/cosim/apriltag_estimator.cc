@@ -35,7 +35,8 @@ class AprilTagEstimator final : public Estimator {
 
 EstimatorEntry AprilTagEstimatorEntry() {
   return {"apriltag", "AprilTag detection, edge verification and PnP on the rendered image",
-          [](const EstimatorContext& c) { return std::make_unique<AprilTagEstimator>(c); }, true};
+          [](const EstimatorContext& c) { return std::make_unique<AprilTagEstimator>(c); }, true,
+          true};
 }
 
 }  // namespace vfg::cosim

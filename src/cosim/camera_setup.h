@@ -3,8 +3,8 @@
 // scripted occluders and an optional camera look-at path (for panning out of view).
 //
 // YAML (under the scenario's `camera:` or `cameras:`, `scene:` and `occluders:` keys):
-//   camera: {model: FILE, tags: FILE | auto | {auto: {options}}, look_at_path: [{t, look_at:
-//   [x,y,z]}, ...],
+//   camera: {model: FILE, tags: FILE | auto | {auto: {options}} | none,
+//            look_at_path: [{t, look_at: [x,y,z]}, ...],
 //            timing: {...}, realism: {...}, mount: {link, pose: {...}}}
 //            (timing, realism and mount replace the camera file's values)
 //   cameras: [{name, role: estimate | record, frusta, <the keys of camera:>}, ...]
@@ -36,18 +36,19 @@ namespace vfg::cosim {
 
 /// A box whose centre follows a keyframe path (axes aligned with the world).
 struct OccluderSpec {
-  std::string name;
-  Eigen::Vector3d half_extents_m = Eigen::Vector3d::Constant(0.05);
+  std::string name;                                         ///< "occluder<i>" when not given
+  Eigen::Vector3d size_m = Eigen::Vector3d::Constant(0.1);  ///< full extents [m]
   Eigen::Vector3f rgb = Eigen::Vector3f(0.2f, 0.25f, 0.3f);
-  KeyframePath path;
+  KeyframePath<kPositionKey> path;
 
-  /// The field list; `size` (full extents, kept as half extents) and `path` are read beside it.
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("name", s.name);
+    v("size", s.size_m, Above(0, "m").Required());
     v("color", s.rgb, Between(0, 1));
+    v.List("path", s.path.keys, true);
   }
-  /// Positive extents and a path to follow.
+  /// A path of at least one keyframe, its times increasing.
   void Check(FieldChecker& c) const;
 };
 
@@ -69,11 +70,15 @@ struct CameraSetup {
   /// overview camera).
   bool frusta = false;
   std::filesystem::path model_file;
-  /// The tag layout file (`tags: FILE`), or empty with `tags: auto` (then auto_tags).
+  /// The tag layout file (`tags: FILE`), or empty with `tags: auto` (then auto_tags) or
+  /// `tags: none`.
   std::filesystem::path tags_file;
   /// `tags: auto` or `tags: {auto: {...}}`: tags placed on the object's mesh
   /// (camera/tag_placement.h).
   std::optional<cam::AutoTagOptions> auto_tags;
+  /// `tags: none`: the object carries no fiducials (rendered bare; the layout stays empty, so
+  /// only an estimator that needs no tags may use this camera: EstimatorEntry::needs_tags).
+  bool no_tags = false;
   /// Where `tags` was given, for errors found once the object is known (cosim/object_tags.h).
   vfg::ConfigPlace tags_place;
   cam::CameraConfig camera;
@@ -81,22 +86,28 @@ struct CameraSetup {
   /// ResolveCameraTags when the scenario is loaded.
   cam::TagLayout tags;
   /// When not empty, the camera keeps its position and turns to look at this moving point.
-  KeyframePath look_at_path;
+  KeyframePath<kLookAtKey> look_at_path;
   /// Where the mount link was given (the entry's mount.link, or its model whose file gives it),
   /// for the error when the hand-arm has no such link.
   vfg::ConfigPlace mount_link_place;
 
-  /// The field list; `tags` (a file or auto), the camera file's `timing`, `realism` and `mount`
-  /// overrides and the `look_at_path` are read beside it.
+  /// The field list; `timing`, `realism` and `mount` are read over the camera file's (sweeps
+  /// vary the timing and realism, datasets jitter the mount); `tags` is read by Complete.
   template <class Self, class V>
   static void Fields(Self& s, V& v) {
     v("name", s.name);
     v("role", s.role);
     v("frusta", s.frusta);
     v("model", s.model_file, NoRule().Required());
+    v.Section("timing", s.camera.timing);
+    v.Section("realism", s.camera.realism);
+    v.Section("mount", s.camera.mount);
+    v.List("look_at_path", s.look_at_path.keys);
   }
-  /// Blur needs an exposure; a look-at path needs a camera fixed in the world; a name that can
-  /// name trace columns.
+  /// Reads `tags` (a layout file, auto, {auto: {...}} or none: not a field of one type).
+  void Complete(const vfg::ConfigNode& given);
+  /// The camera's rules (blur needs an exposure); a look-at path needs a camera fixed in the
+  /// world; a name that can name trace columns.
   void Check(FieldChecker& c) const;
 };
 
@@ -107,12 +118,8 @@ CameraSetup ParseCameraSetup(const vfg::ConfigNode& node);
 /// least one estimating camera. An override of `cameras` (a sweep's rig axis, --set) replaces
 /// the file's `camera:`. Empty when the scenario has neither key.
 std::vector<CameraSetup> ParseCameras(const vfg::ConfigNode& root);
-/// Reads `scene:` over the defaults.
-SceneLook ParseSceneLook(const vfg::ConfigNode& node);
-/// Reads `scene.backdrop:`.
-Backdrop ParseBackdrop(const vfg::ConfigNode& node);
-/// Reads `occluders:`.
-std::vector<OccluderSpec> ParseOccluders(const vfg::ConfigNode& root);
+/// Reads `occluders:` (at most 50; an occluder without a name is "occluder<i>").
+std::vector<OccluderSpec> ReadOccluders(const vfg::ConfigNode& root);
 
 /// Occluder poses at time t.
 std::vector<OccluderPose> OccludersAt(const std::vector<OccluderSpec>& specs, double t_s);

@@ -1,6 +1,7 @@
 #include "cosim/object_tags.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <memory>
 
@@ -8,19 +9,23 @@
 #include "core/config_file_cache.h"
 #include "core/error.h"
 #include "core/field_json.h"
+#include "cosim/estimator.h"
 #include "model/object_model.h"
 
 namespace vfg::cosim {
 
+ObjectSurface SurfaceOf(const model::TriangleMesh& mesh) {
+  ObjectSurface s;
+  s.mesh.vertices = mesh.vertices;
+  s.mesh.triangles = mesh.triangles;
+  s.regions = cam::FindPlanarRegions(s.mesh);
+  return s;
+}
+
 ObjectSurface LoadObjectSurface(const std::filesystem::path& object_urdf) {
   return vfg::ConfigFileCache::Memo<ObjectSurface>(
       object_urdf, [](const std::filesystem::path& file) {
-        const model::RigidObjectModel object = model::LoadObjectUrdf(file);
-        ObjectSurface s;
-        s.mesh.vertices = object.mesh.vertices;
-        s.mesh.triangles = object.mesh.triangles;
-        s.regions = cam::FindPlanarRegions(s.mesh);
-        return s;
+        return SurfaceOf(model::LoadObjectUrdf(file).mesh);
       });
 }
 
@@ -45,9 +50,11 @@ cam::TagLayout PlacedTags(const std::filesystem::path& object_urdf, const Object
   return layout;
 }
 
-// The layout of one camera on the object (placed, or its file's, resolved and checked).
+// The layout of one camera on the object (placed, or its file's, resolved and checked; none
+// for `tags: none`), in the mesh file's frame.
 cam::TagLayout LayoutOn(const std::filesystem::path& object_urdf, const ObjectSurface& surface,
                         const CameraSetup& c) {
+  if (c.no_tags) return cam::TagLayout{};
   if (c.auto_tags) return PlacedTags(object_urdf, surface, c);
   cam::TagLayout layout = c.tags;
   try {
@@ -60,13 +67,35 @@ cam::TagLayout LayoutOn(const std::filesystem::path& object_urdf, const ObjectSu
   return layout;
 }
 
+// The registered estimators that need no tags.
+std::vector<std::string> EstimatorsWithoutTags() {
+  std::vector<std::string> names;
+  for (const std::string& name : EstimatorNames())
+    if (!EstimatorNamed(name).needs_tags) names.push_back(name);
+  return names;
+}
+
 }  // namespace
 
 void ResolveCameraTags(const std::filesystem::path& object_urdf,
                        std::vector<CameraSetup>& cameras) {
   if (cameras.empty()) return;
   const ObjectSurface surface = LoadObjectSurface(object_urdf);
+  // The one place a layout's tags enter the object model (CameraSetup::tags, object frame):
+  // layouts are in the mesh file's frame, the object frame is that frame.
   for (CameraSetup& c : cameras) c.tags = LayoutOn(object_urdf, surface, c);
+}
+
+void CheckTagsForEstimator(const std::vector<CameraSetup>& cameras, const std::string& estimator) {
+  const EstimatorEntry* entry = FindEstimator(estimator);
+  if (entry == nullptr || !entry->needs_tags) return;  // an unknown name is reported by its key
+  for (const CameraSetup& c : cameras)
+    if (c.no_tags && c.role == CameraRole::kEstimate)
+      throw c.tags_place.Error(fmt::format(
+          "none: the object carries no tags, and estimation.estimator '{}' finds it by its "
+          "tags; use estimation.estimator: oracle (or an estimator that needs no tags: {}), or "
+          "give tags: auto or a layout file",
+          estimator, fmt::join(EstimatorsWithoutTags(), " | ")));
 }
 
 }  // namespace vfg::cosim

@@ -296,6 +296,14 @@ void ScenarioMutations(std::vector<Mutation>* m) {
        "larger than", Check::kKey, kBig},
       {"scenario.file.tags_missing", s, R, tags, "  tags: nothing.yaml", "camera.tags",
        "nothing.yaml' file does not exist"},
+      {"scenario.value.tags_none_apriltag", s, R, tags, "  tags: none", "camera.tags",
+       "finds it by its tags"},
+      {"scenario.typo.tags_auto", s, R, tags, "  tags: {auto: {margin: 0.1}}",
+       "camera.tags.auto.margin", kUnknown},
+      {"scenario.value.tags_auto_sizes", s, R, tags,
+       "  tags: {auto: {size_m: 0.05, max_size_m: 0.1}}", "camera.tags.auto.size_m", "not both"},
+      {"scenario.value.tags_auto_no_fit", s, R, tags, "  tags: {auto: {size_m: 0.5}}",
+       "camera.tags", "no flat region of the mesh holds a tag of 0.5 m"},
       {"scenario.file.vision_directory", s, R, "  vision:", "  vision: /tmp", "estimation.vision",
        "is a directory"},
       {"scenario.file.vision_big", s, R, "  vision:", "  vision: big.yaml", "estimation.vision",
@@ -379,6 +387,9 @@ void CameraMutations(std::vector<Mutation>* m) {
       {"camera.value.rotation_scaled", c, R,
        "    look_at:", "    rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 2]]", "mount.pose.rotation",
        "must be a rotation matrix"},
+      {"camera.type.clip_list", c, R, "clip:", "clip: [0.05, 10.0]", "clip", "expected a mapping"},
+      {"camera.value.clip_far_below_near", c, R, "clip:", "clip: {near: 1.0, far: 0.5}", "clip.far",
+       "greater than 'near'"},
       {"camera.value.fps_zero", c, R, timing, "timing: {fps: 0}", "timing.fps", "(0, 1000]"},
       {"camera.value.latency_huge", c, R, timing, "timing: {fps: 30.0, latency_s: 1e300}",
        "timing.latency_s", "outside"},
@@ -653,7 +664,7 @@ void CommandLineCases(std::vector<Case>* cases) {
   set("auto_exposure_speed", "camera.realism.auto_exposure.speed=2",
       {"key 'camera.realism.auto_exposure.speed'", "must be in (0, 1]"});
   set("rig_missing", "cameras=/nonexistent/rig.yaml", {"key 'cameras'", "/nonexistent/rig.yaml"});
-  set("rig_bad_role", "cameras=[{name: a, role: watch, model: x, tags: y}]",
+  set("rig_bad_role", "cameras=[{name: a, role: watch, model: camera.yaml, tags: tags.yaml}]",
       {"key 'cameras[0].role'", "watch"});
   set("rig_unnamed", "cameras=[{model: x, tags: y}]", {"each camera of a rig needs a name"});
 
@@ -929,8 +940,11 @@ void NameScriptAndShardCases(const std::map<std::string, std::string>& base,
   const std::string plan =
       R"({"episodes": 1, "first_scene_id": 0, "manifest_head": {"name": "d"}, "split": "train"})";
   const std::string episode =
-      R"({"episode": 0, "scene_id": 0, "status": "ok", "images": 1, "camera_frames": 1,
-          "sim_time_s": 1.0, "truncated_images": 0})";
+      R"({"schema_version": 2, "episode": 0, "scene_id": 0, "seed": 1, "base_scenario": "s.yaml",
+          "overrides": [], "status": "ok", "status_detail": "", "grasp_kept": true,
+          "sim_time_s": 1.0, "camera_frames": 1, "valid_frames": 1,
+          "unavailable_reasons": {"no_tag": 1}, "switch_count": 0, "images": 1,
+          "truncated_images": 0, "save_every_k_frames": 1, "cameras": ["front"]})";
   std::map<std::string, std::string> dataset_shard = {
       {"d0/.vfgrasp-result", "dataset\n"},
       {"d0/.vfgrasp-dataset-plan.json", plan},
@@ -950,6 +964,16 @@ void NameScriptAndShardCases(const std::map<std::string, std::string>& base,
                       files,
                       {"merge", kDir + "/d0", "--out", kDir + "/merged"},
                       {kDir + "/d0/train/000000/scene_gt.json", "one entry per image"}});
+    // scene_episode.json as vfgrasp wrote it before schema_version 2: no version, the reasons
+    // as [[value, count]] pairs.
+    files = dataset_shard;
+    files["d0/train/000000/scene_episode.json"] =
+        Swap(Swap(episode, R"("schema_version": 2, )", ""), R"({"no_tag": 1})", "[[1, 1]]");
+    cases->push_back({"merge.dataset_scene_episode_before_schema_version_2",
+                      files,
+                      {"merge", kDir + "/d0", "--out", kDir + "/merged"},
+                      {kDir + "/d0/train/000000/scene_episode.json",
+                       "no schema_version (this vfgrasp reads 2): written by an older vfgrasp"}});
     files = dataset_shard;
     files.erase("d0/train/000000/scene_tags.json");
     cases->push_back({"merge.dataset_scene_tags_missing",
@@ -1056,6 +1080,82 @@ void PathsAndMessagesCases(const std::map<std::string, std::string>& base,
       {"sentinel/keep.txt/out' cannot be used: Not a directory"});
 }
 
+// Objects: `vfgrasp tags` and a scenario's object URDF on meshes that cannot be solids.
+void ObjectCases(const std::map<std::string, std::string>& base, std::vector<Case>* cases) {
+  const std::string cube_v =
+      "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n";
+  const std::string cube_f =
+      "f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\nf 1 5 3\n"
+      "f 3 5 7\nf 2 4 6\n";  // the last triangle, f 4 8 6, left out: open
+  const std::string inward_f =
+      "f 1 2 3\nf 2 4 3\nf 5 7 6\nf 6 7 8\nf 1 5 2\nf 2 5 6\nf 3 4 7\nf 4 8 7\nf 1 3 5\n"
+      "f 3 7 5\nf 2 6 4\nf 4 6 8\n";
+  const auto tags = [](const std::string& file) {
+    return std::vector<std::string>{"tags", kDir + "/" + file};
+  };
+  cases->push_back(
+      {"tags.missing_file", {}, tags("gone.stl"), {kDir + "/gone.stl", "does not exist"}});
+  cases->push_back({"tags.unreadable_format",
+                    {{"noise.stl", "this is not a mesh\n"}},
+                    tags("noise.stl"),
+                    {kDir + "/noise.stl", "cannot read this mesh"}});
+  cases->push_back({"tags.open_mesh",
+                    {{"open.obj", cube_v + cube_f}},
+                    tags("open.obj"),
+                    {kDir + "/open.obj", "the mesh is open"}});
+  cases->push_back({"tags.negative_volume",
+                    {{"inward.obj", cube_v + inward_f}},
+                    tags("inward.obj"),
+                    {kDir + "/inward.obj", "normals point inward", "reverse every face"}});
+  cases->push_back({"tags.missing_texture",
+                    {{"tex.mtl", "newmtl wood\nmap_Kd wood.png\n"},
+                     {"tex.obj", "mtllib tex.mtl\nusemtl wood\n" + cube_v + inward_f}},
+                    tags("tex.obj"),
+                    {kDir + "/tex.obj", "texture 'wood.png', which does not exist"}});
+  cases->push_back({"tags.mass_and_density",
+                    {{"cube.obj", cube_v + cube_f}},
+                    {"tags", kDir + "/cube.obj", "--mass", "1", "--density", "2"},
+                    {"--mass", "--density"}});
+  // --auto and --out of the tag layout; a 2 mm cube that no tag fits on.
+  const std::map<std::string, std::string> cube = {{"cube.obj", cube_v + cube_f + "f 4 8 6\n"}};
+  const auto out = [&](const std::string& file) {
+    return std::vector<std::string>{"tags", kDir + "/cube.obj", "--out", file};
+  };
+  std::map<std::string, std::string> cube_and_mine = cube;
+  cube_and_mine["mine.yaml"] = "precious\n";
+  cases->push_back({"tags.out_existing_file",
+                    cube_and_mine,
+                    out(kDir + "/mine.yaml"),
+                    {kDir + "/mine.yaml", "is an existing file"}});
+  cases->push_back({"tags.out_folder", cube, out(kDir), {kDir, "is a folder"}});
+  cases->push_back({"tags.out_missing_folder",
+                    cube,
+                    out(kDir + "/gone/tags.yaml"),
+                    {kDir + "/gone", "does not exist"}});
+  std::vector<std::string> tiny = out(kOut);
+  tiny.insert(tiny.end(), {"--units", "mm"});
+  cases->push_back({"tags.out_no_flat_region_fits",
+                    cube,
+                    tiny,
+                    {kDir + "/cube.obj", "no flat region of the mesh holds a tag"}});
+  std::vector<std::string> bad_auto = out(kOut);
+  bad_auto.insert(bad_auto.end(), {"--auto", "{margin: 0.001}"});
+  cases->push_back({"tags.auto_unknown_key", cube, bad_auto, {"--auto", "margin", kUnknown}});
+  // A scenario whose object (no <inertial>) is an open mesh.
+  const std::string urdf =
+      "<robot name='o'><link name='o'><collision><geometry><mesh filename='open.obj'/>"
+      "</geometry></collision></link></robot>";
+  cases->push_back(
+      {"scenario.file.object_mesh_open",
+       {{"open.obj", cube_v + cube_f},
+        {"o.urdf", urdf},
+        {"scenario.yaml", Edit(base.at("scenario.yaml"),
+                               {"", "scenario.yaml", R, "  object:", "  object: o.urdf", "", ""})
+                              .text}},
+       CommandFor("scenario.yaml"),
+       {kDir + "/open.obj", "the mesh is open"}});
+}
+
 std::vector<Case> AllCases() {
   const std::map<std::string, std::string> base = BaseFiles();
   std::vector<Mutation> mutations;
@@ -1074,6 +1174,7 @@ std::vector<Case> AllCases() {
   HugeSweepCases(&cases);
   NameScriptAndShardCases(base, &cases);
   PathsAndMessagesCases(base, &cases);
+  ObjectCases(base, &cases);
   return cases;
 }
 

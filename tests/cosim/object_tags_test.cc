@@ -1,5 +1,6 @@
 // Tags on the object's mesh at scenario load: `tags: auto` on the paper's prism against the
-// hand-written layout, a layout off the mesh refused, and auto tags found by the detector.
+// hand-written layout, a layout off the mesh refused, auto tags found by the detector, and
+// `tags: none` (a bare object, the loop on the oracle; the apriltag estimator refused).
 
 #include "cosim/object_tags.h"
 
@@ -126,6 +127,50 @@ TEST(ObjectTags, AutoOptionsAreCheckedAndANoFitIsNamedAtItsKey) {
   EXPECT_NE(none.find("camera.tags"), std::string::npos) << none;
   EXPECT_NE(none.find("no flat region of the mesh holds a tag of 0.5 m"), std::string::npos)
       << none;
+}
+
+// The detector's tags in the first image of fig4 with `overrides`.
+std::size_t TagsFoundAtStart(const std::vector<std::string>& overrides) {
+  const Scenario s = LoadScenario(kFig4, overrides);
+  Episode episode(s);
+  episode.Reset();
+  cam::Renderer renderer(s.main_camera().camera);
+  const RenderedView view = RenderEpisodeView(episode, renderer);
+  cam::TagDetector detector(cam::DetectorConfig{});
+  std::vector<cam::TagDetection> found;
+  EXPECT_TRUE(detector.Detect(view.frame.rgb, &found).ok);
+  EXPECT_EQ(view.tags.size(), s.main_camera().tags.tags.size());
+  return found.size();
+}
+
+TEST(ObjectTags, TagsNoneRendersTheObjectBareAndTheLoopRunsOnTheOracle) {
+  const std::vector<std::string> bare = {"camera.tags=none", "estimation.estimator=oracle"};
+  const Scenario s = LoadScenario(kFig4, bare);
+  EXPECT_TRUE(s.main_camera().no_tags);
+  EXPECT_TRUE(s.main_camera().tags.tags.empty());
+  EXPECT_EQ(TagsFoundAtStart(bare), 0u);
+  EXPECT_GE(TagsFoundAtStart({"estimation.estimator=oracle"}), 2u);  // the same view, tagged
+  Scenario shortened = s;
+  shortened.duration_s = 1.0;
+  Episode episode(shortened);
+  const EpisodeSummary summary = episode.Run();
+  ASSERT_EQ(summary.status, RunStatus::kOk) << summary.status_detail;
+  EXPECT_GT(summary.camera_frames, 20);
+  EXPECT_GT(summary.valid_frames, 0.9 * summary.camera_frames);  // the oracle needs no tags
+}
+
+TEST(ObjectTags, TagsNoneWithTheAprilTagEstimatorIsRefusedAtLoadNamingTheKey) {
+  std::string error;
+  try {
+    LoadScenario(kFig4, std::vector<std::string>{"camera.tags=none"});
+  } catch (const vfg::Error& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("key 'camera.tags'"), std::string::npos) << error;
+  EXPECT_NE(error.find("estimation.estimator 'apriltag'"), std::string::npos) << error;
+  EXPECT_NE(error.find("oracle"), std::string::npos) << error;
+  EXPECT_NO_THROW(LoadScenario(
+      kFig4, std::vector<std::string>{"camera.tags=none", "estimation.estimator=oracle"}));
 }
 
 }  // namespace
