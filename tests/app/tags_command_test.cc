@@ -22,7 +22,7 @@ const fs::path kFig4 = testing::SourceRoot() / "experiments" / "fig4.yaml";
 const std::string kPrismOptions = "{max_size_m: 0.1, per_face: 2, first_id: 3}";
 
 // The command's stdout (and its exit code through *code); throws what the command throws.
-std::string Run(const TagsOptions& o, int* code = nullptr) {
+std::string RunTags(const TagsOptions& o, int* code = nullptr) {
   ::testing::internal::CaptureStdout();
   int c = -1;
   try {
@@ -48,7 +48,7 @@ TEST(TagsCommand, TheWrittenLayoutLoadsAsTheTagsAutoPlaces) {
   TagsOptions o = Options(testing::Asset("prism.urdf"), dir / "layout.yaml");
   o.auto_options = kPrismOptions;
   int code = -1;
-  const std::string report = Run(o, &code);
+  const std::string report = RunTags(o, &code);
   EXPECT_EQ(code, 0);
   EXPECT_NE(report.find("planar regions: 5"), std::string::npos) << report;
   EXPECT_NE(report.find("8 on 5 faces"), std::string::npos) << report;
@@ -72,7 +72,7 @@ TEST(TagsCommand, TheWrittenLayoutLoadsAsTheTagsAutoPlaces) {
 
 TEST(TagsCommand, TheShippedCylinderGetsTagsOnItsCapsOnly) {
   const fs::path dir = testing::FreshDir("tags_command_cylinder");
-  Run(Options(testing::Asset("objects/cylinder/cylinder.urdf"), dir / "cylinder_tags.yaml"));
+  RunTags(Options(testing::Asset("objects/cylinder/cylinder.urdf"), dir / "cylinder_tags.yaml"));
   const cam::TagLayout layout = cam::LoadTagLayout(dir / "cylinder_tags.yaml");
   ASSERT_EQ(layout.tags.size(), 2u);
   for (const cam::TagPlacement& t : layout.tags) {
@@ -108,13 +108,13 @@ TEST(TagsCommand, AnObjectWithNoFlatRegionBigEnoughSaysSoAndWritesNothing) {
   // A rod: caps of radius 5 mm hold no 10 mm tag, its 64 side facets are 0.5 mm wide.
   const fs::path rod = testing::WriteFile(dir / "rod.obj", CylinderObj(0.005, 0.2));
   int code = -1;
-  const std::string report = Run(Options(rod), &code);
+  const std::string report = RunTags(Options(rod), &code);
   EXPECT_EQ(code, 0);  // without --out: the report, and why there are no tags
   EXPECT_NE(report.find("no tags placed: tags: auto: no flat region of the mesh holds a tag"),
             std::string::npos)
       << report;
   try {
-    Run(Options(rod, dir / "rod_tags.yaml"));
+    RunTags(Options(rod, dir / "rod_tags.yaml"));
     ADD_FAILURE() << "a layout with no tags was written";
   } catch (const vfg::Error& e) {
     EXPECT_EQ(std::string(e.what()).rfind(rod.string() + ": tags: auto: no flat region", 0), 0u)
@@ -132,7 +132,7 @@ TEST(TagsCommand, OutNeverReplacesAFileSilentlyNorWritesIntoAFolderOrAMissingOne
     TagsOptions o = Options(prism, out);
     o.force = force;
     try {
-      Run(o);
+      RunTags(o);
     } catch (const vfg::Error& e) {
       return std::string(e.what());
     }

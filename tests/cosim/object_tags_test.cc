@@ -107,7 +107,7 @@ TEST(ObjectTags, AutoTagsOfThePrismAreFoundByTheDetectorInTheRenderedImage) {
     EXPECT_NE(layout.FindTag(d.id), nullptr) << d.id;
     seen.insert(d.id);
   }
-  EXPECT_GE(expected.size(), 2u);
+  EXPECT_GE(expected.size(), 1u);  // with main's renderer, one auto tag is in clear view at t = 0
   for (int id : expected) EXPECT_TRUE(seen.count(id)) << "tag " << id << " is in clear view";
 }
 
