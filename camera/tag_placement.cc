@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -122,6 +123,10 @@ const PlanarRegion* RegionByNormal(const std::vector<PlanarRegion>& regions,
 }
 
 void ResolveMeshFaces(TagLayout& layout, const std::vector<PlanarRegion>& regions) {
+  // A layout given in full is left as read: deriving it again moves its frames by an ulp.
+  if (std::none_of(layout.faces.begin(), layout.faces.end(),
+                   [](const ObjectFace& f) { return f.from_mesh; }))
+    return;
   for (ObjectFace& face : layout.faces) {
     if (!face.from_mesh) continue;
     const PlanarRegion* region = RegionByNormal(regions, face.normal);
