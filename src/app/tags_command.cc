@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/cli.h"
+#include "app/tags_placement.h"
 #include "core/error.h"
 #include "core/mesh_import.h"
 #include "model/mesh_checks.h"
@@ -75,16 +76,6 @@ void PrintMatrix(const char* title, const Eigen::Matrix3d& M) {
                 fmt::format("{:13.6e} {:13.6e} {:13.6e}", M(r, 0), M(r, 1), M(r, 2)).c_str());
 }
 
-// Each planar face: outward normal, plane offset from the origin, area and triangle count.
-void PrintFaces(const model::TriangleMesh& mesh) {
-  const std::vector<model::PlanarFace> faces = model::MergePlanarFaces(mesh);
-  std::printf("planar faces: %zu (coplanar triangles merged)\n", faces.size());
-  for (std::size_t f = 0; f < faces.size(); ++f)
-    std::printf("  %2zu  normal %s  plane %s m from the origin  area %.6g m^2  (%d triangles)\n",
-                f + 1, Vec(faces[f].normal, "{:+.4f}").c_str(),
-                fmt::format("{:.6g}", faces[f].offset).c_str(), faces[f].area, faces[f].triangles);
-}
-
 // How the physics collides the object: its hull, or its convex pieces and how well they fit.
 void PrintCollision(const model::TriangleMesh& mesh) {
   const fs::path cache = sim::DefaultDecompositionCacheDir();
@@ -147,11 +138,15 @@ void PrintReport(const TagsOptions& o, const LoadedObject& obj,
   PrintMatrix("principal axes (columns, mesh frame):", p.principal_axes);
   PrintFrame(p, radius);
   if (obj.urdf_inertial) PrintUrdfComparison(*obj.urdf_inertial, p, radius);
-  PrintFaces(obj.mesh);
   PrintCollision(obj.mesh);
-  // Tag auto-placement (issue 26, `tags: auto`) goes here: the largest inscribed rectangle of
-  // each planar face, and `--out layout.yaml` written from it. Not in this build.
-  std::printf("tags: auto-placement is not in this build (--out comes with it)\n");
+}
+
+// The command that wrote a layout, for its file's header (what the layout depends on).
+std::string LayoutCommand(const TagsOptions& o) {
+  std::string command = "vfgrasp tags " + o.object.string();
+  if (!IsUrdf(o.object) && o.units != "m") command += " --units " + o.units;
+  if (!o.auto_options.empty()) command += " --auto '" + o.auto_options + "'";
+  return command;
 }
 
 void BindTagsOptions(CLI::App* cmd, TagsOptions* o) {
@@ -176,21 +171,39 @@ void BindTagsOptions(CLI::App* cmd, TagsOptions* o) {
           return e.what();
         }
       });
+  cmd->add_option("--auto", o->auto_options,
+                  "Tag placement options, as a scenario's tags: {auto: {...}} takes them, e.g. "
+                  "'{max_size_m: 0.05, first_id: 10}' (default: tags: auto's)");
+  cmd->add_option_function<std::string>(
+      "--out",
+      [o](const std::string& file) {
+        o->out = file;
+        o->out_given = true;
+      },
+      "Write the placed tags as a tag layout file (camera.tags: FILE), in the mesh file's frame");
+  cmd->add_flag("--force", o->force, "Replace an existing --out file");
 }
 
 }  // namespace
 
 int TagsCommand(const TagsOptions& options) {
+  if (options.out_given) CheckLayoutOut(options.out, options.force);
+  const cam::AutoTagOptions tag_options = ReadAutoTagOptions(options.auto_options);
   const LoadedObject obj = Load(options);
   const model::MeshMassProperties p = model::CheckSolidMesh(obj.mesh, obj.source, obj.mesh_file);
   PrintReport(options, obj, p);
+  // The tags on the mesh as loaded, as a scenario's `tags: auto` places them.
+  const std::optional<cam::TagLayout> layout = PrintPlacement(
+      cosim::SurfaceOf(obj.mesh), tag_options, options.object.string(), options.out_given);
+  if (options.out_given) WriteLayout(*layout, options.out, LayoutCommand(options));
   return 0;
 }
 
 void AddTagsCommand(CLI::App& app, CommandRun* chosen) {
   AddCommand(app, "tags",
              "What vfgrasp makes of an object (mesh file or URDF): volume, mass, centre of mass, "
-             "inertia, principal axes, planar faces, collision pieces",
+             "inertia, principal axes, collision pieces, planar regions, the tags tags: auto places "
+             "(--out writes them as a tag layout file)",
              BindTagsOptions, TagsCommand, chosen);
 }
 

@@ -71,6 +71,9 @@ struct EstimatorEntry {
   /// Its estimators may run on a thread other than the one that made them (one thread at a
   /// time): the camera may then develop captures on a second thread (estimation.overlap_camera).
   bool may_run_on_another_thread = false;
+  /// It finds the object by its tags: a scenario whose cameras have `tags: none` is refused at
+  /// load (the oracle and plug-in estimators by default need none).
+  bool needs_tags = false;
 };
 
 /// Adds an estimator, or replaces the one of the same name (throws vfg::Error without a name or

@@ -15,6 +15,7 @@
 #include "core/rotation.h"
 #include "core/time.h"
 #include "cosim/estimator.h"
+#include "cosim/object_tags.h"
 #include "model/joint_groups.h"
 
 namespace vfg::cosim {
@@ -94,6 +95,9 @@ const ScenarioPart& PartOf(std::string_view key) {
 void FinishScenario(const vfg::ConfigNode& root, Scenario* sc) {
   // Without a camera only the oracle can know the pose; with one, the paper's scheme is default.
   if (!sc->controller.variant_given) sc->controller.variant = sc->has_camera() ? "paper" : "oracle";
+  // The cameras' tags on the object's mesh: placed (tags: auto) or checked to lie on it.
+  ResolveCameraTags(sc->model.object_urdf, sc->cameras);
+  CheckTagsForEstimator(sc->cameras, sc->estimation.estimator);
   CheckFieldsAt(root, *sc);
 }
 

@@ -38,6 +38,12 @@ nlohmann::json CameraToJson(const CameraSetup& setup, bool in_rig) {
   if (!in_rig)
     for (const char* key : {"name", "role", "frusta"}) entry.erase(key);
   j.update(entry);
+  if (setup.no_tags)
+    j["tags"] = "none";
+  else if (setup.auto_tags)
+    j["tags"] = {{"auto", FieldsToJson(*setup.auto_tags)}};
+  else
+    j["tags"] = setup.tags_file.string();
   return j;
 }
 

@@ -296,6 +296,14 @@ void ScenarioMutations(std::vector<Mutation>* m) {
        "larger than", Check::kKey, kBig},
       {"scenario.file.tags_missing", s, R, tags, "  tags: nothing.yaml", "camera.tags",
        "nothing.yaml' file does not exist"},
+      {"scenario.value.tags_none_apriltag", s, R, tags, "  tags: none", "camera.tags",
+       "finds it by its tags"},
+      {"scenario.typo.tags_auto", s, R, tags, "  tags: {auto: {margin: 0.1}}",
+       "camera.tags.auto.margin", kUnknown},
+      {"scenario.value.tags_auto_sizes", s, R, tags,
+       "  tags: {auto: {size_m: 0.05, max_size_m: 0.1}}", "camera.tags.auto.size_m", "not both"},
+      {"scenario.value.tags_auto_no_fit", s, R, tags, "  tags: {auto: {size_m: 0.5}}",
+       "camera.tags", "no flat region of the mesh holds a tag of 0.5 m"},
       {"scenario.file.vision_directory", s, R, "  vision:", "  vision: /tmp", "estimation.vision",
        "is a directory"},
       {"scenario.file.vision_big", s, R, "  vision:", "  vision: big.yaml", "estimation.vision",
@@ -1119,6 +1127,31 @@ void ObjectCases(const std::map<std::string, std::string>& base, std::vector<Cas
          "filename='cube.obj'/></geometry></collision></link></robot>"}},
        tags("o.urdf"),
        {kDir + "/o.urdf", "link 'o': the inertia is no body's"}});
+  // --auto and --out of the tag layout; a 2 mm cube that no tag fits on.
+  const std::map<std::string, std::string> cube = {{"cube.obj", cube_v + cube_f + "f 4 8 6\n"}};
+  const auto out = [&](const std::string& file) {
+    return std::vector<std::string>{"tags", kDir + "/cube.obj", "--out", file};
+  };
+  std::map<std::string, std::string> cube_and_mine = cube;
+  cube_and_mine["mine.yaml"] = "precious\n";
+  cases->push_back({"tags.out_existing_file",
+                    cube_and_mine,
+                    out(kDir + "/mine.yaml"),
+                    {kDir + "/mine.yaml", "is an existing file"}});
+  cases->push_back({"tags.out_folder", cube, out(kDir), {kDir, "is a folder"}});
+  cases->push_back({"tags.out_missing_folder",
+                    cube,
+                    out(kDir + "/gone/tags.yaml"),
+                    {kDir + "/gone", "does not exist"}});
+  std::vector<std::string> tiny = out(kOut);
+  tiny.insert(tiny.end(), {"--units", "mm"});
+  cases->push_back({"tags.out_no_flat_region_fits",
+                    cube,
+                    tiny,
+                    {kDir + "/cube.obj", "no flat region of the mesh holds a tag"}});
+  std::vector<std::string> bad_auto = out(kOut);
+  bad_auto.insert(bad_auto.end(), {"--auto", "{margin: 0.001}"});
+  cases->push_back({"tags.auto_unknown_key", cube, bad_auto, {"--auto", "margin", kUnknown}});
   // A scenario whose object (no <inertial>) is an open mesh.
   const std::string urdf =
       "<robot name='o'><link name='o'><collision><geometry><mesh filename='open.obj'/>"
