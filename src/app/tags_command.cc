@@ -200,11 +200,12 @@ int TagsCommand(const TagsOptions& options) {
 }
 
 void AddTagsCommand(CLI::App& app, CommandRun* chosen) {
-  AddCommand(app, "tags",
-             "What vfgrasp makes of an object (mesh file or URDF): volume, mass, centre of mass, "
-             "inertia, principal axes, collision pieces, planar regions, the tags tags: auto places "
-             "(--out writes them as a tag layout file)",
-             BindTagsOptions, TagsCommand, chosen);
+  AddCommand(
+      app, "tags",
+      "What vfgrasp makes of an object (mesh file or URDF): volume, mass, centre of mass, "
+      "inertia, principal axes, collision pieces, planar regions, the tags tags: auto places "
+      "(--out writes them as a tag layout file)",
+      BindTagsOptions, TagsCommand, chosen);
 }
 
 }  // namespace vfg::app

@@ -9,11 +9,10 @@
 // centre of mass (model/object_model.h), and take the tags through TagsInBodyFrame. For the prism
 // F = O and nothing changes.
 
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "camera/planar_regions.h"
 #include "camera/tag_layout.h"
