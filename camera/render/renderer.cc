@@ -288,6 +288,9 @@ struct Renderer::Impl {
   GLuint TagTexture(int tag_id);
   // `texture` in GPU memory (uploaded on first use, mipmapped, repeating).
   GLuint DiffuseTexture(const std::shared_ptr<const Texture>& texture);
+  // The bound texture's mipmaps and its sampling, the same for tags and diffuse maps (trilinear,
+  // anisotropic where the driver has it); `wrap` at its edges.
+  void SampleMipmapped(GLint wrap) const;
   void ForgetUnusedMeshes();
   void CheckInputs(const Scene& scene, const Eigen::Isometry3d& X_WC) const;
 
@@ -728,15 +731,19 @@ GLuint Renderer::Impl::TagTexture(int tag_id) {
   glBindTexture(GL_TEXTURE_2D, texture.get());
   glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, texels.cols, texels.rows, 0, GL_RED, GL_UNSIGNED_BYTE,
                texels.data);
+  SampleMipmapped(GL_CLAMP_TO_EDGE);
+  gl::CheckGlError("creating a tag texture");
+  return texture.get();
+}
+
+void Renderer::Impl::SampleMipmapped(GLint wrap) const {
   glGenerateMipmap(GL_TEXTURE_2D);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
   if (anisotropy_supported && options.tag_max_anisotropy > 1.0f)
     glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, options.tag_max_anisotropy);
-  gl::CheckGlError("creating a tag texture");
-  return texture.get();
 }
 
 GLuint Renderer::Impl::DiffuseTexture(const std::shared_ptr<const Texture>& texture) {
@@ -750,13 +757,7 @@ GLuint Renderer::Impl::DiffuseTexture(const std::shared_ptr<const Texture>& text
   glBindTexture(GL_TEXTURE_2D, object.get());
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, bottom_up.cols, bottom_up.rows, 0, GL_BGR,
                GL_UNSIGNED_BYTE, bottom_up.data);
-  glGenerateMipmap(GL_TEXTURE_2D);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-  if (anisotropy_supported && options.tag_max_anisotropy > 1.0f)
-    glTexParameterf(GL_TEXTURE_2D, GL_TEXTURE_MAX_ANISOTROPY_EXT, options.tag_max_anisotropy);
+  SampleMipmapped(GL_REPEAT);
   gl::CheckGlError("creating a diffuse texture");
   const GLuint id = object.get();
   diffuse_textures.emplace(texture.get(), CachedTexture{texture, std::move(object)});

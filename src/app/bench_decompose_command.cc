@@ -60,14 +60,7 @@ void BindBenchDecomposeOptions(CLI::App* cmd, BenchDecomposeOptions* o) {
   cmd->add_option("--units", o->units,
                   fmt::format("Units of a mesh file's coordinates ({})", LengthUnitNames()))
       ->capture_default_str()
-      ->check([](const std::string& u) -> std::string {
-        try {
-          LengthUnitScale(u);
-          return {};
-        } catch (const Error& e) {
-          return e.what();
-        }
-      });
+      ->check(LengthUnit());
   cmd->add_option("--repeat", o->repeat, "Decompositions timed (the median is printed)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();

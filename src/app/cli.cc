@@ -14,6 +14,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/mesh_import.h"
 
 namespace vfg::app {
 
@@ -125,6 +126,19 @@ CLI::Validator PositiveFinite() {
         return "must be a finite number > 0, got '" + input + "'";
       },
       "X>0");
+}
+
+CLI::Validator LengthUnit() {
+  return CLI::Validator(
+      [](std::string& input) -> std::string {
+        try {
+          LengthUnitScale(input);
+          return {};
+        } catch (const Error& e) {
+          return e.what();
+        }
+      },
+      "UNIT");
 }
 
 CLI::Validator BenchSeconds() {

@@ -48,6 +48,8 @@ const CLI::Validator& ExistingFolder();
 
 /// A finite number > 0 (an option's physical quantity: a density, a mass).
 CLI::Validator PositiveFinite();
+/// A mesh file's length unit (core/mesh_import.h: LengthUnitScale's names).
+CLI::Validator LengthUnit();
 /// A benchmark's --duration: a finite number of simulated seconds > 0, at most a day.
 CLI::Validator BenchSeconds();
 

@@ -163,14 +163,7 @@ void BindTagsOptions(CLI::App* cmd, TagsOptions* o) {
   cmd->add_option("--units", o->units,
                   fmt::format("Units of a mesh file's coordinates ({})", LengthUnitNames()))
       ->capture_default_str()
-      ->check([](const std::string& u) -> std::string {
-        try {
-          LengthUnitScale(u);
-          return {};
-        } catch (const Error& e) {
-          return e.what();
-        }
-      });
+      ->check(LengthUnit());
   cmd->add_option("--auto", o->auto_options,
                   "Tag placement options, as a scenario's tags: {auto: {...}} takes them, e.g. "
                   "'{max_size_m: 0.05, first_id: 10}' (default: tags: auto's)");
