@@ -12,21 +12,12 @@
 #include <string_view>
 #include <vector>
 
+#include "core/mtl_file.h"
+
 namespace vfg {
 
 /// The most triangles a mesh file may hold; more is refused (a 1e6-triangle mesh takes ~100 MB).
 inline constexpr std::size_t kMaxMeshTriangles = 1'000'000;
-
-/// A surface material of a mesh file (an MTL `newmtl`, an Assimp material).
-struct MeshMaterial {
-  std::string name;
-  /// The diffuse colour (R, G, B in [0, 1]; MTL `Kd`); it multiplies the texture where there is
-  /// one. Absent: white under a texture, else the colour the caller gives (a URDF <material>).
-  std::optional<Eigen::Vector3d> diffuse_rgb;
-  /// The diffuse texture image (MTL `map_Kd`, resolved against the MTL file's folder; Assimp's
-  /// against the mesh file's), absolute; empty: none. It exists (checked on reading).
-  std::filesystem::path diffuse_texture;
-};
 
 /// What a mesh file says about the look of its triangles; each per-triangle list is parallel to
 /// MeshGeometry::triangles, or empty.

@@ -2,7 +2,7 @@
 
 #include <array>
 
-#include "cosim/scene_builder.h"
+#include "camera/render/mesh.h"
 
 namespace vfg::cosim {
 namespace {
@@ -29,6 +29,10 @@ std::shared_ptr<const cam::Texture> TextureOf(const std::filesystem::path& file,
 }
 
 }  // namespace
+
+std::shared_ptr<const cam::Mesh> RenderMesh(const model::TriangleMesh& mesh) {
+  return std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(mesh.vertices, mesh.triangles));
+}
 
 std::vector<MeshPart> MeshParts(const model::TriangleMesh& mesh, TextureCache* textures) {
   const MeshAppearance& look = mesh.appearance;

@@ -19,6 +19,9 @@ namespace vfg::cosim {
 /// uploads it once).
 using TextureCache = std::map<std::filesystem::path, std::shared_ptr<const cam::Texture>>;
 
+/// A triangle mesh (a URDF visual, the object) as the renderer's flat-shaded mesh.
+std::shared_ptr<const cam::Mesh> RenderMesh(const model::TriangleMesh& mesh);
+
 /// The triangles of a mesh that share one material, ready to draw.
 struct MeshPart {
   std::shared_ptr<const cam::Mesh> mesh;  ///< flat-shaded, with texture coordinates if any

@@ -63,10 +63,6 @@ std::vector<cam::SceneShape> BackdropShapes(const Backdrop& b) {
 
 }  // namespace
 
-std::shared_ptr<const cam::Mesh> RenderMesh(const model::TriangleMesh& mesh) {
-  return std::make_shared<const cam::Mesh>(cam::FlatShadedMesh(mesh.vertices, mesh.triangles));
-}
-
 SceneBuilder::SceneBuilder(const model::HandArmModel& hand, const model::RigidObjectModel& object,
                            const cam::TagLayout& tags, const SceneLook& look)
     : hand_(hand), tags_(tags), look_(look) {

@@ -14,6 +14,7 @@
 #include "camera/render/scene.h"
 #include "camera/tag_layout.h"
 #include "core/field_list.h"
+#include "cosim/mesh_look.h"
 #include "model/hand_arm_model.h"
 #include "model/kinematics.h"
 #include "model/object_model.h"
@@ -29,9 +30,6 @@ inline constexpr std::uint16_t kArm = 5;         ///< arm links and palm
 inline constexpr std::uint16_t kTable = 6;
 inline constexpr std::uint16_t kOccluderBase = 10;  ///< occluder k = 10 + k
 }  // namespace instance
-
-/// A triangle mesh (a URDF visual, the object) as the renderer's flat-shaded mesh.
-std::shared_ptr<const cam::Mesh> RenderMesh(const model::TriangleMesh& mesh);
 
 /// A box-shaped occluder at one instant.
 struct OccluderPose {

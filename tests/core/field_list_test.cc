@@ -148,9 +148,11 @@ TEST(FieldList, SegmentsFillTheirPartOfAVectorAndARotationIsProjected) {
 
   EXPECT_EQ(GroupedError("head: [1]\n"), "g.yaml:1: key 'head': needs 2 values, got 1");
   EXPECT_EQ(GroupedError("head: [1, -1]\n"), "g.yaml:1: key 'head': entries must be >= 0");
-  EXPECT_EQ(GroupedError("tail: [1, .inf, 2]\n"), "g.yaml:1: key 'tail': entries must be finite");
+  EXPECT_NE(GroupedError("tail: [1, .inf, 2]\n").find("not a finite number"), std::string::npos);
   EXPECT_NE(GroupedError("turn: [[1, 0, 0], [0, 1, 0], [0, 0, 0.9]]\n").find("two decimals"),
             std::string::npos);
+  g.values[3] = std::numeric_limits<double>::infinity();  // a list built in code
+  EXPECT_THROW(ValidateFields(g, "g"), Error);
   g.values.resize(4);
   EXPECT_THROW(ValidateFields(g, "g"), Error);  // the tail needs entries 2..4
 }

@@ -71,7 +71,8 @@ TEST(ObjectFrames, TheCylinderAndTheLBracketRunWithTheOracle) {
   for (const std::string object : {"cylinder/cylinder.urdf", "l_bracket/l_bracket.urdf"}) {
     Scenario s = LoadScenario(
         testing::SourceRoot() / "experiments" / "paper_ground_truth.yaml",
-        std::vector<std::string>{"model.object=../assets/objects/" + object, "duration_s=0.05"});
+        std::vector<std::string>{"model.object=../assets/objects/" + object, "duration_s=0.05",
+                                 "camera.tags=auto"});  // the prism's layout is off these meshes
     Episode episode(s);
     Trace trace(Episode::TraceColumns(s));
     const EpisodeSummary summary = episode.Run(testing::TraceTo(&trace));

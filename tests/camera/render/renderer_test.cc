@@ -559,12 +559,14 @@ TEST(Renderer, ImpossibleRequestsFailClearly) {
   future.gl_major = 9;
   future.gl_minor = 9;
   ExpectErrorMentioning([&] { Renderer r(camera, future); }, "OSMesa could not create");
-  // Larger than any framebuffer this OpenGL can make.
-  ExpectErrorMentioning([&] { Renderer r(TestCamera(40000, 16, 100, 100, 10, 8)); }, "exceeds");
+  // Larger than the camera's field list allows (8192 px, below llvmpipe's framebuffer limit; the
+  // renderer's own check against the OpenGL limit stays for drivers with a smaller one).
+  ExpectErrorMentioning([&] { Renderer r(TestCamera(40000, 16, 100, 100, 10, 8)); },
+                        "intrinsics.width = 40000: must be in [16, 8192]");
   // Nonsense cameras and options.
   CameraConfig bad = camera;
   bad.clip.far_m = bad.clip.near_m;
-  ExpectErrorMentioning([&] { Renderer r(bad); }, "near < far");
+  ExpectErrorMentioning([&] { Renderer r(bad); }, "clip.far must be greater than 'near'");
   RendererOptions no_tolerance;
   no_tolerance.max_facet_error_px = 0.0;
   ExpectErrorMentioning([&] { Renderer r(camera, no_tolerance); }, "max_facet_error_px");
